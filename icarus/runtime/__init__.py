@@ -1,0 +1,1 @@
+"""The ICARUS runtime: inference, goal management and teleoreactive execution over the IR."""

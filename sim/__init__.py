@@ -1,0 +1,1 @@
+"""The built-in urban driving simulator (knows nothing of ICARUS beyond the environment protocol)."""
