@@ -1,0 +1,48 @@
+"""ICARUS: a cognitive architecture with reactive goal management.
+
+The public API (see docs/api.md)::
+
+    program = icarus.load("path.icr")      # ProgramError(.diagnostics) when it has errors
+    program = icarus.loads(text, name="<string>")
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .lang import Diagnostic, Program, check_file, check_text
+from .lang.loader import CheckResult
+
+__version__ = "0.1.0"
+
+
+class ProgramError(Exception):
+    """A program could not be loaded; ``diagnostics`` holds every problem found."""
+
+    def __init__(self, diagnostics: tuple[Diagnostic, ...] | list[Diagnostic]) -> None:
+        self.diagnostics = tuple(diagnostics)
+        errors = [d for d in self.diagnostics if d.is_error]
+        first = errors[0] if errors else None
+        where = f"{first.path}:{first.span}" if first and first.span else (first.path if first else "")
+        summary = f"{where}: error[{first.code}]: {first.message}" if first else "program has errors"
+        more = f" (and {len(errors) - 1} more)" if len(errors) > 1 else ""
+        super().__init__(summary + more)
+
+
+def _program_or_raise(result: CheckResult) -> Program:
+    if not result.ok:
+        raise ProgramError(result.diagnostics)
+    return result.program
+
+
+def load(path: str | Path) -> Program:
+    """Load and check a program file; raise :class:`ProgramError` when it has errors."""
+    return _program_or_raise(check_file(path))
+
+
+def loads(text: str, name: str = "<string>") -> Program:
+    """Load and check a program from text; raise :class:`ProgramError` when it has errors."""
+    return _program_or_raise(check_text(text, name))
+
+
+__all__ = ["Diagnostic", "Program", "ProgramError", "load", "loads"]

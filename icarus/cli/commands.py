@@ -1,0 +1,1 @@
+"""Registers every subcommand module with the ``icarus`` group (one import per command)."""

@@ -1,0 +1,248 @@
+"""The program IR: frozen dataclasses the analyzer checks and the runtime compiles.
+
+Every node keeps the span it came from. Names are lower-case strings; variables keep their
+leading ``?``. Constants carry Python values: a symbol is a lower-case ``str`` (``is_string``
+False), a double-quoted string keeps its case (``is_string`` True), numbers are ``int`` or
+``float``, ``nil`` is ``None`` and ``t`` is ``True``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Iterator, Union
+
+from .source import Span, UNKNOWN_SPAN
+
+
+@dataclass(frozen=True, slots=True)
+class Var:
+    """A pattern variable, e.g. ``?car``."""
+
+    name: str
+    span: Span = field(default=UNKNOWN_SPAN, compare=False)
+
+    def __str__(self) -> str:
+        return self.name
+
+
+@dataclass(frozen=True, slots=True)
+class Const:
+    """A constant: symbol, string, number, ``nil`` (None) or ``t`` (True)."""
+
+    value: str | int | float | bool | None
+    is_string: bool = False
+    span: Span = field(default=UNKNOWN_SPAN, compare=False)
+
+    def __str__(self) -> str:
+        return format_value(self.value, self.is_string)
+
+
+Term = Union[Var, Const]
+
+
+@dataclass(frozen=True, slots=True)
+class Call:
+    """A function application in a test or action argument, e.g. ``(+ ?y2 ?h)``."""
+
+    fn: str
+    args: tuple["Expr", ...]
+    span: Span = field(default=UNKNOWN_SPAN, compare=False)
+
+    def __str__(self) -> str:
+        return "(" + " ".join([self.fn, *map(str, self.args)]) + ")"
+
+
+Expr = Union[Var, Const, Call]
+
+
+@dataclass(frozen=True, slots=True)
+class Literal:
+    """A reference to a concept, ``(on ?x ?y)``."""
+
+    pred: str
+    args: tuple[Term, ...]
+    span: Span = field(default=UNKNOWN_SPAN, compare=False)
+
+    @property
+    def arity(self) -> int:
+        return len(self.args)
+
+    def __str__(self) -> str:
+        return "(" + " ".join([self.pred, *map(str, self.args)]) + ")"
+
+
+@dataclass(frozen=True, slots=True)
+class Negation:
+    """``(not (literal))``: holds when no belief matches the literal."""
+
+    literal: Literal
+    span: Span = field(default=UNKNOWN_SPAN, compare=False)
+
+    @property
+    def pred(self) -> str:
+        return self.literal.pred
+
+    def __str__(self) -> str:
+        return f"(not {self.literal})"
+
+
+Condition = Union[Literal, Negation]
+
+
+@dataclass(frozen=True, slots=True)
+class PerceptPattern:
+    """``(type name attr value ...)``: matches one percept of ``type``.
+
+    ``name`` is None when the pattern names no object (``(self)``).
+    """
+
+    type: str
+    name: Term | None
+    attrs: tuple[tuple[str, Term], ...]
+    span: Span = field(default=UNKNOWN_SPAN, compare=False)
+
+    def __str__(self) -> str:
+        parts = [self.type] + ([str(self.name)] if self.name is not None else [])
+        for attr, value in self.attrs:
+            parts += [attr, str(value)]
+        return "(" + " ".join(parts) + ")"
+
+
+@dataclass(frozen=True, slots=True)
+class ConceptClause:
+    """One definition of a concept; several clauses with one name form a disjunction."""
+
+    head: Literal
+    percepts: tuple[PerceptPattern, ...] = ()
+    relations: tuple[Condition, ...] = ()
+    tests: tuple[Expr, ...] = ()
+    pivot: tuple[Var, ...] = ()
+    tolerance: float | None = None
+    threshold: float | None = None
+    span: Span = field(default=UNKNOWN_SPAN, compare=False)
+
+    @property
+    def name(self) -> str:
+        return self.head.pred
+
+
+@dataclass(frozen=True, slots=True)
+class Action:
+    """A primitive action ``(*name arg ...)``; arguments are expressions evaluated when it runs."""
+
+    name: str
+    args: tuple[Expr, ...]
+    span: Span = field(default=UNKNOWN_SPAN, compare=False)
+
+    def __str__(self) -> str:
+        return "(" + " ".join([self.name, *map(str, self.args)]) + ")"
+
+
+@dataclass(frozen=True, slots=True)
+class SkillClause:
+    """A skill: how to achieve the concept in its head, by subgoals or by primitive actions."""
+
+    head: Condition
+    percepts: tuple[PerceptPattern, ...] = ()
+    start: tuple[Condition, ...] = ()
+    requires: tuple[Condition, ...] = ()
+    tests: tuple[Expr, ...] = ()
+    subgoals: tuple[Condition, ...] = ()
+    actions: tuple[Action, ...] = ()
+    effects: tuple[Condition, ...] = ()
+    span: Span = field(default=UNKNOWN_SPAN, compare=False)
+
+    @property
+    def name(self) -> str:
+        return self.head.pred
+
+    @property
+    def is_primitive(self) -> bool:
+        return bool(self.actions)
+
+
+@dataclass(frozen=True, slots=True)
+class GoalDef:
+    """A long-term goal: nominated for each binding of ``nominate`` at ``priority`` x degree.
+
+    A classic ``create-goals`` literal is a goal with no conditions, priority 1 (``classic``).
+    """
+
+    head: Condition
+    nominate: tuple[Condition, ...] = ()
+    priority: float = 1
+    classic: bool = False
+    span: Span = field(default=UNKNOWN_SPAN, compare=False)
+    priority_span: Span | None = field(default=None, compare=False)
+
+    @property
+    def name(self) -> str:
+        return self.head.pred
+
+
+COMBINERS = ("l2", "mean", "min", "product")
+
+
+@dataclass(frozen=True, slots=True)
+class Options:
+    """Program-wide settings from an ``(options ...)`` form."""
+
+    tolerance: float = 1.0
+    combiner: str = "l2"
+    threshold: float = 0.0
+
+
+@dataclass(frozen=True, slots=True)
+class Program:
+    """A whole program: concept, skill and goal memories in source order, and its options."""
+
+    concepts: tuple[ConceptClause, ...] = ()
+    skills: tuple[SkillClause, ...] = ()
+    goals: tuple[GoalDef, ...] = ()
+    options: Options = Options()
+    path: str = "<string>"
+
+    def concept_names(self) -> list[str]:
+        """Defined concept names in first-definition order."""
+        return list(dict.fromkeys(c.name for c in self.concepts))
+
+
+def format_value(value, is_string: bool = False) -> str:
+    """Print a constant the way a program would write it."""
+    if value is None:
+        return "nil"
+    if value is True:
+        return "t"
+    if value is False:
+        return "nil"
+    if is_string:
+        return '"' + str(value).replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(value, float) and value.is_integer() and abs(value) < 1e15:
+        return repr(value)
+    return str(value)
+
+
+def expr_vars(expr: Expr) -> Iterator[Var]:
+    """Every variable occurrence in an expression, left to right."""
+    if isinstance(expr, Var):
+        yield expr
+    elif isinstance(expr, Call):
+        for arg in expr.args:
+            yield from expr_vars(arg)
+
+
+def condition_vars(condition: Condition) -> Iterator[Var]:
+    """Every variable occurrence in a literal or negation."""
+    literal = condition.literal if isinstance(condition, Negation) else condition
+    for arg in literal.args:
+        if isinstance(arg, Var):
+            yield arg
+
+
+def pattern_vars(pattern: PerceptPattern) -> Iterator[Var]:
+    """Every variable occurrence in a percept pattern (name first, then attribute values)."""
+    if isinstance(pattern.name, Var):
+        yield pattern.name
+    for _, value in pattern.attrs:
+        if isinstance(value, Var):
+            yield value

@@ -1,0 +1,96 @@
+"""The front-end pipeline: file -> source -> s-expressions -> IR -> analysis.
+
+Nothing here raises for a user's mistake: every function returns what it could build together
+with the diagnostics it collected.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from .analyze import Vocabulary, analyze
+from .diagnostics import Diagnostic, DiagnosticSink, sort_key
+from .ir import Program
+from .lower import lower
+from .reader import MAX_SOURCE_CHARS, read
+from .source import Source
+
+
+@dataclass(frozen=True)
+class CheckResult:
+    """What the front end made of one file: the program (None if it could not be built)."""
+
+    source: Source | None
+    program: Program | None
+    diagnostics: tuple[Diagnostic, ...]
+
+    @property
+    def errors(self) -> list[Diagnostic]:
+        return [d for d in self.diagnostics if d.is_error]
+
+    @property
+    def warnings(self) -> list[Diagnostic]:
+        return [d for d in self.diagnostics if not d.is_error]
+
+    @property
+    def ok(self) -> bool:
+        return self.program is not None and not self.errors
+
+
+def read_source(path: str | Path) -> tuple[Source | None, list[Diagnostic]]:
+    """Read a program file as UTF-8; a missing, binary, huge or empty file is a diagnostic."""
+    name = str(path)
+    sink = DiagnosticSink(name)
+    p = Path(path)
+    try:
+        size = p.stat().st_size
+        if size > MAX_SOURCE_CHARS * 4:
+            sink.error("E0003", f"file is too large to be a program ({size:,} bytes)", None)
+            return None, sink.items
+        data = p.read_bytes()
+    except IsADirectoryError:
+        sink.error("E0001", "is a directory, not a program file", None)
+        return None, sink.items
+    except OSError as error:
+        sink.error("E0001", f"cannot read the file: {error.strerror or error}", None)
+        return None, sink.items
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as error:
+        sink.error("E0002", f"the file is not UTF-8 text (byte {error.start} is 0x{data[error.start]:02x})", None,
+                   "save the file as UTF-8")
+        return None, sink.items
+    return Source(name, text), sink.items
+
+
+def parse_source(source: Source) -> tuple[Program | None, list[Diagnostic]]:
+    """Read and lower a source (no cross-reference analysis)."""
+    sink = DiagnosticSink(source.name)
+    forms = read(source, sink)
+    if forms is None:
+        return None, sink.items
+    if not forms:
+        sink.error("E0004", "the file holds no program (only whitespace and comments)", None,
+                   "a program has at least one (create-concepts ...), (create-skills ...) or (create-goals ...) form")
+        return None, sink.items
+    return lower(forms, sink), sink.items
+
+
+def check_source(source: Source, vocabulary: Vocabulary | None = None) -> CheckResult:
+    """Parse and analyze; diagnostics sorted by position."""
+    program, diagnostics = parse_source(source)
+    if program is not None:
+        diagnostics = diagnostics + analyze(program, vocabulary)
+    return CheckResult(source, program, tuple(sorted(diagnostics, key=sort_key)))
+
+
+def check_text(text: str, name: str = "<string>", vocabulary: Vocabulary | None = None) -> CheckResult:
+    return check_source(Source(name, text), vocabulary)
+
+
+def check_file(path: str | Path, vocabulary: Vocabulary | None = None) -> CheckResult:
+    source, diagnostics = read_source(path)
+    if source is None:
+        return CheckResult(None, None, tuple(diagnostics))
+    return check_source(source, vocabulary)
