@@ -1,1 +1,3 @@
 """Registers every subcommand module with the ``icarus`` group (one import per command)."""
+from . import check  # noqa: F401
+from . import view  # noqa: F401

@@ -172,12 +172,12 @@ class _Analyzer:
                 helps = [did_you_mean(pattern.type, vocabulary.percepts, "a percept type")]
                 if pattern.type in self.arity:
                     helps.append(f"`{pattern.type}` is a concept; concepts belong in :relations, percepts in :percepts")
-                helps.append(f"{env} perceives " + ", ".join(f"`{t}`" for t in sorted(vocabulary.percepts)))
-                self.sink.error("E0310", f"{env} has no percept type `{pattern.type}`", pattern.span, *helps)
+                helps.append(f"the {env} environment perceives " + ", ".join(f"`{t}`" for t in sorted(vocabulary.percepts)))
+                self.sink.error("E0310", f"unknown percept type `{pattern.type}` in the {env} environment", pattern.span, *helps)
                 continue
             for attr, value in pattern.attrs:
                 if attr not in attrs:
-                    self.sink.error("E0311", f"percept type `{pattern.type}` has no attribute `{attr}` in {env}",
+                    self.sink.error("E0311", f"percept type `{pattern.type}` has no attribute `{attr}` in the {env} environment",
                                     pattern.span, did_you_mean(attr, attrs, "an attribute"),
                                     f"`{pattern.type}` has " + ", ".join(f"`{a}`" for a in sorted(attrs)))
         for skill in self.program.skills:
@@ -188,9 +188,9 @@ class _Analyzer:
         env = vocabulary.name
         arity = vocabulary.actions.get(action.name)
         if arity is None:
-            self.sink.error("E0312", f"{env} has no action `{action.name}`", action.span,
+            self.sink.error("E0312", f"unknown action `{action.name}` in the {env} environment", action.span,
                             did_you_mean(action.name, vocabulary.actions, "an action"),
-                            f"{env} accepts " + ", ".join(f"`{a}`" for a in sorted(vocabulary.actions)))
+                            f"the {env} environment accepts " + ", ".join(f"`{a}`" for a in sorted(vocabulary.actions)))
         elif len(action.args) != arity:
             self.sink.error("E0313", f"action `{action.name}` takes {_args(arity)}, but is given {len(action.args)}",
                             action.span)

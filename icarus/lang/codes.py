@@ -31,6 +31,7 @@ CODES: dict[str, tuple[str, str]] = {
     "E0208": ("error", "malformed action"),
     "E0209": ("error", "bad program option"),
     "E0210": ("error", "expected a number"),
+    "E0211": ("error", "unknown environment"),
     # meaning
     "E0301": ("error", "undefined concept"),
     "E0302": ("error", "wrong number of arguments"),
@@ -44,6 +45,7 @@ CODES: dict[str, tuple[str, str]] = {
     "E0310": ("error", "unknown percept type"),
     "E0311": ("error", "unknown percept attribute"),
     "E0312": ("error", "unknown action"),
+    "E0313": ("error", "wrong number of arguments to an action"),
     # warnings
     "W0401": ("warning", "concept never used"),
     "W0402": ("warning", "skill no goal can reach"),

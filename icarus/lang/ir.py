@@ -190,6 +190,8 @@ class Options:
     tolerance: float = 1.0
     combiner: str = "l2"
     threshold: float = 0.0
+    environment: str | None = None  # the environment the program is written for (`city`), if it says
+    environment_span: Span | None = field(default=None, compare=False)
 
 
 @dataclass(frozen=True, slots=True)

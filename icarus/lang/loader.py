@@ -8,9 +8,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Mapping
 
 from .analyze import Vocabulary, analyze
-from .diagnostics import Diagnostic, DiagnosticSink, sort_key
+from .diagnostics import Diagnostic, DiagnosticSink, did_you_mean, sort_key
 from .ir import Program
 from .lower import lower
 from .reader import MAX_SOURCE_CHARS, read
@@ -77,20 +78,42 @@ def parse_source(source: Source) -> tuple[Program | None, list[Diagnostic]]:
     return lower(forms, sink), sink.items
 
 
-def check_source(source: Source, vocabulary: Vocabulary | None = None) -> CheckResult:
-    """Parse and analyze; diagnostics sorted by position."""
+def check_source(source: Source, vocabulary: Vocabulary | None = None,
+                 environments: Mapping[str, Vocabulary] | None = None) -> CheckResult:
+    """Parse and analyze; diagnostics sorted by position.
+
+    ``vocabulary`` checks the program against one environment. Otherwise, when ``environments`` is
+    given (the CLI passes the environments it knows) and the program's ``(options :environment
+    NAME)`` names one, that one is used; a name not among them is E0211.
+    """
     program, diagnostics = parse_source(source)
     if program is not None:
+        if vocabulary is None and environments is not None and program.options.environment is not None:
+            vocabulary, problems = _named_environment(program, environments)
+            diagnostics = diagnostics + problems
         diagnostics = diagnostics + analyze(program, vocabulary)
     return CheckResult(source, program, tuple(sorted(diagnostics, key=sort_key)))
 
 
-def check_text(text: str, name: str = "<string>", vocabulary: Vocabulary | None = None) -> CheckResult:
-    return check_source(Source(name, text), vocabulary)
+def _named_environment(program: Program, environments: Mapping[str, Vocabulary]) -> tuple[Vocabulary | None, list[Diagnostic]]:
+    name = program.options.environment
+    if name in environments:
+        return environments[name], []
+    sink = DiagnosticSink(program.path)
+    sink.error("E0211", f"unknown environment `{name}`", program.options.environment_span,
+               did_you_mean(name, environments, "an environment"),
+               "the known environments are " + ", ".join(f"`{n}`" for n in sorted(environments)))
+    return None, sink.items
 
 
-def check_file(path: str | Path, vocabulary: Vocabulary | None = None) -> CheckResult:
+def check_text(text: str, name: str = "<string>", vocabulary: Vocabulary | None = None,
+               environments: Mapping[str, Vocabulary] | None = None) -> CheckResult:
+    return check_source(Source(name, text), vocabulary, environments)
+
+
+def check_file(path: str | Path, vocabulary: Vocabulary | None = None,
+               environments: Mapping[str, Vocabulary] | None = None) -> CheckResult:
     source, diagnostics = read_source(path)
     if source is None:
         return CheckResult(None, None, tuple(diagnostics))
-    return check_source(source, vocabulary)
+    return check_source(source, vocabulary, environments)

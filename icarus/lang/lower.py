@@ -15,7 +15,7 @@ from .sexpr import Number, Quote, SExpr, SList, String, Symbol, Variable, to_tex
 CONCEPT_FIELDS = (":percepts", ":relations", ":tests", ":pivot", ":tolerance", ":threshold")
 SKILL_FIELDS = (":percepts", ":start", ":requires", ":tests", ":subgoals", ":actions", ":effects")
 GOAL_FIELDS = (":nominate", ":priority")
-OPTION_FIELDS = (":tolerance", ":combiner", ":threshold")
+OPTION_FIELDS = (":tolerance", ":combiner", ":threshold", ":environment")
 
 CONCEPT_BLOCKS = ("create-concepts", "concepts")
 SKILL_BLOCKS = ("create-skills", "skills")
@@ -199,6 +199,13 @@ class _Lowerer:
                     self.fail("E0209", f"`:combiner` must be one of {', '.join(COMBINERS)}, found `{describe(value)}`", value,
                               did_you_mean(str(name), COMBINERS, "a combiner") if name else "")
                 options = _replace(options, combiner=name)
+            if ":environment" in f:
+                value = f[":environment"]
+                if isinstance(value, Quote):
+                    value = value.datum
+                if not isinstance(value, Symbol) or value.is_keyword:
+                    self.fail("E0209", f"`:environment` names an environment, such as `city`; found `{describe(value)}`", value)
+                options = _replace(options, environment=value.name, environment_span=value.span)
         except _Skip:
             return
         self.options = options

@@ -1,0 +1,113 @@
+"""``icarus check FILE...`` (report every problem in programs) and ``icarus explain CODE``.
+
+check: stdout carries the diagnostics (pure JSON with ``--format json``); stderr only usage and
+I/O errors. Exit 0 when clean (warnings allowed unless ``--strict``), 1 when problems were found,
+2 for usage or I/O errors (a file that cannot be opened), whatever else was found.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Mapping
+from pathlib import Path
+
+import click
+
+from ..lang.analyze import Vocabulary
+from ..lang.codes import CODES
+from ..lang.diagnostics import Diagnostic, did_you_mean
+from ..lang.loader import CheckResult, check_file, check_text
+from ..lang.render import render_all_concise, render_all_text, render_json, render_text
+from . import cli
+
+ENVIRONMENTS = ("city",)
+DOCS = Path(__file__).resolve().parents[2] / "docs" / "diagnostics"
+
+
+class _Environments(Mapping):
+    """The environments ``icarus`` knows, each vocabulary loaded only when a program asks for it."""
+
+    def __init__(self) -> None:
+        self._loaded: dict[str, Vocabulary] = {}
+
+    def __getitem__(self, name: str) -> Vocabulary:
+        if name not in ENVIRONMENTS:
+            raise KeyError(name)
+        if name not in self._loaded:
+            from sim import vocabulary  # the simulator's tables; imported only when needed
+            self._loaded[name] = Vocabulary.from_mapping(vocabulary.vocabulary(), name)
+        return self._loaded[name]
+
+    def __iter__(self):
+        return iter(ENVIRONMENTS)
+
+    def __len__(self) -> int:
+        return len(ENVIRONMENTS)
+
+
+@cli.command()
+@click.argument("files", nargs=-1, required=True, type=click.Path(dir_okay=True, allow_dash=True))
+@click.option("--format", "output_format", type=click.Choice(["text", "concise", "json"]), default="text",
+              show_default=True, help="How to print the diagnostics.")
+@click.option("--strict", is_flag=True, help="Fail (exit 1) on warnings too.")
+@click.option("--env", "env", type=click.Choice(ENVIRONMENTS), default=None,
+              help="Check percept types, attributes and actions against this environment's vocabulary "
+                   "(default: the one the program's (options :environment ...) names, if any).")
+def check(files: tuple[str, ...], output_format: str, strict: bool, env: str | None) -> None:
+    """Check ICARUS programs and report every problem found (use `-` for standard input)."""
+    environments = _Environments()
+    vocabulary = environments[env] if env else None
+    results: list[CheckResult] = []
+    io_failed = False
+    for name in files:
+        result = _check_one(name, vocabulary, environments)
+        io_errors = [d for d in result.diagnostics if d.code == "E0001"]
+        for diagnostic in io_errors:
+            click.echo(f"icarus check: {diagnostic.path}: {diagnostic.message}", err=True)
+        io_failed |= bool(io_errors)
+        results.append(result)
+
+    diagnostics = [d for r in results for d in r.diagnostics if d.code != "E0001"]
+    failed = any(d.is_error for d in diagnostics) or (strict and bool(diagnostics))
+    sources = {r.source.name: r.source for r in results if r.source is not None}
+    if output_format == "json":
+        click.echo(render_json(diagnostics, list(files), failed or io_failed), nl=False)
+    elif output_format == "concise":
+        click.echo(render_all_concise(diagnostics, len(files)), nl=False)
+    else:
+        click.echo(render_all_text(diagnostics, sources, len(files)), nl=False)
+    sys.exit(2 if io_failed else 1 if failed else 0)
+
+
+def _check_one(name: str, vocabulary: Vocabulary | None, environments: Mapping[str, Vocabulary]) -> CheckResult:
+    if name == "-":
+        data = click.get_binary_stream("stdin").read()
+        try:
+            text = data.decode("utf-8-sig")
+        except UnicodeDecodeError as error:
+            diagnostic = Diagnostic("E0002", "error", f"the input is not UTF-8 text (byte {error.start} is "
+                                    f"0x{data[error.start]:02x})", "<stdin>", None, ("save the file as UTF-8",))
+            return CheckResult(None, None, (diagnostic,))
+        return check_text(text, "<stdin>", vocabulary, environments)
+    return check_file(name, vocabulary, environments)
+
+
+@cli.command()
+@click.argument("code")
+def explain(code: str) -> None:
+    """Print the explanation page of a diagnostic code (e.g. `icarus explain E0301`)."""
+    code = code.strip().upper()
+    if code not in CODES:
+        hint = did_you_mean(code, CODES, "a code")
+        click.echo(f"icarus explain: unknown code `{code}`" + (f" ({hint})" if hint else "")
+                   + "; codes look like E0301 or W0403", err=True)
+        sys.exit(2)
+    page = DOCS / f"{code}.md"
+    try:
+        click.echo(page.read_text(encoding="utf-8"), nl=False)
+    except OSError:
+        severity, title = CODES[code]
+        click.echo(f"{code} ({severity}): {title}\n\n(the full page, docs/diagnostics/{code}.md, is not installed)")
+
+
+__all__ = ["check", "explain", "render_text"]
