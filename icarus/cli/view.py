@@ -1,0 +1,162 @@
+"""``icarus view``, ``icarus plot`` and ``icarus render``: looking at runs without running them.
+
+- ``view TRACE -o replay.html``: the self-contained replay page.
+- ``plot TRACE -o goals.png [--belief LITERAL]``: goal priorities over cycles.
+- ``render --scenario NAME --seed N --tick T -o frame.png``: the city at a moment (the agent's car
+  coasting, no program), or ``render --trace TRACE --cycle C`` for a recorded moment.
+
+None of them overwrites an existing file unless ``--force``. Exit codes: 0 written, 1 the trace or
+scenario is invalid, 2 usage or I/O problems.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import click
+
+from . import cli
+from ..inspect.tracefile import Trace, TraceError, read_trace
+
+
+def _fail(message: str, code: int) -> None:
+    click.echo(f"icarus: {message}", err=True)
+    sys.exit(code)
+
+
+def _output(path: str, force: bool) -> Path:
+    out = Path(path)
+    if out.exists() and not force:
+        _fail(f"{out} exists; pass --force to overwrite it", 2)
+    if not out.parent.exists():
+        _fail(f"cannot write {out}: directory {out.parent} does not exist", 2)
+    return out
+
+
+def _trace(path: str) -> Trace:
+    try:
+        return read_trace(path)
+    except TraceError as error:
+        _fail(str(error), 2 if not Path(path).is_file() else 1)
+        raise  # unreachable
+
+
+def _size(text: str) -> tuple[int, int]:
+    try:
+        width, height = (int(part) for part in text.lower().split("x"))
+    except ValueError:
+        raise click.BadParameter("expected WIDTHxHEIGHT in pixels, e.g. 1000x500") from None
+    if not (100 <= width <= 8000 and 100 <= height <= 8000):
+        raise click.BadParameter("width and height must be between 100 and 8000 pixels")
+    return width, height
+
+
+def _write_png(fig, out: Path) -> None:
+    from ..inspect.plot import save_png
+    try:
+        save_png(fig, out)
+    except OSError as error:
+        _fail(f"cannot write {out}: {error.strerror or error}", 2)
+
+
+@cli.command()
+@click.argument("trace", type=click.Path(dir_okay=False))
+@click.option("-o", "--output", required=True, help="The HTML file to write.")
+@click.option("--force", is_flag=True, help="Overwrite the output file if it exists.")
+def view(trace: str, output: str, force: bool) -> None:
+    """Write a self-contained HTML page that replays a recorded run (--trace-json)."""
+    from ..inspect.replay import replay_html
+    out = _output(output, force)
+    page = replay_html(_trace(trace))
+    try:
+        out.write_text(page, encoding="utf-8")
+    except OSError as error:
+        _fail(f"cannot write {out}: {error.strerror or error}", 2)
+    click.echo(f"wrote {out} ({len(page.encode('utf-8')) // 1024} KiB)")
+
+
+@cli.command()
+@click.argument("trace", type=click.Path(dir_okay=False))
+@click.option("-o", "--output", required=True, help="The PNG file to write.")
+@click.option("--belief", metavar="LITERAL", help="Also plot this belief's degree, e.g. '(emergency me)'.")
+@click.option("--size", default="1000x500", show_default=True, help="Image size WIDTHxHEIGHT in pixels.")
+@click.option("--title", default="", help="Figure title.")
+@click.option("--force", is_flag=True, help="Overwrite the output file if it exists.")
+def plot(trace: str, output: str, belief: str | None, size: str, title: str, force: bool) -> None:
+    """Plot goal priorities over cycles (one line per goal instance)."""
+    from ..inspect.goalseries import belief_series, goal_series, has_beliefs
+    from ..inspect.plot import goal_figure
+    pixels = _size(size)
+    out = _output(output, force)
+    recorded = _trace(trace)
+    extra = None
+    if belief:
+        if not has_beliefs(recorded.cycles):
+            _fail(f"{trace} has no beliefs recorded; rerun `icarus run` with beliefs in the trace "
+                  "to plot --belief", 1)
+        extra = (belief, belief_series(recorded.cycles, belief))
+    header = recorded.header
+    title = title or f"{header.get('program', '')}  scenario {header.get('scenario', '')}  seed {header.get('seed', '')}"
+    fig = goal_figure(goal_series(recorded.cycles), title=title, size=pixels, belief=extra)
+    _write_png(fig, out)
+    click.echo(f"wrote {out}")
+
+
+@cli.command()
+@click.option("--scenario", default="default", show_default=True, help="Scenario name or .toml file.")
+@click.option("--seed", type=int, default=0, show_default=True)
+@click.option("--tick", type=click.IntRange(min=0), default=0, show_default=True,
+              help="Ticks to advance (the agent coasting) before drawing.")
+@click.option("--trace", "trace_path", type=click.Path(dir_okay=False),
+              help="Draw a recorded moment from this trace instead of simulating.")
+@click.option("--cycle", type=int, help="With --trace: the cycle to draw (default: the first).")
+@click.option("--around", type=click.FloatRange(min=5), help="Zoom: metres around the agent.")
+@click.option("--size", default="900x900", show_default=True, help="Image size WIDTHxHEIGHT in pixels.")
+@click.option("-o", "--output", required=True, help="The PNG file to write.")
+@click.option("--force", is_flag=True, help="Overwrite the output file if it exists.")
+def render(scenario: str, seed: int, tick: int, trace_path: str | None, cycle: int | None,
+           around: float | None, size: str, output: str, force: bool) -> None:
+    """Draw the city at one moment as a PNG."""
+    from ..inspect.render import frame_figure
+    from ..inspect.scene import dynamic_scene, signal_positions, static_scene
+    pixels = _size(size)
+    out = _output(output, force)
+    if trace_path:
+        recorded = _trace(trace_path)
+        if not recorded.cycles:
+            _fail(f"{trace_path} records no cycles", 1)
+        chosen = next((c for c in recorded.cycles if cycle is None or c["cycle"] == cycle), None)
+        if chosen is None:
+            first, last = recorded.cycles[0]["cycle"], recorded.cycles[-1]["cycle"]
+            _fail(f"{trace_path} has no cycle {cycle} (it records {first} to {last})", 1)
+        map_data, snapshot = recorded.map, chosen.get("world")
+        label = f"{recorded.header.get('scenario', '')} seed {recorded.header.get('seed', '')} cycle {chosen['cycle']}"
+    else:
+        map_data, snapshot = _simulate(scenario, seed, tick)
+        label = f"{scenario} seed {seed} tick {tick}"
+    dynamic = dynamic_scene(snapshot)
+    zoom = None
+    if around is not None and dynamic["agent"] is not None:
+        zoom = (dynamic["agent"][0], dynamic["agent"][1], around)
+    fig = frame_figure(static_scene(map_data), dynamic, signal_positions(map_data), size=pixels,
+                       title=label, around=zoom)
+    _write_png(fig, out)
+    click.echo(f"wrote {out}")
+
+
+def _simulate(scenario: str, seed: int, ticks: int) -> tuple[dict, dict]:
+    """Run the simulator alone for ``ticks`` ticks and return (map_data, snapshot)."""
+    import sim
+    load = getattr(sim, "load_scenario", None)
+    if load is None:
+        _fail("the simulator cannot load scenarios yet (sim.load_scenario is missing)", 2)
+    try:
+        world = load(scenario, seed=seed)
+    except ValueError as error:                 # ScenarioError names the bad key
+        _fail(f"scenario {scenario}: {error}", 1)
+    except OSError as error:
+        _fail(f"cannot read scenario {scenario}: {error.strerror or error}", 2)
+    for _ in range(ticks):
+        world.advance()
+    return world.map_data(), world.snapshot()

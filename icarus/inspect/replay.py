@@ -1,0 +1,99 @@
+"""The self-contained HTML replay page of a recorded run.
+
+Contract: :func:`replay_data` packs a :class:`~icarus.inspect.tracefile.Trace` compactly (the static
+map once; per cycle short arrays with rounded floats; goal literals and signal keys as tables
+referenced by index) and :func:`replay_html` inlines that data, the stylesheet and the script from
+``assets/`` into one HTML file that needs no server and no network. The page's behaviour lives in
+``assets/replay.js``; this module only decides what the page is given.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from html import escape
+from importlib import resources
+from typing import Any
+
+from .goalseries import goal_series
+from .scene import dynamic_scene, signal_positions, static_scene
+from .tracefile import Trace
+
+SIGNAL_CODE = {"green": "g", "yellow": "y", "red": "r"}
+
+
+def replay_data(trace: Trace) -> dict[str, Any]:
+    """The page's data (see module docstring); JSON-able."""
+    header = trace.header
+    series = goal_series(trace.cycles)
+    goals = list(series.priorities)
+    goal_index = {g: i for i, g in enumerate(goals)}
+    signal_at = signal_positions(trace.map)
+    signal_keys = sorted(signal_at)
+    frames = []
+    for cycle in trace.cycles:
+        scene = dynamic_scene(cycle.get("world"))
+        frames.append({
+            "c": cycle["cycle"],
+            "a": scene["agent"],
+            "cars": scene["cars"],
+            "peds": scene["pedestrians"],
+            "sig": "".join(SIGNAL_CODE.get(scene["signals"].get(k, ""), "-") for k in signal_keys),
+            "g": [[goal_index[str(g["goal"])], _num(g.get("priority")), _num(g.get("degree")),
+                   1 if g.get("satisfied") else 0, str(g.get("status", "")), g.get("since")]
+                  for g in cycle.get("goals", [])],
+            "act": [[_action_text(a), goal_index.get(str(a.get("goal")), -1) if isinstance(a, dict) else -1]
+                    for a in cycle.get("actions", [])],
+            "ev": [_event_text(e) for e in cycle.get("events", []) or []],
+        })
+    return {
+        "meta": {"program": str(header.get("program", "")), "scenario": str(header.get("scenario", "")),
+                 "seed": header.get("seed")},
+        "map": static_scene(trace.map),
+        "signals": [[*signal_at[k], k] for k in signal_keys],
+        "goals": goals,
+        "frames": frames,
+    }
+
+
+def replay_html(trace: Trace, title: str | None = None) -> str:
+    """One self-contained HTML document replaying ``trace``."""
+    data = replay_data(trace)
+    meta = data["meta"]
+    title = title or f"icarus replay: {meta['program']} on {meta['scenario']} (seed {meta['seed']})"
+    payload = json.dumps(data, separators=(",", ":"), allow_nan=False)
+    payload = payload.replace("</", "<\\/")          # never close the <script> element early
+    assets = resources.files(__package__) / "assets"
+    page = (assets / "replay.html").read_text(encoding="utf-8")
+    page = page.replace("__TITLE__", escape(title))
+    page = page.replace("/*__STYLE__*/", (assets / "replay.css").read_text(encoding="utf-8"))
+    page = page.replace("/*__SCRIPT__*/", (assets / "replay.js").read_text(encoding="utf-8"))
+    return page.replace("__DATA__", payload)
+
+
+def _num(value: Any) -> float | None:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        return None
+    return round(float(value), 3)
+
+
+def _action_text(action: Any) -> str:
+    if not isinstance(action, dict):
+        return str(action)
+    args = " ".join(_atom(a) for a in action.get("args", []) or [])
+    name = str(action.get("action", "?"))
+    return f"({name}{' ' + args if args else ''})"
+
+
+def _atom(value: Any) -> str:
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    return str(value)
+
+
+def _event_text(event: Any) -> str:
+    if isinstance(event, dict):
+        kind = event.get("type", event.get("event", "event"))
+        rest = " ".join(f"{k}={_atom(v)}" for k, v in event.items() if k not in ("type", "event"))
+        return f"{kind} {rest}".strip()
+    return str(event)

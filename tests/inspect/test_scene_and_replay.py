@@ -1,0 +1,70 @@
+"""The drawing primitives and the packed replay data."""
+
+import json
+
+import pytest
+
+from icarus.inspect.render import car_outline
+from icarus.inspect.replay import replay_data, replay_html
+from icarus.inspect.scene import dynamic_scene, signal_positions, static_scene
+from icarus.inspect.tracefile import read_trace
+from tracebuilder import GO, MAP
+
+
+def test_car_outline_faces_its_compass_heading():
+    east = car_outline(0.0, 0.0, 90.0)             # long axis along x
+    xs, ys = [p[0] for p in east], [p[1] for p in east]
+    assert max(xs) == pytest.approx(2.3) and max(ys) == pytest.approx(0.95)
+    north = car_outline(10.0, 0.0, 0.0)            # long axis along y
+    assert max(p[1] for p in north) == pytest.approx(2.3)
+    assert max(p[0] for p in north) == pytest.approx(10.95)
+
+
+def test_static_scene_roads_cover_segments_and_boxes():
+    scene = static_scene(MAP)
+    assert [7.0, -7.0, 93.0, 7.0] in scene["roads"]            # segment widened by the half-width
+    assert [93.0, -7.0, 107.0, 7.0] in scene["roads"]          # the i-1-0 box
+    assert scene["lines"] == [[7.0, 0.0, 93.0, 0.0, 1], [7.0, -3.5, 93.0, -3.5, 0]]
+
+
+def test_signal_stands_before_the_box_on_the_right():
+    # eastbound traffic comes from the west: left of x = 100 - 7, right-hand side is south (y < 0)
+    x, y = signal_positions(MAP)["i-1-0/east"]
+    assert x < 93.0 and y < 0
+    x, y = signal_positions(MAP)["i-1-0/north"]               # northbound: below, to the east
+    assert y < -7.0 and x > 100.0
+    assert not any(k.startswith("i-0-0") for k in signal_positions(MAP))   # uncontrolled
+
+
+def test_dynamic_scene_accepts_lists_and_columns():
+    rows = dynamic_scene({"self": {"x": 1.234, "y": 2, "heading": 45.6},
+                          "cars": {"x": [1, 2], "y": [3, 4], "heading": [0, 90]},
+                          "pedestrians": [{"x": 5, "y": 6, "alive": False}],
+                          "signals": {"sig-3-4-northbound": "yellow", "sig-0-0-eastbound": "blue"}})
+    assert rows["agent"] == [1.2, 2.0, 46.0]
+    assert rows["cars"] == [[1.0, 3.0, 0.0, 0], [2.0, 4.0, 90.0, 0]]
+    assert rows["pedestrians"] == [[5.0, 6.0, 0]]
+    assert rows["signals"] == {"i-3-4/north": "yellow"}           # unknown colour dropped
+    assert dynamic_scene(None) == {"agent": None, "cars": [], "pedestrians": [], "signals": {}}
+
+
+def test_replay_data_is_compact_and_indexed(trace_file):
+    data = replay_data(read_trace(trace_file))
+    keys = [s[2] for s in data["signals"]]
+    east = keys.index("i-1-0/east")
+    assert [f["sig"][east] for f in data["frames"]] == ["r"] * 6 + ["g"] * 4
+    go = data["goals"].index(GO)
+    frame6 = data["frames"][6]
+    assert [g[1] for g in frame6["g"] if g[0] == go] == [1.4]
+    assert frame6["act"] == [["(*gas 30)", data["goals"].index("(cruising me)")]]
+    assert data["frames"][3]["ev"] == ["level level=8"]
+
+
+def test_replay_html_embeds_data_safely(trace_file):
+    trace = read_trace(trace_file)
+    trace.header["program"] = "</script><b>x"                 # must not end the data element
+    page = replay_html(trace)
+    start = page.index('id="trace-data">') + len('id="trace-data">')
+    payload = page[start:page.index("</script>", start)]
+    assert json.loads(payload)["meta"]["program"] == "</script><b>x"
+    assert "<title>icarus replay: &lt;/script&gt;&lt;b&gt;x" in page
