@@ -1,0 +1,77 @@
+"""Collision detection: grid-pruned candidate pairs, then exact tests.
+
+Contract: `near_pairs(x, y, cell)` returns index pairs (i < j) of points whose grid cells (of side
+`cell`) are equal or adjacent, found by sorting cell keys rather than comparing all pairs; every
+pair of points closer than `cell` is included. `boxes_overlap(...)` is the separating-axis test
+for oriented rectangles; `point_in_box(...)` tests a disc against an oriented rectangle.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def near_pairs(x: np.ndarray, y: np.ndarray, cell: float):
+    n = len(x)
+    empty = np.zeros(0, dtype=np.int64)
+    if n < 2:
+        return empty, empty
+    # each point's square of side `cell` centred on it covers at most 4 grid cells; two points
+    # closer than `cell` on both axes have overlapping squares, hence share a cell
+    h = cell / 2
+    x0 = np.floor((x - h) / cell).astype(np.int64)
+    y0 = np.floor((y - h) / cell).astype(np.int64)
+    x1 = np.floor((x + h) / cell).astype(np.int64)
+    y1 = np.floor((y + h) / cell).astype(np.int64)
+    M = 1 << 20
+    ids = np.tile(np.arange(n), 4)
+    kx = np.concatenate([x0, x1, x0, x1])
+    ky = np.concatenate([y0, y0, y1, y1])
+    keep = np.ones(4 * n, dtype=bool)
+    keep[n:2 * n] = x1 != x0
+    keep[2 * n:3 * n] = y1 != y0
+    keep[3 * n:] = (x1 != x0) & (y1 != y0)
+    keys = ((kx + M) * (2 * M) + (ky + M))[keep]
+    ids = ids[keep]
+    order = np.argsort(keys, kind="stable")
+    k, d = keys[order], ids[order]
+    ii, jj = [], []
+    step = 1
+    while step < len(k):
+        same = k[step:] == k[:-step]
+        if not same.any():
+            break
+        ii.append(d[:-step][same]); jj.append(d[step:][same])
+        step += 1
+    if not ii:
+        return empty, empty
+    i = np.concatenate(ii); j = np.concatenate(jj)
+    lo, hi = np.minimum(i, j), np.maximum(i, j)
+    pairs = np.unique(lo * n + hi)
+    return pairs // n, pairs % n
+
+
+def _axes(h):
+    return np.stack([np.cos(h), np.sin(h)], -1), np.stack([-np.sin(h), np.cos(h)], -1)
+
+
+def boxes_overlap(xa, ya, ha, la, wa, xb, yb, hb, lb, wb) -> np.ndarray:
+    """Separating-axis test for pairs of oriented rectangles (centre, heading, length, width)."""
+    d = np.stack([xb - xa, yb - ya], -1)
+    fa, sa = _axes(ha)
+    fb, sb = _axes(hb)
+    ok = np.ones(len(xa), dtype=bool)
+    for axis in (fa, sa, fb, sb):
+        proj_d = np.abs((d * axis).sum(-1))
+        ra = 0.5 * la * np.abs((fa * axis).sum(-1)) + 0.5 * wa * np.abs((sa * axis).sum(-1))
+        rb = 0.5 * lb * np.abs((fb * axis).sum(-1)) + 0.5 * wb * np.abs((sb * axis).sum(-1))
+        ok &= proj_d <= ra + rb
+    return ok
+
+
+def point_in_box(px, py, r, bx, by, bh, bl, bw) -> np.ndarray:
+    dx, dy = px - bx, py - by
+    c, s = np.cos(bh), np.sin(bh)
+    f = dx * c + dy * s
+    lat = -dx * s + dy * c
+    return (np.abs(f) <= bl / 2 + r) & (np.abs(lat) <= bw / 2 + r)

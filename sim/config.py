@@ -1,0 +1,330 @@
+"""Scenario configuration: defaults, loading, validation and resolution.
+
+Contract: `load_config(source, **overrides)` takes a scenario name (a file in `sim/scenarios/`),
+a path to a TOML file, or a dict, applies dotted-key overrides (`seed=3`, `traffic.cars=50`) and
+returns a fully resolved plain dict (every key present, types normalised) that `dumps_toml` can
+write back so that a run can be replayed exactly. Any problem raises `ScenarioError` whose message
+names the dotted key and the allowed values or range; unknown keys get a did-you-mean.
+"""
+
+from __future__ import annotations
+
+import copy
+import difflib
+import json
+import math
+import tomllib
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+
+class ScenarioError(ValueError):
+    """A scenario file or override is invalid; the message names the key and what is allowed."""
+
+
+# Each leaf: (default, kind, constraint). kind: int, float, str, bool. constraint: (lo, hi) or tuple
+# of choices or None.
+_F, _I, _S, _B = "float", "int", "str", "bool"
+
+SCHEMA: dict[str, dict[str, tuple]] = {
+    "sim": {
+        "tick": (0.1, _F, (0.01, 1.0)),
+        "realtime": (0.0, _F, (0.0, 1000.0)),
+    },
+    "city": {
+        "h_streets": (4, _I, (2, 60)),
+        "v_streets": (4, _I, (2, 60)),
+        "block": (120.0, _F, (40.0, 3000.0)),
+        "lanes": (2, _I, (1, 4)),
+        "lane_width": (3.5, _F, (2.5, 5.0)),
+        "sidewalk": (3.0, _F, (1.0, 6.0)),
+        "crosswalk": (3.0, _F, (1.0, 6.0)),
+        "speed_limit": (13.0, _F, (1.0, 40.0)),
+        "signal": ("random", _S, ("signal", "stop", "none", "random")),
+        "signal_share": (0.5, _F, (0.0, 1.0)),
+        "stop_share": (0.3, _F, (0.0, 1.0)),
+        "green": (20.0, _F, (2.0, 300.0)),
+        "yellow": (3.0, _F, (0.5, 20.0)),
+        "all_red": (1.0, _F, (0.0, 20.0)),
+        "lot": (30.0, _F, (5.0, 500.0)),
+    },
+    "traffic": {
+        "cars": (20, _I, (0, 20000)),
+        "illegal": (0.02, _F, (0.0, 1.0)),
+        "speed": (12.0, _F, (1.0, 40.0)),
+        "speed_spread": (0.15, _F, (0.0, 0.9)),
+        "accel": (1.5, _F, (0.1, 10.0)),
+        "decel": (2.0, _F, (0.1, 10.0)),
+        "time_gap": (1.5, _F, (0.1, 5.0)),
+        "min_gap": (2.0, _F, (0.0, 20.0)),
+        "delta": (4.0, _F, (1.0, 10.0)),
+        "respawn": (10.0, _F, (0.0, 3600.0)),
+        "lane_changes": (True, _B, None),
+    },
+    "pedestrians": {
+        "count": (20, _I, (0, 20000)),
+        "jaywalk": (0.05, _F, (0.0, 1.0)),
+        "speed": (1.39, _F, (0.1, 5.0)),
+        "respawn": (15.0, _F, (0.0, 3600.0)),
+    },
+    "agent": {
+        "random": (False, _B, None),
+        "street": ("", _S, None),
+        "block": (1, _I, (1, 10000)),
+        "direction": ("east", _S, ("east", "north", "west", "south")),
+        "lane": (1, _I, (1, 4)),
+        "offset": (20.0, _F, (0.0, 3000.0)),
+        "speed": (0.0, _F, (0.0, 40.0)),
+        "visibility": (150.0, _F, (1.0, 5000.0)),
+        "max_throttle": (100.0, _F, (0.0, 100.0)),
+        "steer_rate": (120.0, _F, (1.0, 3600.0)),
+        "steering_ratio": (6.0, _F, (1.0, 30.0)),
+        "max_wheel": (180.0, _F, (10.0, 900.0)),
+        "wheelbase": (2.7, _F, (1.0, 6.0)),
+        "max_accel": (3.0, _F, (0.1, 15.0)),
+        "max_decel": (8.0, _F, (0.1, 15.0)),
+        "status": ("normal", _S, None),
+        "level": (0.0, _F, (-1e9, 1e9)),
+    },
+}
+
+# Array-of-tables sections and the schema of one entry.
+LISTS: dict[str, dict[str, tuple]] = {
+    "traffic.place": {
+        "street": ("", _S, None),
+        "block": (1, _I, (1, 10000)),
+        "direction": ("east", _S, ("east", "north", "west", "south")),
+        "lane": (1, _I, (1, 4)),
+        "offset": (0.0, _F, (0.0, 3000.0)),
+        "speed": (0.0, _F, (0.0, 40.0)),
+        "set_speed": (0.0, _F, (0.0, 40.0)),
+        "turns": ("random", _S, ("random", "straight")),
+        "lane_changes": (True, _B, None),
+    },
+    "pedestrians.place": {
+        "block": ([0, 0], "pair", None),
+        "position": (0.0, _F, (0.0, 1e6)),
+        "direction": (1, _I, (-1, 1)),
+    },
+    "intersections": {
+        "at": ("", _S, None),
+        "control": ("signal", _S, ("signal", "stop", "none")),
+        "offset": (0.0, _F, (0.0, 1e6)),
+    },
+    "events": {
+        "at": (-1.0, _F, (-1.0, 1e9)),
+        "near": ("", _S, None),
+        "within": (50.0, _F, (0.0, 1e6)),
+        "speed_below": (-1.0, _F, (-1.0, 100.0)),
+        "delay": (0.0, _F, (0.0, 1e6)),
+        "text": ("", _S, None),
+        "set": ({}, "table", None),
+        "signal": ({}, "table", None),
+        "pedestrians": ({}, "table", None),
+    },
+}
+
+EVENT_SET_KEYS = {"agent.level": _F, "agent.status": _S}
+EVENT_SIGNAL = {"intersection": ("", _S, None), "red": (25.0, _F, (0.0, 3600.0))}
+EVENT_PEDS = {
+    "count": (3, _I, (1, 20)),
+    "ahead": (45.0, _F, (5.0, 1000.0)),
+    "speed": (0.7, _F, (0.1, 3.0)),
+    "spacing": (1.5, _F, (0.3, 20.0)),
+}
+
+TOP = {"seed": (0, _I, (0, 2**63 - 1)), "name": ("custom", _S, None), "description": ("", _S, None)}
+
+
+def _suggest(key: str, options) -> str:
+    near = difflib.get_close_matches(key, list(options), n=1)
+    return f" (did you mean '{near[0]}'?)" if near else ""
+
+
+def _check(path: str, value: Any, kind: str, cons) -> Any:
+    if kind == _B:
+        if not isinstance(value, bool):
+            raise ScenarioError(f"{path} must be true or false, got {value!r}")
+        return value
+    if kind == _I:
+        if isinstance(value, bool) or not isinstance(value, int):
+            if isinstance(value, float) and value.is_integer():
+                value = int(value)
+            else:
+                raise ScenarioError(f"{path} must be an integer in {cons[0]}..{cons[1]}, got {value!r}")
+        if not cons[0] <= value <= cons[1]:
+            raise ScenarioError(f"{path} must be an integer in {cons[0]}..{cons[1]}, got {value!r}")
+        return value
+    if kind == _F:
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise ScenarioError(f"{path} must be a number in {cons[0]}..{cons[1]}, got {value!r}")
+        if not cons[0] <= value <= cons[1]:
+            raise ScenarioError(f"{path} must be a number in {cons[0]}..{cons[1]}, got {value!r}")
+        return float(value)
+    if kind == _S:
+        if not isinstance(value, str):
+            raise ScenarioError(f"{path} must be a string, got {value!r}")
+        if cons is not None and value not in cons:
+            raise ScenarioError(f"{path} must be one of: {', '.join(cons)}; got {value!r}"
+                                + _suggest(value, cons))
+        return value
+    if kind == "pair":
+        if (not isinstance(value, list) or len(value) != 2
+                or not all(isinstance(v, int) and not isinstance(v, bool) for v in value)):
+            raise ScenarioError(f"{path} must be a pair of integers [column, row], got {value!r}")
+        return list(value)
+    if kind == "table":
+        if not isinstance(value, dict):
+            raise ScenarioError(f"{path} must be a table, got {value!r}")
+        return value
+    raise AssertionError(kind)
+
+
+def _resolve_table(path: str, given: dict, schema: dict) -> dict:
+    if not isinstance(given, dict):
+        raise ScenarioError(f"{path} must be a table")
+    for k in given:
+        if k not in schema:
+            raise ScenarioError(f"unknown key {path}.{k}; allowed: {', '.join(schema)}" + _suggest(k, schema))
+    out = {}
+    for k, (default, kind, cons) in schema.items():
+        out[k] = _check(f"{path}.{k}", given[k], kind, cons) if k in given else copy.deepcopy(default)
+    return out
+
+
+def resolve(raw: dict) -> dict:
+    """Validate a raw scenario dict and return the fully resolved configuration."""
+    if not isinstance(raw, dict):
+        raise ScenarioError("a scenario must be a table")
+    allowed = set(TOP) | set(SCHEMA) | {"intersections", "events"}
+    for k in raw:
+        if k not in allowed:
+            raise ScenarioError(f"unknown key {k}; allowed: {', '.join(sorted(allowed))}" + _suggest(k, allowed))
+    cfg: dict[str, Any] = {}
+    for k, (default, kind, cons) in TOP.items():
+        cfg[k] = _check(k, raw[k], kind, cons) if k in raw else default
+    for section, schema in SCHEMA.items():
+        given = dict(raw.get(section, {})) if isinstance(raw.get(section, {}), dict) else raw[section]
+        places = None
+        if isinstance(given, dict) and section in ("traffic", "pedestrians"):
+            places = given.pop("place", [])
+        cfg[section] = _resolve_table(section, given, schema)
+        if places is not None:
+            cfg[section]["place"] = _resolve_list(f"{section}.place", places)
+    cfg["intersections"] = _resolve_list("intersections", raw.get("intersections", []))
+    cfg["events"] = _resolve_list("events", raw.get("events", []))
+    for i, ev in enumerate(cfg["events"]):
+        p = f"events[{i}]"
+        if ev["at"] < 0 and not ev["near"]:
+            raise ScenarioError(f"{p} needs a trigger: 'at' (seconds >= 0) or 'near' (an intersection name)")
+        for k, v in ev["set"].items():
+            if k not in EVENT_SET_KEYS:
+                raise ScenarioError(f"unknown key {p}.set.{k}; allowed: {', '.join(EVENT_SET_KEYS)}"
+                                    + _suggest(k, EVENT_SET_KEYS))
+            if EVENT_SET_KEYS[k] == _F:
+                _check(f"{p}.set.{k}", v, _F, (-1e9, 1e9))
+                ev["set"][k] = float(v)
+            else:
+                _check(f"{p}.set.{k}", v, _S, None)
+        if ev["signal"]:
+            ev["signal"] = _resolve_table(f"{p}.signal", ev["signal"], EVENT_SIGNAL)
+        if ev["pedestrians"]:
+            ev["pedestrians"] = _resolve_table(f"{p}.pedestrians", ev["pedestrians"], EVENT_PEDS)
+    c = cfg["city"]
+    if c["signal_share"] + c["stop_share"] > 1.0 + 1e-9:
+        raise ScenarioError("city.signal_share + city.stop_share must be at most 1 (the rest have no control)")
+    hw = c["lanes"] * c["lane_width"]
+    min_block = 2 * (hw + c["sidewalk"]) + 10.0
+    if c["block"] < min_block:
+        raise ScenarioError(f"city.block must be at least {min_block:g} m for {c['lanes']} lanes of "
+                            f"{c['lane_width']:g} m and {c['sidewalk']:g} m sidewalks")
+    return cfg
+
+
+def _resolve_list(path: str, items) -> list:
+    if not isinstance(items, list):
+        raise ScenarioError(f"{path} must be an array of tables ([[{path}]])")
+    return [_resolve_table(f"{path}[{i}]", it, LISTS[path]) for i, it in enumerate(items)]
+
+
+def _set_dotted(raw: dict, key: str, value: Any) -> None:
+    parts = key.split(".")
+    node = raw
+    for p in parts[:-1]:
+        node = node.setdefault(p, {})
+        if not isinstance(node, dict):
+            raise ScenarioError(f"override {key}: {p} is not a table")
+    node[parts[-1]] = value
+
+
+def scenario_names() -> list[str]:
+    """Names of the scenarios shipped in sim/scenarios/."""
+    d = resources.files("sim") / "scenarios"
+    return sorted(p.name[:-5] for p in d.iterdir() if p.name.endswith(".toml"))
+
+
+def read_raw(source) -> dict:
+    """The raw (unvalidated) dict of a scenario name, a path, or a dict."""
+    if isinstance(source, dict):
+        return copy.deepcopy(source)
+    src = str(source)
+    path = Path(src)
+    if not path.suffix and not path.exists():
+        f = resources.files("sim") / "scenarios" / f"{src}.toml"
+        if not f.is_file():
+            names = scenario_names()
+            raise ScenarioError(f"unknown scenario {src!r}; shipped scenarios: {', '.join(names)}"
+                                + _suggest(src, names))
+        text = f.read_text()
+    else:
+        try:
+            text = path.read_text()
+        except OSError as e:
+            raise ScenarioError(f"cannot read scenario file {src}: {e.strerror}") from None
+    try:
+        if src.endswith(".json"):
+            return json.loads(text)
+        return tomllib.loads(text)
+    except (tomllib.TOMLDecodeError, json.JSONDecodeError) as e:
+        raise ScenarioError(f"{src}: not valid TOML/JSON: {e}") from None
+
+
+def load_config(source="default", **overrides) -> dict:
+    """Resolve a scenario (name, path or dict) with dotted overrides, e.g. seed=3 or traffic__cars=5."""
+    raw = read_raw(source)
+    for k, v in overrides.items():
+        _set_dotted(raw, k.replace("__", "."), v)
+    return resolve(raw)
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        return repr(v)
+    if isinstance(v, str):
+        return json.dumps(v)
+    if isinstance(v, list):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{ " + ", ".join(f"{json.dumps(k)} = {_toml_value(x)}" for k, x in v.items()) + " }"
+    raise TypeError(type(v))
+
+
+def dumps_toml(cfg: dict) -> str:
+    """Write a resolved configuration as TOML; `resolve(tomllib.loads(dumps_toml(c))) == c`."""
+    lines = [f"{k} = {_toml_value(cfg[k])}" for k in TOP]
+    for section in SCHEMA:
+        lines.append(f"\n[{section}]")
+        for k, v in cfg[section].items():
+            if k != "place":
+                lines.append(f"{k} = {_toml_value(v)}")
+        for item in cfg[section].get("place", []):
+            lines.append(f"\n[[{section}.place]]")
+            lines += [f"{k} = {_toml_value(v)}" for k, v in item.items()]
+    for listname in ("intersections", "events"):
+        for item in cfg[listname]:
+            lines.append(f"\n[[{listname}]]")
+            lines += [f"{k} = {_toml_value(v)}" for k, v in item.items()]
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,351 @@
+"""Drone cars: lane following, IDM car following, lane changes, turns, intersection rules and
+violations, as structure-of-arrays state.
+
+Contract: `Traffic(city, cfg, traffic_rng, violation_rng, spawn_rng)` holds one array per
+attribute: `path` (lane or turn connector), `s` (m along it), `v`, `v0` (desired speed), `lat`
+(m left of the path, non-zero while changing lanes), `turn` (planned movement at the lane's end),
+`violate` (this approach ignores the control), `granted` (may cross the stop line), `crashed`,
+and the derived pose `x`, `y`, `hdg`. `step(t, dt, colors, obstacles, blocked)` advances one tick
+and returns event dicts. Each tick, in order: leaders are found by sorting every car and virtual
+obstacle (the agent, pedestrians crossing a lane) on (path, s); intersection permissions are
+granted; IDM accelerations include a stopped "leader" at the stop line when a car must stop; cars
+move and cross onto connectors and out lanes (choosing the next turn with the traffic stream and
+drawing a violation with the violations stream, once per approach); lane changes are made where
+the target lane has room. Crashed cars stand still; `respawn` moves them elsewhere, out of sight.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .citymap import LEFT, RIGHT, STRAIGHT
+from .idm import idm_accel
+
+HALF_LEN = 2.25
+BIG = 1.0e4              # key = path * BIG + s (paths are shorter than BIG metres)
+LAT_RATE = 1.2           # m/s of lateral motion during a lane change
+TURN_WEIGHTS = np.array([0.25, 0.5, 0.25])   # right, straight, left
+
+
+class Traffic:
+    def __init__(self, city, cfg, traffic_rng, violation_rng, spawn_rng, n_random: int):
+        self.city = city
+        t = cfg["traffic"]
+        self.p_illegal = t["illegal"]
+        self.a, self.b = t["accel"], t["decel"]
+        self.T, self.s0, self.delta = t["time_gap"], t["min_gap"], t["delta"]
+        self.respawn_after = t["respawn"]
+        self.lane_changes = t["lane_changes"]
+        self.rng_t, self.rng_v, self.rng_s = traffic_rng, violation_rng, spawn_rng
+        places = t["place"]
+        n = len(places) + n_random
+        self.n = n
+        self.path = np.zeros(n, dtype=np.int64)
+        self.s = np.zeros(n)
+        self.v = np.zeros(n)
+        self.v0 = np.zeros(n)
+        self.lat = np.zeros(n)
+        self.turn = np.full(n, STRAIGHT, dtype=np.int64)
+        self.violate = np.zeros(n, dtype=bool)
+        self.granted = np.zeros(n, dtype=bool)
+        self.stopped_ok = np.zeros(n, dtype=bool)
+        self.crashed = np.zeros(n, dtype=bool)
+        self.crash_t = np.zeros(n)
+        self.lc_cool = np.zeros(n)
+        self.straight_only = np.zeros(n, dtype=bool)
+        self.can_lc = np.full(n, bool(self.lane_changes))
+        self.x = np.zeros(n); self.y = np.zeros(n); self.hdg = np.zeros(n)
+        self.stats = {"approaches": 0, "violating_approaches": 0, "red_runs": 0, "stop_rolls": 0,
+                      "illegal_turns": 0}
+        speed, spread = t["speed"], t["speed_spread"]
+        self.v0[:] = speed * (1.0 + spread * (2.0 * self.rng_t.random(n) - 1.0))
+        for i, p in enumerate(places):
+            s = city.seg_index.get(f"{p['street']}-{p['block']}")
+            d = ("east", "north", "west", "south").index(p["direction"])
+            if s is None or city.lane_id[s, d, min(p["lane"], city.n)] < 0 or p["lane"] > city.n:
+                from .config import ScenarioError
+                raise ScenarioError(f"traffic.place[{i}]: no lane {p['lane']} heading {p['direction']} on "
+                                    f"{p['street']} block {p['block']} (streets: {', '.join(city.street_names)}; "
+                                    f"blocks 1..{max(city.H, city.V) - 1}; lanes 1..{city.n})")
+            self.path[i] = city.lane_id[s, d, p["lane"]]
+            self.s[i] = min(p["offset"], city.stop_s - 1.0)
+            self.v[i] = p["speed"]
+            if p["set_speed"] > 0:
+                self.v0[i] = p["set_speed"]
+            self.straight_only[i] = p["turns"] == "straight"
+            self.can_lc[i] = self.can_lc[i] and p["lane_changes"]
+        self._ev = []
+        self.t = 0.0
+
+    # ------------------------------------------------------------------ spawning
+    def place_random(self, idx: np.ndarray, avoid_xy, avoid_r: float, occupied_keys: np.ndarray) -> None:
+        """Put cars idx on random free lane positions at least avoid_r from avoid_xy."""
+        city = self.city
+        keys = list(occupied_keys)
+        for i in idx:
+            for _ in range(50):
+                lane = int(self.rng_s.integers(city.n_lanes_total))
+                s = float(self.rng_s.uniform(5.0, city.stop_s - 5.0))
+                x, y, _h = city.path_pose(np.array([lane]), np.array([s]))
+                if avoid_xy is not None and np.hypot(x[0] - avoid_xy[0], y[0] - avoid_xy[1]) < avoid_r:
+                    continue
+                k = lane * BIG + s
+                if keys and np.min(np.abs(np.array(keys) - k)) < 12.0:
+                    continue
+                break
+            keys.append(lane * BIG + s)
+            self.path[i], self.s[i] = lane, s
+            self.v[i] = 0.0
+            self.lat[i] = 0.0
+            self.crashed[i] = False
+            self.granted[i] = False
+            self.stopped_ok[i] = False
+        self._plan(np.asarray(idx, dtype=np.int64))
+        self.update_pose()
+
+    def keys(self) -> np.ndarray:
+        return self.path * BIG + self.s
+
+    def _plan(self, idx: np.ndarray) -> None:
+        """Choose the movement at the end of the lane and draw this approach's violation."""
+        if len(idx) == 0:
+            return
+        city = self.city
+        lanes = self.path[idx]
+        avail = city.lane_conn[lanes] >= 0
+        w = avail * TURN_WEIGHTS
+        w = w / w.sum(1, keepdims=True)
+        u = self.rng_t.random(len(idx))
+        turn = (u[:, None] > np.cumsum(w, 1)).sum(1)
+        turn = np.minimum(turn, 2)
+        so = self.straight_only[idx] & avail[:, STRAIGHT]
+        turn[so] = STRAIGHT
+        self.turn[idx] = turn
+        self.violate[idx] = self.rng_v.random(len(idx)) < self.p_illegal
+        self.granted[idx] = False
+        self.stopped_ok[idx] = False
+        self.stats["approaches"] += len(idx)
+        self.stats["violating_approaches"] += int(self.violate[idx].sum())
+
+    def update_pose(self) -> None:
+        x, y, h = self.city.path_pose(self.path, self.s)
+        self.x = x - np.sin(h) * self.lat
+        self.y = y + np.cos(h) * self.lat
+        self.hdg = h
+
+    # ------------------------------------------------------------------ one tick
+    def step(self, t, dt, colors, obstacles, agent_int: int):
+        """obstacles: (path, s, v, half_len, car_like) arrays of virtual leaders (agent, pedestrians)."""
+        city = self.city
+        self.t = t
+        ev = []
+        n = self.n
+        on_lane = city.path_kind[self.path] == 0
+        ob_path, ob_s, ob_v, ob_hl, ob_like = obstacles
+        all_path = np.concatenate([self.path, ob_path])
+        all_s = np.concatenate([self.s, ob_s])
+        all_v = np.concatenate([np.where(self.crashed, 0.0, self.v), ob_v])
+        all_hl = np.concatenate([np.full(n, HALF_LEN), ob_hl])
+        key = all_path * BIG + all_s
+        order = np.argsort(key, kind="stable")
+        sp = all_path[order]
+        same = np.r_[sp[1:] == sp[:-1], False]
+        leader = np.full(len(key), -1, dtype=np.int64)
+        leader[order[:-1][same[:-1]]] = order[1:][same[:-1]]
+        leader = leader[:n]
+        # first entity on each path, for cars whose leader is on the next path
+        first = np.full(city.n_paths, -1, dtype=np.int64)
+        starts = np.r_[True, sp[1:] != sp[:-1]]
+        first[sp[starts]] = order[starts]
+        conn = city.lane_conn[np.where(on_lane, self.path, 0), self.turn]
+        nxt = np.where(on_lane, conn, city.path_out[self.path])
+        nl = np.where((leader < 0) & (nxt >= 0), first[np.maximum(nxt, 0)], -1)
+        nl = np.where(nxt >= 0, nl, -1)
+        gap = np.full(n, np.inf)
+        vl = self.v.copy()
+        has = leader >= 0
+        gap[has] = all_s[leader[has]] - self.s[has] - HALF_LEN - all_hl[leader[has]]
+        vl[has] = all_v[leader[has]]
+        hn = (~has) & (nl >= 0)
+        gap[hn] = (city.path_len[self.path[hn]] - self.s[hn]) + all_s[nl[hn]] - HALF_LEN - all_hl[nl[hn]]
+        vl[hn] = all_v[nl[hn]]
+        all_like = np.concatenate([np.ones(n, dtype=bool), ob_like])
+        lead_is_car = np.where(has, all_like[np.maximum(leader, 0)], False)
+
+        # ---------------------------------------------------- intersection permissions
+        stop_gap = self._permissions(on_lane, has, colors, agent_int, ev)
+        use_stop = stop_gap < gap
+        gap = np.where(use_stop, stop_gap, gap)
+        vl = np.where(use_stop, 0.0, vl)
+        acc = idm_accel(self.v, self.v0, gap, self.v - vl, self.a, self.b, self.T, self.s0, self.delta)
+        acc = np.clip(acc, -9.0, self.a)
+        v_new = np.maximum(self.v + acc * dt, 0.0)
+        v_new[self.crashed] = 0.0
+        ds = 0.5 * (self.v + v_new) * dt
+        old_s = self.s
+        self.s = self.s + ds
+        self.v = v_new
+        # stop sign: a full stop near the line counts
+        near = on_lane & (city.stop_s - old_s - HALF_LEN < 4.0) & (self.v < 0.3)
+        self.stopped_ok |= near
+        self._cross_stop_line(on_lane, old_s, colors, ev)
+        self._transitions(on_lane, ev)
+        self.lat = np.sign(self.lat) * np.maximum(np.abs(self.lat) - LAT_RATE * dt, 0.0)
+        self.lc_cool -= dt
+        if self.lane_changes:
+            self._lane_changes(key[order], order, all_s, all_v, n, gap, vl, lead_is_car, leader)
+        self.update_pose()
+        return ev
+
+    def _permissions(self, on_lane, has_same_lane_leader, colors, agent_int, ev):
+        city = self.city
+        n = self.n
+        inter = city.path_int[self.path]
+        d = city.path_dir[self.path]
+        d_stop = city.stop_s - self.s - HALF_LEN
+        approaching = on_lane & ~self.crashed
+        # occupancy: per intersection and approach direction
+        occ = np.zeros((len(city.int_names), 4))
+        inside = (~on_lane) | (on_lane & self.granted)
+        np.add.at(occ, (inter[inside], d[inside]), 1.0)
+        if agent_int >= 0:
+            occ[agent_int] += 1.0
+        total = occ.sum(1)
+        ctl = city.control[inter]
+        axis = d % 2
+        col = colors[inter, axis]
+        front = approaching & ~has_same_lane_leader & ~self.granted & (d_stop < 40.0)
+        others = total[inter] - occ[inter, d]
+        perp = occ[inter, (d + 1) % 4] + occ[inter, (d + 3) % 4]
+        # violators: go regardless of the control
+        viol = front & self.violate & (d_stop < 30.0)
+        self.granted |= viol
+        # signals
+        sig = front & ~self.violate & (ctl == 2)
+        can_stop = d_stop > self.v ** 2 / (2.0 * self.b) - 0.5
+        go = sig & ((col == 0) | ((col == 1) & ~can_stop)) & (perp == 0)
+        left = go & (self.turn == LEFT)
+        if left.any():
+            opp = (d + 2) % 4
+            busy = occ[inter, opp] > 0
+            # oncoming cars close to their stop line and moving
+            onc = approaching & (d_stop < 35.0) & (self.v > 1.0)
+            busy_tab = np.zeros((len(city.int_names), 4), dtype=bool)
+            busy_tab[inter[onc], d[onc]] = True
+            busy |= busy_tab[inter, opp]
+            go &= ~(left & busy)
+        self.granted |= go
+        # stop signs and uncontrolled: one grant per intersection per tick, when clear
+        stop_ready = front & ~self.violate & (ctl == 1) & self.stopped_ok
+        yield_ready = front & ~self.violate & (ctl == 0) & (d_stop < np.maximum(8.0, self.v ** 2 / (2 * self.b) + 4.0))
+        cand = np.nonzero((stop_ready | yield_ready) & (others == 0))[0]
+        if len(cand):
+            _u, first = np.unique(inter[cand], return_index=True)
+            self.granted[cand[first]] = True
+        must_stop = approaching & ~self.granted & (d_stop < 60.0)
+        return np.where(must_stop, np.maximum(d_stop, 0.0), np.inf)
+
+    def _cross_stop_line(self, on_lane, old_s, colors, ev):
+        city = self.city
+        crossed = on_lane & (old_s < city.stop_s) & (self.s >= city.stop_s) & ~self.crashed
+        if not crossed.any():
+            return
+        for i in np.nonzero(crossed & self.violate)[0]:
+            it = city.path_int[self.path[i]]
+            ctl = city.control[it]
+            if ctl == 2 and colors[it, city.path_dir[self.path[i]] % 2] == 2:
+                self.stats["red_runs"] += 1
+                ev.append({"kind": "car-ran-red-light", "car": f"car{i + 1}", "intersection": city.int_names[it],
+                           "text": f"car{i + 1} ran the red light at {city.int_names[it]}"})
+            elif ctl == 1 and not self.stopped_ok[i]:
+                self.stats["stop_rolls"] += 1
+                ev.append({"kind": "car-rolled-stop-sign", "car": f"car{i + 1}", "intersection": city.int_names[it],
+                           "text": f"car{i + 1} rolled the stop sign at {city.int_names[it]}"})
+
+    def _transitions(self, on_lane, ev):
+        city = self.city
+        over = self.s >= city.path_len[self.path]
+        if not over.any():
+            return
+        lane_end = np.nonzero(over & on_lane)[0]
+        if len(lane_end):
+            lanes = self.path[lane_end]
+            conn = city.lane_conn[lanes, self.turn[lane_end]]
+            illegal = ~city.path_legal[np.maximum(conn, 0)] | (conn < 0)
+            fix = illegal & ~self.violate[lane_end]
+            straight = city.lane_conn[lanes, STRAIGHT]
+            conn = np.where(fix & (straight >= 0), straight, conn)
+            conn = np.where(conn < 0, city.lane_conn[lanes].max(1), conn)
+            for j in np.nonzero(~city.path_legal[conn])[0]:
+                i = lane_end[j]
+                self.stats["illegal_turns"] += 1
+                ev.append({"kind": "car-illegal-turn", "car": f"car{i + 1}",
+                           "intersection": city.int_names[city.path_int[conn[j]]],
+                           "text": f"car{i + 1} turned from the wrong lane at {city.int_names[city.path_int[conn[j]]]}"})
+            self.s[lane_end] -= city.path_len[lanes]
+            self.path[lane_end] = conn
+            self.lat[lane_end] = 0.0
+        conn_end = np.nonzero(over & ~on_lane)[0]
+        if len(conn_end):
+            c = self.path[conn_end]
+            self.s[conn_end] -= city.path_len[c]
+            self.path[conn_end] = city.path_out[c]
+            self._plan(conn_end)
+
+    def _lane_changes(self, skeys, order, all_s, all_v, n, gap, vl, lead_is_car, leader):
+        city = self.city
+        on_lane = city.path_kind[self.path] == 0
+        lane = city.path_lane[self.path]
+        ok = (on_lane & ~self.crashed & ~self.granted & self.can_lc & (self.lc_cool <= 0)
+              & (self.lat == 0.0) & (self.s < city.stop_s - 20.0) & (self.s > 3.0))
+        if not ok.any():
+            return
+        want = np.zeros(n, dtype=np.int64)            # +1 left, -1 right
+        need_r = ok & (self.turn == RIGHT) & (lane > 1) & ~self.violate
+        need_l = ok & (self.turn == LEFT) & (lane < city.n) & ~self.violate
+        want[need_r] = -1
+        want[need_l] = 1
+        lcrashed = np.zeros(n, dtype=bool)
+        lc = (leader >= 0) & (leader < n)
+        lcrashed[lc] = self.crashed[leader[lc]]
+        slow = ok & (self.turn == STRAIGHT) & (gap < 40.0) & lead_is_car & (
+            lcrashed | ((vl > 0.5) & (vl < 0.7 * self.v0) & (self.v0 > vl + 1.0)))
+        slow &= leader >= 0
+        has_left = city.lane_left[self.path] >= 0
+        want[slow & has_left] = 1
+        want[slow & ~has_left & (city.lane_right[self.path] >= 0)] = -1
+        cand = np.nonzero(want != 0)[0]
+        if len(cand) == 0:
+            return
+        target = np.where(want[cand] > 0, city.lane_left[self.path[cand]], city.lane_right[self.path[cand]])
+        good = target >= 0
+        cand, target = cand[good], target[good]
+        if len(cand) == 0:
+            return
+        k = target * BIG + self.s[cand]
+        pos = np.searchsorted(skeys, k)
+        m = len(skeys)
+        ahead = order[np.minimum(pos, m - 1)]
+        behind = order[np.maximum(pos - 1, 0)]
+        a_ok = (pos >= m) | (skeys[np.minimum(pos, m - 1)] // BIG != target) | (
+            all_s[ahead] - self.s[cand] > 2 * HALF_LEN + 3.0 + 0.5 * self.v[cand])
+        b_ok = (pos == 0) | (skeys[np.maximum(pos - 1, 0)] // BIG != target) | (
+            self.s[cand] - all_s[behind] > 2 * HALF_LEN + 3.0 + 1.0 * all_v[behind])
+        go = a_ok & b_ok
+        # at most one car per target lane per tick (two could otherwise merge into one gap)
+        cand, target = cand[go], target[go]
+        if len(cand) == 0:
+            return
+        _u, first = np.unique(target, return_index=True)
+        cand, target = cand[first], target[first]
+        moved_left = city.path_lane[target] > city.path_lane[self.path[cand]]
+        self.path[cand] = target
+        self.lat[cand] = np.where(moved_left, -city.lw, city.lw)
+        self.lc_cool[cand] = 4.0
+
+    def respawn(self, t, agent_xy, sight, occupied_keys) -> list:
+        due = np.nonzero(self.crashed & (t - self.crash_t >= self.respawn_after))[0]
+        if len(due) == 0:
+            return []
+        self.place_random(due, agent_xy, sight, occupied_keys)
+        return [{"kind": "respawn", "object": f"car{i + 1}", "text": f"car{i + 1} respawned"} for i in due]

@@ -1,0 +1,387 @@
+"""The simulator's main class and the ICARUS environment protocol.
+
+Contract: `World(config)` builds a city from a resolved configuration (see `sim.config`) and
+implements `percepts()`, `actions()`, `execute(name, args)`, `advance()`, plus `vocabulary()`,
+`events()`, `metrics()`, `snapshot()`, `map_data()`, `state_hash()` and `config`. One seed feeds
+`numpy.random.SeedSequence`, spawned into independent streams: map, traffic, pedestrians,
+violations, spawns (itself split for cars and pedestrians). The update order of `advance()` is
+fixed: agent car, signals, drones, pedestrians, collisions, respawns, clock, scenario events.
+Nothing depends on the wall clock; `sim.realtime > 0` only sleeps to pace the run.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import time as _time
+
+import numpy as np
+
+from . import perception
+from .agentcar import LENGTH as A_LEN, WIDTH as A_WID, AgentCar
+from .citymap import DIR_NAMES, DX, DY, CityMap
+from .collisions import boxes_overlap, near_pairs, point_in_box
+from .config import ScenarioError, dumps_toml, load_config
+from .pedestrians import CROSS, DEAD, HIDDEN, RADIUS, Pedestrians
+from .signals import COLOR_NAMES, RED, Signals
+from .traffic import HALF_LEN, Traffic
+from .vocabulary import ACTIONS, vocabulary as _vocabulary
+
+CAR_W = 1.8
+
+
+class World:
+    def __init__(self, config: dict):
+        self.config = config
+        self.dt = config["sim"]["tick"]
+        self.realtime = config["sim"]["realtime"]
+        ss = np.random.SeedSequence(config["seed"])
+        s_map, s_traffic, s_peds, s_viol, s_spawn = ss.spawn(5)
+        s_spawn_cars, s_spawn_peds = s_spawn.spawn(2)
+        self.rng = {name: np.random.default_rng(s) for name, s in (
+            ("map", s_map), ("traffic", s_traffic), ("pedestrians", s_peds), ("violations", s_viol),
+            ("spawn-cars", s_spawn_cars), ("spawn-pedestrians", s_spawn_peds))}
+        self.city = CityMap(config, self.rng["map"])
+        self.signals = Signals(self.city, config)
+        a = config["agent"]
+        self.visibility = a["visibility"]
+        self.status, self.level = a["status"], a["level"]
+        self.agent = AgentCar(config)
+        self._place_agent(a)
+        self.t = 0.0
+        self.tick = 0
+        self.traffic = Traffic(self.city, config, self.rng["traffic"], self.rng["violations"],
+                               self.rng["spawn-cars"], config["traffic"]["cars"])
+        n_placed = len(config["traffic"]["place"])
+        agent_key = self._agent_lane_key()
+        self.traffic.place_random(np.arange(n_placed, self.traffic.n), (self.agent.cx, self.agent.cy), 30.0,
+                                  np.r_[self.traffic.keys()[:n_placed], agent_key])
+        self.traffic._plan(np.arange(n_placed))
+        self.traffic.stats["approaches"] = self.traffic.stats["violating_approaches"] = 0
+        self.traffic.update_pose()
+        reserved = sum(ev["pedestrians"].get("count", 0) for ev in config["events"] if ev["pedestrians"])
+        self.peds = Pedestrians(self.city, config, self.rng["pedestrians"], self.rng["spawn-pedestrians"], reserved)
+        self._events_cfg = [dict(ev, fired=False, due=None) for ev in config["events"]]
+        for ev in self._events_cfg:
+            if ev["near"] and ev["near"] not in self.city.int_index:
+                raise ScenarioError(f"events.near must be an intersection name like i-1-0; got {ev['near']!r}")
+            if ev["signal"] and ev["signal"]["intersection"] not in self.city.int_index:
+                raise ScenarioError(f"events.signal.intersection must be an intersection name like i-1-0; "
+                                    f"got {ev['signal']['intersection']!r}")
+        self.colors = self.signals.colors(self.t)
+        self._events: list = []
+        self.m_distance = 0.0
+        self.m_collisions = self.m_ped_hits = self.m_red = self.m_stop = 0
+        self._in_building = False
+        self._min_v_approach = math.inf
+        self._prev_ctx = None
+        self.ctx = perception.localise(self)
+        self._wall0 = None
+
+    @classmethod
+    def from_scenario(cls, source="default", **overrides) -> "World":
+        return cls(load_config(source, **overrides))
+
+    # ------------------------------------------------------------------ placement
+    def _place_agent(self, a):
+        city = self.city
+        if a["random"] or not a["street"]:
+            rng = self.rng["spawn-cars"] if a["random"] else None
+            lane = int(rng.integers(city.n_lanes_total)) if rng is not None else int(city.lane_id[0, 0, 1])
+            s = float(rng.uniform(10.0, city.stop_s - 10.0)) if rng is not None else min(a["offset"], city.stop_s - 5)
+        else:
+            seg = city.seg_index.get(f"{a['street']}-{a['block']}")
+            d = DIR_NAMES.index(a["direction"])
+            if seg is None:
+                raise ScenarioError(f"agent.street/agent.block: no segment {a['street']}-{a['block']}; streets are: "
+                                    f"{', '.join(city.street_names)} with blocks 1..{max(city.H, city.V) - 1}")
+            if a["lane"] > city.n or city.lane_id[seg, d, a["lane"]] < 0:
+                raise ScenarioError(f"agent.direction/agent.lane: {a['street']} has no lane {a['lane']} heading "
+                                    f"{a['direction']} (lanes 1..{city.n}; east/west on streets, north/south on avenues)")
+            lane = int(city.lane_id[seg, d, a["lane"]])
+            s = min(a["offset"], city.stop_s - 5.0)
+        x, y, h = city.path_pose(np.array([lane]), np.array([s]))
+        self.agent.place(float(x[0]), float(y[0]), float(h[0]), a["speed"])
+
+    def _agent_lane_key(self):
+        from .traffic import BIG
+        ctx = perception.localise(self)
+        if ctx.kind != "seg" or not 1 <= ctx.lane <= self.city.n:
+            return np.zeros(0)
+        return np.array([self.city.lane_id[ctx.where, ctx.d, ctx.lane] * BIG + ctx.along])
+
+    # ------------------------------------------------------------------ protocol
+    def percepts(self) -> list:
+        return perception.percepts(self, self.ctx)
+
+    def actions(self) -> dict:
+        return dict(ACTIONS)
+
+    def vocabulary(self) -> dict:
+        return _vocabulary()
+
+    def execute(self, name: str, args: tuple = ()) -> None:
+        self.agent.apply(name, tuple(args))
+
+    def advance(self) -> None:
+        dt = self.dt
+        ev: list = []
+        car = self.agent
+        v_before = car.v
+        car.step(dt)
+        self.m_distance += 0.5 * (v_before + car.v) * dt
+        prev = self.ctx
+        self.ctx = ctx = perception.localise(self)
+        old_colors = self.colors
+        self._agent_rules(prev, ctx, ev)
+        ob = self._obstacles(ctx)
+        agent_int = ctx.where if ctx.kind == "int" else -1
+        ev += self.traffic.step(self.t, dt, self.colors, ob, agent_int)
+        ev += self.peds.step(self.t, dt, self.signals.red_remaining(self.t))
+        self._collisions(ev)
+        ev += self.traffic.respawn(self.t, (car.cx, car.cy), self.visibility, self._occupied_keys())
+        ev += self.peds.respawn(self.t, (car.cx, car.cy), self.visibility)
+        self.tick += 1
+        self.t = self.tick * dt
+        self.colors = self.signals.colors(self.t)
+        self._scenario_events(ev)
+        self._light_events(old_colors, ev)
+        for e in ev:
+            e.setdefault("tick", self.tick)
+        self._events = [{"tick": e.pop("tick"), "kind": e.pop("kind"), "text": e.pop("text"), **e} for e in ev]
+        if self.realtime > 0:
+            if self._wall0 is None:
+                self._wall0 = _time.monotonic() - self.t / self.realtime
+            lag = self._wall0 + self.t / self.realtime - _time.monotonic()
+            if lag > 0:
+                _time.sleep(lag)
+
+    def step(self, n: int = 1) -> None:
+        """Advance n ticks with no new actions (convenience for scripts and tests)."""
+        for _ in range(n):
+            self.advance()
+
+    # ------------------------------------------------------------------ pieces of advance
+    def _agent_rules(self, prev, ctx, ev):
+        city = self.city
+        if ctx.kind == "seg" and ctx.stop_dist is not None:
+            if ctx.stop_dist > 30.0:
+                self._min_v_approach = math.inf
+            else:
+                self._min_v_approach = min(self._min_v_approach, self.agent.v)
+        if (prev is not None and prev.kind == "seg" and ctx.kind in ("seg", "int") and prev.stop_dist is not None
+                and prev.stop_dist > 0 and (ctx.kind == "int" or (ctx.where == prev.where and ctx.stop_dist <= 0))):
+            it = prev.next_int
+            ctl = city.control[it]
+            if ctl == 2 and self.colors[it, prev.d % 2] == RED:
+                self.m_red += 1
+                ev.append({"kind": "agent-ran-red-light", "intersection": city.int_names[it],
+                           "text": f"the agent ran the red light at {city.int_names[it]}"})
+            elif ctl == 1 and self._min_v_approach > 0.5:
+                self.m_stop += 1
+                ev.append({"kind": "agent-rolled-stop-sign", "intersection": city.int_names[it],
+                           "text": f"the agent rolled the stop sign at {city.int_names[it]}"})
+            self._min_v_approach = math.inf
+
+    def _obstacles(self, ctx):
+        city = self.city
+        paths, ss, like = [], [], []
+        if ctx.kind == "seg" and not self.agent.crashed:
+            off = (city.n - ctx.lane + 0.5) * city.lw - ctx.right_off
+            lanes = [ctx.lane]
+            if abs(off) > city.lw / 2 - 0.9:
+                lanes.append(ctx.lane + (1 if off > 0 else -1))
+            for ln in lanes:
+                if 1 <= ln <= city.n:
+                    paths.append(city.lane_id[ctx.where, ctx.d, ln]); ss.append(ctx.along); like.append(True)
+        pp, ps = self.peds.obstacles()
+        n_a = len(paths)
+        path = np.r_[np.array(paths, dtype=np.int64), pp]
+        s = np.r_[np.array(ss, dtype=float), ps]
+        v = np.r_[np.full(n_a, self.agent.v), np.zeros(len(pp))]
+        hl = np.r_[np.full(n_a, A_LEN / 2), np.full(len(pp), 0.5)]
+        return path, s, v, hl, np.r_[np.array(like, dtype=bool), np.zeros(len(pp), dtype=bool)]
+
+    def _occupied_keys(self):
+        return np.r_[self.traffic.keys(), self._agent_lane_key()]
+
+    def _collisions(self, ev):
+        tr, pd, car = self.traffic, self.peds, self.agent
+        n = tr.n
+        alive = np.nonzero((pd.mode != DEAD) & (pd.mode != HIDDEN))[0]
+        xs = np.r_[tr.x, car.cx, pd.x[alive]]
+        ys = np.r_[tr.y, car.cy, pd.y[alive]]
+        i, j = near_pairs(xs, ys, 5.0)
+        if len(i):
+            hs = np.r_[tr.hdg, car.theta]
+            cc = j <= n                                        # car-car (agent is index n)
+            a, b = i[cc], j[cc]
+            if len(a):
+                hit = boxes_overlap(xs[a], ys[a], hs[a], 2 * HALF_LEN, CAR_W,
+                                    xs[b], ys[b], hs[b], np.where(b == n, A_LEN, 2 * HALF_LEN),
+                                    np.where(b == n, A_WID, CAR_W))
+                for p, q in zip(a[hit].tolist(), b[hit].tolist()):
+                    new = False
+                    for c in (p, q):
+                        if c < n and not tr.crashed[c]:
+                            tr.crashed[c] = True
+                            tr.crash_t[c] = self.t
+                            tr.v[c] = 0.0
+                            new = True
+                    if q == n and new:
+                        self.m_collisions += 1
+                        car.v = 0.0
+                        ev.append({"kind": "crash", "objects": [f"car{p + 1}", "me"],
+                                   "text": f"the agent collided with car{p + 1}"})
+                    elif new:
+                        ev.append({"kind": "crash", "objects": [f"car{p + 1}", f"car{q + 1}"],
+                                   "text": f"car{p + 1} and car{q + 1} crashed"})
+            cp = (i <= n) & (j > n)
+            a, b = i[cp], j[cp]
+            if len(a):
+                hit = point_in_box(xs[b], ys[b], RADIUS, xs[a], ys[a], hs[a],
+                                   np.where(a == n, A_LEN, 2 * HALF_LEN), CAR_W)
+                for p, q in zip(a[hit].tolist(), b[hit].tolist()):
+                    k = int(alive[q - n - 1])
+                    if pd.mode[k] == DEAD:
+                        continue
+                    pd.kill(k, self.t)
+                    who = "the agent" if p == n else f"car{p + 1}"
+                    if p == n:
+                        self.m_ped_hits += 1
+                    ev.append({"kind": "pedestrian-hit", "objects": [f"ped{k + 1}", "me" if p == n else f"car{p + 1}"],
+                               "text": f"{who} hit ped{k + 1}"})
+        # the agent against buildings
+        corners = np.array(car.corners())
+        cb = self.city.bld
+        near = np.nonzero(np.hypot(self.city.bld_cx - car.cx, self.city.bld_cy - car.cy) < 60.0)[0]
+        inside = False
+        for b in near.tolist():
+            x0, y0, x1, y1 = cb[b]
+            if ((corners[:, 0] >= x0) & (corners[:, 0] <= x1) & (corners[:, 1] >= y0) & (corners[:, 1] <= y1)).any():
+                inside = True
+                if not self._in_building:
+                    self.m_collisions += 1
+                    ev.append({"kind": "crash", "objects": ["me", f"b-{self.city.bld_address[b]}"],
+                               "text": f"the agent hit the building at {self.city.bld_address[b]}"})
+                break
+        if inside:
+            car.v = 0.0
+        self._in_building = inside
+
+    def _light_events(self, old, ev):
+        changed = np.nonzero((old != self.colors).any(1))[0]
+        if not len(changed):
+            return
+        d = np.hypot(self.city.int_x[changed] - self.agent.cx, self.city.int_y[changed] - self.agent.cy)
+        for i in changed[d <= self.visibility].tolist():
+            c = self.colors[i]
+            ev.append({"kind": "light", "intersection": self.city.int_names[i],
+                       "colors": {"east-west": COLOR_NAMES[c[0]], "north-south": COLOR_NAMES[c[1]]},
+                       "text": f"{self.city.int_names[i]}: east-west {COLOR_NAMES[c[0]]}, "
+                               f"north-south {COLOR_NAMES[c[1]]}"})
+
+    def _scenario_events(self, ev):
+        car = self.agent
+        for e in self._events_cfg:
+            if e["fired"]:
+                continue
+            if e["due"] is None:
+                ok = True
+                if e["at"] >= 0:
+                    ok &= self.t >= e["at"] - 1e-9
+                if e["near"]:
+                    it = self.city.int_index[e["near"]]
+                    ok &= math.hypot(self.city.int_x[it] - car.cx, self.city.int_y[it] - car.cy) <= e["within"]
+                if e["speed_below"] >= 0:
+                    ok &= car.v < e["speed_below"]
+                if ok:
+                    e["due"] = self.t + e["delay"]
+            if e["due"] is not None and self.t >= e["due"] - 1e-9:
+                e["fired"] = True
+                self._fire(e, ev)
+
+    def _fire(self, e, ev):
+        car = self.agent
+        for k, v in e["set"].items():
+            if k == "agent.level":
+                self.level = v
+            elif k == "agent.status":
+                self.status = v
+        if e["signal"]:
+            it = self.city.int_index[e["signal"]["intersection"]]
+            axis = 0 if abs(math.cos(car.theta)) >= abs(math.sin(car.theta)) else 1
+            self.signals.hold_red(it, axis, self.t, e["signal"]["red"])
+        if e["pedestrians"]:
+            p = e["pedestrians"]
+            ctx = self.ctx
+            city = self.city
+            if ctx.kind == "seg":
+                d, s = ctx.d, ctx.where
+                sx = city.seg_x0[s] if d in (0, 1) else city.seg_x1[s]
+                sy = city.seg_y0[s] if d in (0, 1) else city.seg_y1[s]
+                ux, uy, rx, ry = DX[d], DY[d], DY[d], -DX[d]
+                along0 = ctx.along
+            else:
+                sx, sy = car.cx, car.cy
+                ux, uy = math.cos(car.theta), math.sin(car.theta)
+                rx, ry = uy, -ux
+                along0 = 0.0
+            inset = city.ring_inset
+            for j in range(p["count"]):
+                a = min(along0 + p["ahead"] + j * p["spacing"], city.stop_s - 6.0) if ctx.kind == "seg" else \
+                    p["ahead"] + j * p["spacing"]
+                bx, by = sx + ux * a, sy + uy * a
+                self.peds.inject(bx + rx * inset, by + ry * inset, bx - rx * inset, by - ry * inset, p["speed"], self.t)
+        ev.append({"kind": "scenario-event", "text": e["text"] or "scenario event",
+                   "set": dict(e["set"])})
+
+    # ------------------------------------------------------------------ observation
+    def events(self) -> list:
+        return list(self._events)
+
+    def metrics(self) -> dict:
+        t = self.t
+        return {"ticks": self.tick, "time": t, "distance": self.m_distance,
+                "average-speed": self.m_distance / t if t > 0 else 0.0,
+                "collisions": self.m_collisions, "pedestrians-hit": self.m_ped_hits,
+                "red-lights-run": self.m_red, "stop-signs-run": self.m_stop}
+
+    def snapshot(self) -> dict:
+        car, tr, pd = self.agent, self.traffic, self.peds
+        sig = np.nonzero(self.signals.is_signal)[0]
+        return {
+            "tick": self.tick, "time": self.t,
+            "agent": {"x": car.cx, "y": car.cy, "heading": (90.0 - math.degrees(car.theta)) % 360.0,
+                      "speed": car.v, "steering": car.wheel, "throttle": car.throttle, "brake": car.brake,
+                      "status": self.status, "level": self.level},
+            "cars": {"x": tr.x.tolist(), "y": tr.y.tolist(),
+                     "heading": ((90.0 - np.degrees(tr.hdg)) % 360.0).tolist(),
+                     "speed": tr.v.tolist(), "crashed": tr.crashed.tolist()},
+            "pedestrians": {"x": pd.x.tolist(), "y": pd.y.tolist(), "alive": (pd.mode != DEAD).tolist(),
+                            "visible": (pd.mode != HIDDEN).tolist()},
+            "signals": {self.city.int_names[i]: {"east-west": COLOR_NAMES[self.colors[i, 0]],
+                                                 "north-south": COLOR_NAMES[self.colors[i, 1]]}
+                        for i in sig.tolist()},
+        }
+
+    def map_data(self) -> dict:
+        return self.city.map_data()
+
+    def state_hash(self) -> str:
+        h = hashlib.sha256()
+        car, tr, pd, sg = self.agent, self.traffic, self.peds, self.signals
+        h.update(np.array([self.t, car.rx, car.ry, car.theta, car.v, car.wheel, car.wheel_target,
+                           car.throttle, car.brake, self.level, self.m_distance], dtype=np.float64).tobytes())
+        h.update(self.status.encode())
+        for arr in (tr.path, tr.s, tr.v, tr.v0, tr.lat, tr.turn, tr.violate, tr.granted, tr.stopped_ok, tr.crashed,
+                    tr.crash_t, tr.lc_cool, pd.mode, pd.block, pd.p, pd.dir, pd.speed, pd.x, pd.y, pd.prog,
+                    pd.jay_p, pd.dead_t, sg.offset, sg.hold_end):
+            h.update(np.ascontiguousarray(arr).tobytes())
+        for name in sorted(self.rng):
+            h.update(repr(self.rng[name].bit_generator.state).encode())
+        return h.hexdigest()
+
+    def config_toml(self) -> str:
+        """The resolved scenario as TOML (load it back with sim.load_scenario(path))."""
+        return dumps_toml(self.config)
