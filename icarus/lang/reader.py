@@ -92,16 +92,7 @@ def read(source: Source, sink: DiagnosticSink) -> list[SExpr] | None:
 def _report(source: Source, sink: DiagnosticSink, error: UnexpectedInput) -> None:
     text = source.text
     if isinstance(error, UnexpectedCharacters):
-        pos = error.pos_in_stream
-        if text.startswith('"', pos):
-            sink.error("E0103", "unterminated string", source.span_at(pos), 'close the string with `"`')
-            return
-        if text.startswith("#|", pos):
-            sink.error("E0104", "unterminated block comment", source.span_at(pos, pos + 2), "close the comment with `|#`")
-            return
-        char = text[pos]
-        sink.error("E0105", f"unexpected character `{char}`", source.span_at(pos),
-                   "ICARUS programs have no backquote, comma or reader macros" if char in "`,#" else "")
+        _report_characters(source, sink, error)
         return
     # Token-level errors: find every unbalanced parenthesis, which is almost always the cause.
     if _report_parens(source, sink):
@@ -117,19 +108,38 @@ def _report(source: Source, sink: DiagnosticSink, error: UnexpectedInput) -> Non
     sink.error("E0105", "cannot read this text as s-expressions", source.span_at(0))
 
 
+def _report_characters(source: Source, sink: DiagnosticSink, error: UnexpectedCharacters) -> None:
+    """A character no token can start with: an unterminated string or comment, or a stray character."""
+    text = source.text
+    pos = error.pos_in_stream
+    if text.startswith('"', pos):
+        sink.error("E0103", "unterminated string", source.span_at(pos), 'close the string with `"`')
+        return
+    if text.startswith("#|", pos):
+        sink.error("E0104", "unterminated block comment", source.span_at(pos, pos + 2), "close the comment with `|#`")
+        return
+    char = text[pos]
+    sink.error("E0105", f"unexpected character `{char}`", source.span_at(pos),
+               "ICARUS programs have no backquote, comma or reader macros" if char in "`,#" else "")
+
+
 def _report_parens(source: Source, sink: DiagnosticSink) -> bool:
     """Report stray ``)`` and unclosed ``(``; True when any was found."""
     open_stack: list[Token] = []
     found = False
-    for token in _lexer().lex(source.text):
-        if token.type == "LPAR":
-            open_stack.append(token)
-        elif token.type == "RPAR":
-            if open_stack:
-                open_stack.pop()
-            else:
-                sink.error("E0102", "unexpected `)` with no list open", _token_span(token), "remove it, or add the `(` it was meant to close")
-                found = True
+    try:
+        for token in _lexer().lex(source.text):
+            if token.type == "LPAR":
+                open_stack.append(token)
+            elif token.type == "RPAR":
+                if open_stack:
+                    open_stack.pop()
+                else:
+                    sink.error("E0102", "unexpected `)` with no list open", _token_span(token), "remove it, or add the `(` it was meant to close")
+                    found = True
+    except UnexpectedCharacters as error:  # the parser stopped at a paren before reaching this bad character
+        _report_characters(source, sink, error)
+        return True
     for token in open_stack[:1]:
         still_open = len(open_stack)
         sink.error("E0101", "unclosed `(`: this list is still open at the end of the file", _token_span(token),
