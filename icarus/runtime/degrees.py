@@ -1,0 +1,53 @@
+"""Continuous matching: the curves of graded tests and the degree combiners (semantics.md §3).
+
+Contract: ``curve(op, x, c, w)`` is the degree of the graded test ``(op x c)`` with the pivot value
+``x``, the other side ``c`` and tolerance ``w``; ``COMBINERS[name](axes)`` combines a list of axis
+degrees (1.0 for no axes).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Callable, Sequence
+
+# Mirror of a comparison when the pivot stands on its right-hand side: (op c x) == (MIRROR[op] x c).
+MIRROR = {"<": ">", "<=": ">=", ">": "<", ">=": "<=", "=": "="}
+
+
+def curve(op: str, x: float, c: float, w: float) -> float:
+    """Degree of ``(op x c)``: a ramp of width ``w`` beyond the bound, a bell for ``=``."""
+    if op in ("<", "<="):
+        return 1.0 if x <= c else max(0.0, 1.0 - (x - c) / w)
+    if op in (">", ">="):
+        return 1.0 if x >= c else max(0.0, 1.0 - (c - x) / w)
+    if op == "=":
+        return max(0.0, 1.0 - abs(x - c) / w)
+    raise ValueError(f"{op} is not a gradable comparison")
+
+
+def l2(axes: Sequence[float]) -> float:
+    """The paper's normalised vector sum sqrt(sum d^2 / n)."""
+    if not axes:
+        return 1.0
+    return math.sqrt(sum(d * d for d in axes) / len(axes))
+
+
+def mean(axes: Sequence[float]) -> float:
+    """Arithmetic mean (the Lisp code's combination)."""
+    return sum(axes) / len(axes) if axes else 1.0
+
+
+def minimum(axes: Sequence[float]) -> float:
+    """The Goedel t-norm."""
+    return min(axes) if axes else 1.0
+
+
+def product(axes: Sequence[float]) -> float:
+    """The product t-norm."""
+    result = 1.0
+    for d in axes:
+        result *= d
+    return result
+
+
+COMBINERS: dict[str, Callable[[Sequence[float]], float]] = {"l2": l2, "mean": mean, "min": minimum, "product": product}

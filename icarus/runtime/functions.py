@@ -1,0 +1,184 @@
+"""Implementations of the fixed test functions (:mod:`icarus.lang.functions`) and expression compiling.
+
+Contract: :func:`compile_expr` turns an IR expression into a closure ``f(env) -> value`` over a
+list of slot values (``slots`` maps variable names to positions). Values are canonical
+(:mod:`icarus.runtime.values`); boolean functions return ``"t"`` or ``None``. Any failing
+evaluation (division by zero, a non-number, an unbound variable, a math domain error) raises
+:class:`EvalFailure`, which callers turn into a failed test; it never escapes to the user.
+Trigonometry works in degrees. Nothing here can call anything outside this table.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Callable
+
+from ..lang.ir import Call, Const, Expr, Var
+from .values import T, const_value
+
+UNBOUND = object()  # the value of a slot no step has bound yet
+
+
+class EvalFailure(Exception):
+    """An expression could not be evaluated; the test that holds it fails."""
+
+
+def _num(x: Any) -> float:
+    if type(x) is int or type(x) is float:
+        return x
+    raise EvalFailure(f"{x!r} is not a number")
+
+
+def _truth(flag: bool) -> Any:
+    return T if flag else None
+
+
+def _chain(op: Callable[[Any, Any], bool]) -> Callable:
+    def compare(*args):
+        nums = [_num(a) for a in args]
+        return _truth(all(op(a, b) for a, b in zip(nums, nums[1:])))
+    return compare
+
+
+def _minus(*args):
+    nums = [_num(a) for a in args]
+    return -nums[0] if len(nums) == 1 else nums[0] - sum(nums[1:])
+
+
+def _divide(*args):
+    nums = [_num(a) for a in args]
+    try:
+        if len(nums) == 1:
+            return 1 / nums[0]
+        result = nums[0]
+        for n in nums[1:]:
+            result = result / n
+        return result
+    except ZeroDivisionError:
+        raise EvalFailure("division by zero") from None
+
+
+def _product(*args):
+    result = 1
+    for a in args:
+        result = result * _num(a)
+    return result
+
+
+def _sqrt(x):
+    x = _num(x)
+    if x < 0:
+        raise EvalFailure("square root of a negative number")
+    return math.sqrt(x)
+
+
+def _mod(a, b):
+    a, b = _num(a), _num(b)
+    if b == 0:
+        raise EvalFailure("mod by zero")
+    return a % b
+
+
+def _atan(y, x=None):
+    if x is None:
+        return math.degrees(math.atan(_num(y)))
+    return math.degrees(math.atan2(_num(y), _num(x)))
+
+
+def _tan(x):
+    return math.tan(math.radians(_num(x)))
+
+
+def _eq(a, b):
+    if (type(a) is str) != (type(b) is str):
+        return None
+    return _truth(a == b)
+
+
+IMPLEMENTATIONS: dict[str, Callable] = {
+    "=": _chain(lambda a, b: a == b),
+    "/=": lambda a, b: _truth(_num(a) != _num(b)),
+    "<": _chain(lambda a, b: a < b),
+    "<=": _chain(lambda a, b: a <= b),
+    ">": _chain(lambda a, b: a > b),
+    ">=": _chain(lambda a, b: a >= b),
+    "+": lambda *a: sum(_num(x) for x in a),
+    "-": _minus,
+    "*": _product,
+    "/": _divide,
+    "abs": lambda x: abs(_num(x)),
+    "min": lambda *a: min(_num(x) for x in a),
+    "max": lambda *a: max(_num(x) for x in a),
+    "sqrt": _sqrt,
+    "1+": lambda x: _num(x) + 1,
+    "1-": lambda x: _num(x) - 1,
+    "mod": _mod,
+    "floor": lambda x: math.floor(_num(x)),
+    "round": lambda x: round(_num(x)),
+    "sin": lambda x: math.sin(math.radians(_num(x))),
+    "cos": lambda x: math.cos(math.radians(_num(x))),
+    "tan": _tan,
+    "atan": _atan,
+    "eq": _eq,
+    "equal": _eq,
+    "neq": lambda a, b: _truth(_eq(a, b) is None),
+    "null": lambda x: _truth(x is None),
+    "not": lambda x: _truth(x is None),
+    "and": lambda *a: _truth(all(x is not None for x in a)),
+    "or": lambda *a: _truth(any(x is not None for x in a)),
+}
+
+
+def compile_expr(expr: Expr, slots: dict[str, int]) -> Callable[[list], Any]:
+    """A closure evaluating ``expr`` against a slot list; raises :class:`EvalFailure` on failure."""
+    if isinstance(expr, Const):
+        value = const_value(expr)
+        return lambda env: value
+    if isinstance(expr, Var):
+        index = slots.get(expr.name)
+        if index is None:
+            def unbound(env, name=expr.name):
+                raise EvalFailure(f"{name} is unbound")
+            return unbound
+
+        def variable(env):
+            value = env[index]
+            if value is UNBOUND:
+                raise EvalFailure(f"{expr.name} is unbound")
+            return value
+        return variable
+    if isinstance(expr, Call):
+        fn = IMPLEMENTATIONS.get(expr.fn)
+        if fn is None:
+            def unknown(env, name=expr.fn):
+                raise EvalFailure(f"unknown function {name}")
+            return unknown
+        args = [compile_expr(a, slots) for a in expr.args]
+
+        def call(env):
+            try:
+                return fn(*[a(env) for a in args])
+            except EvalFailure:
+                raise
+            except (ArithmeticError, ValueError, TypeError) as error:
+                raise EvalFailure(str(error)) from None
+        if len(args) == 2:
+            a0, a1 = args
+
+            def call2(env):
+                try:
+                    return fn(a0(env), a1(env))
+                except EvalFailure:
+                    raise
+                except (ArithmeticError, ValueError, TypeError) as error:
+                    raise EvalFailure(str(error)) from None
+            return call2
+        return call
+    raise TypeError(f"not an expression: {expr!r}")
+
+
+def evaluate(expr: Expr, bindings: dict[str, Any]) -> Any:
+    """Evaluate ``expr`` with variables from a dict (off the hot path: actions, explanations)."""
+    names = list(bindings)
+    slots = {n: i for i, n in enumerate(names)}
+    return compile_expr(expr, slots)([bindings[n] for n in names])

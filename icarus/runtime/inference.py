@@ -1,0 +1,208 @@
+"""Inference: bottom-up, stratified, to a fixpoint, with continuous matching (semantics.md §2-3).
+
+Contract: ``Inference(program, combiner=None, tolerance=None)`` compiles every concept clause
+into join plans once; ``run(observed)`` recomputes all beliefs from one cycle's percepts (a list
+of :class:`~icarus.runtime.values.Observed`) and returns ``{pred: Relation}``. Strata come from
+:func:`icarus.lang.deps.strata` (dependencies first); a recursive component is evaluated
+semi-naively: after a first round over full relations, each round joins one recursive relation
+against only the facts that were new (or rose in degree) in the previous round.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..lang.deps import strata
+from ..lang.ir import ConceptClause, Literal, Negation, Program, Var
+from .degrees import COMBINERS
+from .errors import RuntimeProblem, location
+from .functions import UNBOUND
+from .plan import Body, Context, Plan, compile_plan
+from .store import PerceptIndex, Relation
+from .values import canonical, const_value, sort_key
+
+MAX_ROUNDS = 100_000  # a safety net for fixpoints; real programs stop long before
+
+
+@dataclass(frozen=True, slots=True)
+class Belief:
+    """One inferred belief: ``literal`` such as ``("on", "a", "b")`` and its ``degree`` in (0, 1]."""
+
+    literal: tuple
+    degree: float = 1.0
+
+
+def continuous_concepts(program: Program) -> set[str]:
+    """Concepts with a pivot in some clause, or depending (positively or through not) on one."""
+    result = {c.name for c in program.concepts if c.pivot}
+    changed = True
+    while changed:
+        changed = False
+        for c in program.concepts:
+            if c.name not in result and any(r.pred in result for r in c.relations):
+                result.add(c.name)
+                changed = True
+    return result
+
+
+def body_of(clause: ConceptClause, tolerance: float) -> Body:
+    return Body(clause.percepts, clause.relations, clause.tests, frozenset(v.name for v in clause.pivot),
+                clause.tolerance if clause.tolerance is not None else tolerance)
+
+
+class _ClausePlans:
+    """A clause's full plan and, inside a recursive component, one semi-naive variant per recursive relation."""
+
+    def __init__(self, clause: ConceptClause, full: Plan, variants: list[Plan]) -> None:
+        self.clause = clause
+        self.full = full
+        self.variants = variants
+
+
+class Inference:
+    """The compiled concept memory of one program (see the module docstring)."""
+
+    def __init__(self, program: Program, combiner: str | None = None, tolerance: float | None = None) -> None:
+        self.program = program
+        self.combiner_name = combiner or program.options.combiner
+        if self.combiner_name not in COMBINERS:
+            raise ValueError(f"unknown combiner {self.combiner_name!r}; choose one of {', '.join(COMBINERS)}")
+        self.combine = COMBINERS[self.combiner_name]
+        self.tolerance = float(tolerance) if tolerance is not None else program.options.tolerance
+        if self.tolerance <= 0:
+            raise ValueError("the tolerance must be positive")
+        self.continuous = continuous_concepts(program)
+        self.ctx = Context()
+        self._sink: list | None = None  # in a recursive round, new facts wait here
+        self.components: list[tuple[bool, list[_ClausePlans]]] = []
+        by_name: dict[str, list[ConceptClause]] = {}
+        for clause in program.concepts:
+            by_name.setdefault(clause.name, []).append(clause)
+        layers = strata(program)
+        for names, recursive in zip(layers.components, layers.recursive):
+            members = set(names)
+            plans = []
+            for name in names:
+                for clause in by_name[name]:
+                    full = self._compile(clause)
+                    variants = []
+                    if recursive:
+                        positives = [r for r in clause.relations if isinstance(r, Literal)]
+                        variants = [self._compile(clause, delta_at=i) for i, r in enumerate(positives) if r.pred in members]
+                    plans.append(_ClausePlans(clause, full, variants))
+            self.components.append((recursive, plans))
+
+    def is_continuous(self, pred: str) -> bool:
+        return pred in self.continuous
+
+    def _compile(self, clause: ConceptClause, delta_at: int | None = None, probe: bool = False,
+                 inputs: tuple[str, ...] = (), finish=None) -> Plan:
+        body = body_of(clause, self.tolerance)
+        head_vars = tuple(t.name for t in clause.head.args if isinstance(t, Var))
+        return compile_plan(body, inputs, self.ctx, finish or self._emitter(clause), self.is_continuous,
+                            delta_at=delta_at, probe=probe, extra_vars=head_vars)
+
+    def _emitter(self, clause: ConceptClause):
+        """The finish step of a clause plan: build the head, combine the axes, store if above threshold."""
+        pred = clause.name
+        threshold = clause.threshold if clause.threshold is not None else self.program.options.threshold
+        combine = self.combine
+        graded = self.is_continuous(pred)
+        where = location(self.program.path, clause.head.span)
+        ctx = self.ctx
+
+        def finish(plan: Plan):
+            getters = []
+            for term in clause.head.args:
+                if isinstance(term, Var):
+                    getters.append((True, plan.slots[term.name]))
+                else:
+                    getters.append((False, const_value(term)))
+            axes = plan.axes
+            slots_only = all(is_slot for is_slot, _ in getters)
+            indexes = tuple(x for _, x in getters)
+
+            def emit(env):
+                if slots_only:
+                    args = tuple([env[i] for i in indexes])
+                else:
+                    args = tuple([env[x] if is_slot else x for is_slot, x in getters])
+                if UNBOUND in args:
+                    raise RuntimeProblem(f"concept `{clause.head}` has a head variable that no percept or "
+                                         "positive relation binds", where)
+                degree = combine(axes) if graded else 1.0
+                if degree > threshold:
+                    if self._sink is not None:
+                        self._sink.append((pred, args, degree))
+                    else:
+                        relation = ctx.relations.get(pred)
+                        if relation is None:
+                            relation = ctx.relations[pred] = Relation()
+                        relation.add(args, degree)
+            return emit
+        return finish
+
+    def run(self, observed: list) -> dict[str, Relation]:
+        """All beliefs for one cycle's percepts: ``{pred: Relation}``."""
+        ctx = self.ctx
+        ctx.percepts = PerceptIndex(observed)
+        ctx.relations = {}
+        ctx.delta = {}
+        for recursive, plans in self.components:
+            if not recursive:
+                for p in plans:
+                    p.full.run()
+            else:
+                self._fixpoint(plans)
+        return ctx.relations
+
+    def _fixpoint(self, plans: list[_ClausePlans]) -> None:
+        ctx = self.ctx
+        self._sink = []
+        try:
+            for p in plans:
+                p.full.run()
+            delta = self._absorb()
+            rounds = 0
+            while delta:
+                rounds += 1
+                if rounds > MAX_ROUNDS:
+                    raise RuntimeProblem("a recursive concept did not reach a fixpoint", self.program.path)
+                ctx.delta = delta
+                for p in plans:
+                    for variant in p.variants:
+                        variant.run()
+                delta = self._absorb()
+            ctx.delta = {}
+        finally:
+            self._sink = None
+
+    def _absorb(self) -> dict[str, Relation]:
+        """Move the waiting facts into the relations; return the facts that were new or rose."""
+        pending, self._sink = self._sink, []
+        delta: dict[str, Relation] = {}
+        relations = self.ctx.relations
+        for pred, args, degree in pending:
+            relation = relations.get(pred)
+            if relation is None:
+                relation = relations[pred] = Relation()
+            if relation.add(args, degree):
+                d = delta.get(pred)
+                if d is None:
+                    d = delta[pred] = Relation()
+                d.add(args, relation.facts[args])
+        return delta
+
+
+def beliefs_of(relations: dict[str, Relation], order: dict[str, int] | None = None) -> list[Belief]:
+    """Every belief as a sorted list (by predicate in program order, then arguments)."""
+    order = order or {}
+    out = []
+    for pred in sorted(relations, key=lambda p: (order.get(p, len(order)), p)):
+        facts = relations[pred].facts
+        for args in sorted(facts, key=sort_key):
+            out.append(Belief((pred, *args), facts[args]))
+    return out
+
+
+__all__ = ["Belief", "Inference", "beliefs_of", "canonical", "continuous_concepts"]

@@ -1,0 +1,107 @@
+"""Working memories for one inference: percepts indexed for joins, and beliefs by predicate.
+
+Contract: a :class:`PerceptIndex` holds one cycle's observed percepts by type, plus the hash
+indexes the compiled plans look up (built on first use each cycle) (by ``(type, attribute)``, with ``NAME`` for the percept's
+name). A :class:`Relation` holds the beliefs of one predicate as ``{args: degree}`` plus hash
+indexes on the argument positions the plans join on; adding keeps the highest degree.
+"""
+
+from __future__ import annotations
+
+from typing import Iterable
+
+NAME = "#name"  # the index key for a percept's name
+
+
+class PerceptIndex:
+    """Percepts of one cycle, by type and by the (type, attribute) pairs plans look up."""
+
+    __slots__ = ("percepts", "by_type", "by_attr")
+
+    def __init__(self, observed: list) -> None:
+        self.percepts = observed
+        by_type: dict[str, list] = {}
+        for p in observed:
+            by_type.setdefault(p.type, []).append(p)
+        self.by_type = by_type
+        self.by_attr: dict[tuple[str, str], dict] = {}
+
+    def lookup(self, type_: str, attr: str, key) -> list:
+        """Percepts of ``type_`` whose ``attr`` (or name, for ``NAME``) equals ``key``; indexes lazily."""
+        index = self.by_attr.get((type_, attr))
+        if index is None:
+            index = self._build(type_, attr)
+        return index.get(key, _EMPTY)
+
+    def _build(self, type_: str, attr: str) -> dict:
+        index: dict = {}
+        for p in self.by_type.get(type_, ()):
+            if attr == NAME:
+                key = p.name
+            else:
+                key = p.attrs.get(attr, _MISSING)
+                if key is _MISSING:
+                    continue
+            bucket = index.get(key)
+            if bucket is None:
+                index[key] = [p]
+            else:
+                bucket.append(p)
+        self.by_attr[(type_, attr)] = index
+        return index
+
+
+_MISSING = object()
+
+
+class Relation:
+    """The beliefs of one predicate: ``facts`` maps an argument tuple to its degree."""
+
+    __slots__ = ("facts", "indexes")
+
+    def __init__(self, index_positions: Iterable[tuple[int, ...]] = ()) -> None:
+        self.facts: dict[tuple, float] = {}
+        self.indexes: dict[tuple[int, ...], dict] = {pos: {} for pos in index_positions}
+
+    def add(self, args: tuple, degree: float) -> bool:
+        """Add a belief, keeping the highest degree; True when it is new or its degree rose."""
+        facts = self.facts
+        old = facts.get(args)
+        if old is not None:
+            if degree > old:
+                facts[args] = degree
+                return True
+            return False
+        facts[args] = degree
+        for positions, index in self.indexes.items():
+            key = args[positions[0]] if len(positions) == 1 else tuple(args[i] for i in positions)
+            bucket = index.get(key)
+            if bucket is None:
+                index[key] = [args]
+            else:
+                bucket.append(args)
+        return True
+
+    def lookup(self, positions: tuple[int, ...], key) -> list:
+        """Argument tuples whose values at ``positions`` equal ``key`` (a value for one position).
+
+        An index is built on first use and maintained by :meth:`add` from then on.
+        """
+        index = self.indexes.get(positions)
+        if index is None:
+            index = {}
+            for args in self.facts:
+                k = args[positions[0]] if len(positions) == 1 else tuple(args[i] for i in positions)
+                bucket = index.get(k)
+                if bucket is None:
+                    index[k] = [args]
+                else:
+                    bucket.append(args)
+            self.indexes[positions] = index
+        return index.get(key, _EMPTY)
+
+    def __len__(self) -> int:
+        return len(self.facts)
+
+
+_EMPTY: list = []

@@ -1,0 +1,114 @@
+"""Values as the runtime sees them, and how environment data is turned into them.
+
+Contract (docs/api.md, semantics.md §2): every value a pattern binds or a literal holds is
+*canonical*: a symbol or environment string is a lower-case ``str``; ``nil`` (Python ``None`` or
+``False``) is ``None``; ``t`` (Python ``True``) is the string ``"t"``, so that it never collides
+with the number 1 in a hash; numbers are ``int`` or ``float`` (numpy scalars are converted).
+Program constants are canonicalised the same way, except double-quoted strings, which keep their
+case and are compared with the raw environment value where one is at hand (see ``plan.py``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from numbers import Integral, Real
+from typing import Any, Mapping
+
+from ..lang.ir import Const, format_value
+
+T = "t"
+
+
+def canonical(value: Any) -> Any:
+    """The canonical form of a value from the environment (see the module docstring)."""
+    if value is None or value is False:
+        return None
+    if value is True:
+        return T
+    if isinstance(value, str):
+        return value.lower()
+    if isinstance(value, (int, float)):
+        return value
+    if isinstance(value, Integral):
+        return int(value)
+    if isinstance(value, Real):
+        return float(value)
+    raise TypeError(f"a percept value must be a number, string, boolean or None, not {type(value).__name__}")
+
+
+def const_value(const: Const) -> Any:
+    """The canonical value of a program constant (a quoted string keeps its case)."""
+    if const.is_string:
+        return const.value
+    return canonical(const.value)
+
+
+@dataclass(frozen=True, slots=True)
+class Percept:
+    """One percept: ``(type, name, {attribute: value})`` as an environment reports it."""
+
+    type: str
+    name: Any = None
+    attrs: Mapping[str, Any] = field(default_factory=dict)
+
+
+class Observed:
+    """A percept in canonical form, as inference uses it (``raw`` keeps the original values)."""
+
+    __slots__ = ("type", "name", "attrs", "raw", "order")
+
+    def __init__(self, type_: str, name: Any, attrs: dict, raw: Mapping, order: int) -> None:
+        self.type = type_
+        self.name = name
+        self.attrs = attrs
+        self.raw = raw
+        self.order = order
+
+    def as_tuple(self) -> tuple:
+        return (self.type, self.name, dict(self.attrs))
+
+    def __repr__(self) -> str:
+        return f"Observed({self.type!r}, {self.name!r}, {self.attrs!r})"
+
+
+def observe(percepts) -> list[Observed]:
+    """Canonicalise an environment's percepts (tuples or :class:`Percept`) in the order given."""
+    out = []
+    for i, p in enumerate(percepts):
+        if isinstance(p, Percept):
+            type_, name, attrs = p.type, p.name, p.attrs
+        else:
+            try:
+                type_, name, attrs = p
+            except (TypeError, ValueError):
+                raise TypeError(f"a percept is (type, name, {{attribute: value}}), got {p!r}") from None
+        if not isinstance(type_, str):
+            raise TypeError(f"a percept's type must be a string, got {type_!r}")
+        raw = {str(k).lower(): v for k, v in (attrs or {}).items()}
+        out.append(Observed(type_.lower(), canonical(name), {k: canonical(v) for k, v in raw.items()}, raw, i))
+    return out
+
+
+def format_term(value: Any) -> str:
+    """Print one canonical value as a program would write it (variables stay ``?x``)."""
+    if value is None:
+        return "nil"
+    if isinstance(value, float):
+        return format_value(float(f"{value:.6g}"))
+    return format_value(value)
+
+
+def format_literal(literal: tuple, negated: bool = False) -> str:
+    """``("on", "a", "b")`` -> ``"(on a b)"``; a negated goal prints as ``"(not (on a b))"``."""
+    text = "(" + " ".join([literal[0], *map(format_term, literal[1:])]) + ")"
+    return f"(not {text})" if negated else text
+
+
+_TYPE_RANK = {type(None): 0, bool: 1, int: 2, float: 2, str: 3}
+
+
+def sort_key(value: Any) -> tuple:
+    """A total order over canonical values of mixed types (for deterministic output)."""
+    if isinstance(value, tuple):
+        return (4, tuple(sort_key(v) for v in value))
+    return (_TYPE_RANK.get(type(value), 5), value if value is not None else 0)
