@@ -53,3 +53,10 @@ def test_every_code_has_a_case_or_a_dedicated_test() -> None:
     # E0001 (unreadable file) is covered by tests/cli/test_check_cli.py, E0003 (huge file) by test_files.py.
     covered = {p.stem.split("_")[0] for p in CASES.glob("*.icr")} | {"E0001", "E0003"}
     assert set(CODES) <= covered, sorted(set(CODES) - covered)
+
+
+def test_every_code_has_an_explain_page() -> None:
+    pages = Path(__file__).parents[2] / "docs" / "diagnostics"
+    for code, (_, title) in CODES.items():
+        page = (pages / f"{code}.md").read_text(encoding="utf-8")
+        assert page.startswith(f"# {code}: {title}\n") and "## Example" in page and "## Fix" in page, code
