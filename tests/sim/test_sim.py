@@ -1,0 +1,247 @@
+"""Tests of the simulator; expected values come from independent formulas, not from the code."""
+
+import math
+
+import numpy as np
+import pytest
+
+import sim
+from sim.config import ScenarioError, dumps_toml, load_config, resolve
+import tomllib
+
+
+def small(**kw):
+    base = {"city.h_streets": 3, "city.v_streets": 3, "traffic.cars": 10, "pedestrians.count": 10}
+    base.update(kw)
+    return sim.load_scenario("default", overrides=base)
+
+
+def test_same_seed_same_hash_after_1000_ticks_and_different_seed_differs():
+    a, b, c = small(seed=5), small(seed=5), small(seed=6)
+    for w in (a, b, c):
+        for _ in range(1000):
+            w.execute("*gas", (10,))
+            w.advance()
+            w.percepts()
+    assert a.state_hash() == b.state_hash()
+    assert a.state_hash() != c.state_hash()
+
+
+def test_adding_pedestrians_does_not_change_initial_cars():
+    a, b = small(**{"pedestrians.count": 0}), small(**{"pedestrians.count": 40})
+    assert np.array_equal(a.traffic.x, b.traffic.x) and np.array_equal(a.traffic.v0, b.traffic.v0)
+
+
+def test_idm_steady_state_gap():
+    # one lane, a long block: a slow leader at v=6 and a follower wanting 14
+    w = sim.load_scenario("default", overrides={
+        "city.h_streets": 2, "city.v_streets": 2, "city.block": 2500.0, "city.lanes": 1,
+        "traffic.cars": 0, "pedestrians.count": 0, "agent.street": "elm-street", "agent.direction": "west",
+        "traffic.place": [
+            {"street": "oak-street", "block": 1, "direction": "east", "lane": 1, "offset": 60.0,
+             "speed": 6.0, "set_speed": 6.0, "turns": "straight"},
+            {"street": "oak-street", "block": 1, "direction": "east", "lane": 1, "offset": 10.0,
+             "speed": 6.0, "set_speed": 14.0, "turns": "straight"}]})
+    w.step(1500)
+    tr = w.traffic
+    v, v0, T, s0, delta = 6.0, 14.0, 1.5, 2.0, 4.0
+    expected = (s0 + v * T) / math.sqrt(1 - (v / v0) ** delta)
+    gap = tr.s[0] - tr.s[1] - 4.5
+    assert tr.v[1] == pytest.approx(6.0, abs=0.05)
+    assert gap == pytest.approx(expected, rel=0.02)
+
+
+def _open_world():
+    return sim.load_scenario("default", overrides={
+        "city.h_streets": 2, "city.v_streets": 2, "city.block": 3000.0, "traffic.cars": 0,
+        "pedestrians.count": 0})
+
+
+def test_bicycle_turning_circle():
+    w = _open_world()
+    car = w.agent
+    car.place(1000.0, 1000.0, 0.0, 5.0)
+    wheel = 90.0
+    car.wheel = car.wheel_target = wheel
+    pts = []
+    for _ in range(400):
+        car.apply("*gas", (0,))
+        v = car.v
+        car.step(0.05)
+        car.v = 5.0  # hold speed: only the geometry matters here
+        pts.append((car.rx, car.ry))
+    pts = np.array(pts)
+    delta = math.radians(wheel / 6.0)
+    R = 2.7 / math.tan(delta)
+    # centre of the circle for a left turn starting at heading 0 from (x0, y0): (x0, y0 + R)
+    x0, y0 = 1000.0 - 1.35, 1000.0
+    r = np.hypot(pts[:, 0] - x0, pts[:, 1] - (y0 + R))
+    assert np.allclose(r, R, atol=1e-6)
+
+
+def test_spring_loaded_pedals():
+    w = _open_world()
+    w.execute("*gas", (50,))
+    w.advance()
+    assert w.agent.throttle == 50.0
+    w.advance()
+    assert w.agent.throttle == 0.0
+    w.execute("*brake", (30,))
+    w.advance()
+    assert w.agent.brake == 30.0 and w.agent.throttle == 0.0
+    w.advance()
+    assert w.agent.brake == 0.0
+
+
+def test_steering_rate_limit():
+    w = _open_world()
+    w.execute("*steer", (-90,))
+    w.step(20)
+    assert w.agent.wheel == pytest.approx(-90.0)
+    w.execute("*steer", (90,))
+    per_tick = 120.0 * 0.1
+    ticks = 0
+    while w.agent.wheel < 90.0 - 1e-9:
+        w.advance()
+        ticks += 1
+        assert w.agent.wheel <= -90.0 + per_tick * ticks + 1e-9
+    assert ticks == math.ceil(180.0 / per_tick)
+    w.execute("*straighten", ())
+    w.advance()
+    assert w.agent.wheel == pytest.approx(90.0 - per_tick)
+
+
+def test_bad_actions_raise_value_error():
+    w = _open_world()
+    for name, args in (("*fly", ()), ("*gas", ()), ("*gas", (1, 2)), ("*steer", ("left",)),
+                       ("*brake", (float("nan"),)), ("*gas", (True,))):
+        with pytest.raises(ValueError):
+            w.execute(name, args)
+
+
+def test_signal_phase_order():
+    w = sim.load_scenario("default", overrides={"city.signal": "signal", "traffic.cars": 0, "pedestrians.count": 0})
+    sg = w.signals
+    seq = []
+    for k in range(int(sg.cycle * 10) * 2):
+        c = tuple(sg.colors(k * 0.1)[0])
+        if not seq or seq[-1] != c:
+            seq.append(c)
+    G, Y, R = 0, 1, 2
+    cycle = [(G, R), (Y, R), (R, R), (R, G), (R, Y), (R, R)]
+    start = cycle.index(seq[0])
+    expected = [cycle[(start + i) % 6] for i in range(len(seq))]
+    assert seq == expected
+    assert len(seq) >= 12
+
+
+def test_unique_addresses():
+    w = sim.load_scenario("default", overrides={"city.h_streets": 6, "city.v_streets": 7, "city.lot": 10.0})
+    addrs = w.city.bld_address
+    assert len(addrs) > 100 and len(set(addrs)) == len(addrs)
+
+
+def test_object_on_the_left_has_positive_angle():
+    w = small()
+    car = w.agent
+    car.place(0.0, 0.0, math.pi / 2, 0.0)        # heading north
+    w.traffic.x[:] = -10.0                        # west = the agent's left
+    w.traffic.y[:] = 10.0
+    w.traffic.hdg[:] = math.pi / 2
+    w.ctx = sim.perception.localise(w)
+    cars = [p for p in w.percepts() if p[0] == "car"]
+    assert cars
+    for _t, _n, a in cars:
+        assert a["angle"] == pytest.approx(45.0) and a["forward"] == pytest.approx(10.0)
+        assert a["lateral"] == pytest.approx(10.0)
+
+
+def test_lane_and_lane_lines_percepts():
+    w = sim.load_scenario("default", overrides={"traffic.cars": 0, "pedestrians.count": 0})
+    s = w.percepts()[0][2]
+    assert s["lane"] == 1 and s["lanes"] == 2 and s["lane-offset"] == pytest.approx(0.0)
+    lines = {a["kind"]: a for t, n, a in w.percepts() if t == "lane-line" and a["kind"] != "divider"}
+    assert lines["edge"]["lateral"] == pytest.approx(-1.75)   # right edge half a lane to the right
+    assert lines["centre"]["lateral"] == pytest.approx(1.75 + 3.5) and lines["centre"]["color"] == "yellow"
+
+
+def test_pedestrian_hit_dies_and_respawns():
+    w = sim.load_scenario("default", overrides={"traffic.cars": 0, "pedestrians.count": 3, "pedestrians.respawn": 2.0})
+    pd = w.peds
+    pd.mode[0] = 2                               # crossing, stood still in front of the agent
+    pd.speed[0] = 0.0
+    pd.x[0], pd.y[0] = w.agent.cx + 3.0, w.agent.cy
+    pd.lx0[0] = pd.lx1[0] = pd.x[0]; pd.ly0[0] = pd.ly1[0] = pd.y[0]
+    pd.cross_len[0] = 1.0; pd.prog[0] = 0.0
+    w.agent.v = 5.0
+    w.advance()
+    kinds = [e["kind"] for e in w.events()]
+    assert "pedestrian-hit" in kinds
+    p = {n: a for t, n, a in w.percepts() if t == "pedestrian"}
+    assert p["ped1"]["alive"] is False
+    assert w.metrics()["pedestrians-hit"] == 1
+    w.step(25)
+    assert pd.mode[0] != 3
+
+
+def _binom_ok(k, n, p):
+    return abs(k - n * p) <= 4 * math.sqrt(n * p * (1 - p)) + 1
+
+
+def test_violation_and_jaywalk_rates_match_configuration():
+    w = sim.load_scenario("default", overrides={"city.h_streets": 3, "city.v_streets": 3, "traffic.cars": 60,
+                                                "traffic.illegal": 0.2, "pedestrians.count": 80,
+                                                "pedestrians.jaywalk": 0.3, "seed": 11})
+    w.step(2000)
+    st, ps = w.traffic.stats, w.peds.stats
+    assert st["approaches"] > 300 and ps["jaywalk_decisions"] > 100
+    assert _binom_ok(st["violating_approaches"], st["approaches"], 0.2)
+    assert _binom_ok(ps["jaywalks"], ps["jaywalk_decisions"], 0.3)
+
+
+def test_soak_no_nan_no_car_off_road():
+    w = sim.load_scenario("default", overrides={"city.h_streets": 3, "city.v_streets": 3, "traffic.cars": 40,
+                                                "traffic.illegal": 0.05, "pedestrians.count": 40, "seed": 3})
+    for k in range(10000):
+        w.advance()
+        if k % 50 == 0:
+            tr = w.traffic
+            assert np.isfinite(tr.x).all() and np.isfinite(tr.y).all() and np.isfinite(tr.v).all()
+            assert np.isfinite(w.peds.x).all()
+            ok = w.city.on_road(tr.x, tr.y) | tr.crashed
+            assert ok.all()
+    assert w.tick == 10000
+
+
+def test_scenarios_load_and_round_trip():
+    for name in ("default", "cruiser", "ambulance"):
+        cfg = load_config(name)
+        assert resolve(tomllib.loads(dumps_toml(cfg))) == cfg
+    c = sim.load_scenario("cruiser")
+    s = c.percepts()[0][2]
+    assert s["lane"] == s["lanes"] == 2
+    ahead = [a for t, n, a in c.percepts() if t == "car" and a["lane"] == 0 and a["forward"] > 0]
+    assert ahead and 40 <= ahead[0]["forward"] <= 60
+
+
+def test_bad_scenarios_name_the_key():
+    with pytest.raises(ScenarioError, match=r"city\.signal must be one of: signal, stop, none, random"):
+        load_config("default", city__signal="lights")
+    with pytest.raises(ScenarioError, match=r"city\.lanes must be an integer in 1\.\.4"):
+        load_config("default", city__lanes=9)
+    with pytest.raises(ScenarioError, match=r"unknown key city\.lane.*did you mean 'lanes'"):
+        load_config({"city": {"lane": 2}})
+    with pytest.raises(ScenarioError, match="unknown scenario"):
+        load_config("nosuch")
+
+
+def test_protocol_shapes():
+    w = small()
+    assert w.actions()["*steer"] == ("steering",) and w.actions()["*gas"] == ("pedals",)
+    voc = w.vocabulary()
+    for t, n, attrs in w.percepts():
+        assert set(attrs) <= set(voc["percepts"][t])
+        for v in attrs.values():
+            assert v is None or type(v) in (int, float, str, bool)
+    import json
+    json.dumps(w.snapshot()); json.dumps(w.map_data()); json.dumps(w.events())
