@@ -59,7 +59,7 @@ def frame_figure(static: dict[str, Any], dynamic: dict[str, Any],
                 linewidth=1.0 if yellow else 0.5, dashes=() if yellow else (4, 4))
     for key, colour in dynamic["signals"].items():
         if key in signal_at:
-            ax.add_patch(Circle(signal_at[key], 1.6, color=COLOURS.get(colour + "_light", COLOURS.get(colour)),
+            ax.add_patch(Circle(signal_at[key], 1.1, color=COLOURS.get(colour + "_light", COLOURS.get(colour)),
                                 zorder=4))
     for x, y, heading, crashed in dynamic["cars"]:
         ax.add_patch(Polygon(car_outline(x, y, heading), closed=True, zorder=5,

@@ -17,6 +17,7 @@ from typing import Any
 
 DIRECTIONS = {"east": (1.0, 0.0), "north": (0.0, 1.0), "west": (-1.0, 0.0), "south": (0.0, -1.0)}
 SIGNAL_COLOURS = ("green", "yellow", "red")
+AXES = {"east-west": ("east", "west"), "north-south": ("north", "south")}
 
 
 def _r(value: Any, digits: int = 1) -> float:
@@ -101,7 +102,8 @@ def dynamic_scene(snapshot: dict[str, Any] | None) -> dict[str, Any]:
     cars = [[_r(c["x"]), _r(c["y"]), _r(c.get("heading", 0), 0), 1 if c.get("crashed") else 0]
             for c in _rows(s.get("cars")) if "x" in c and "y" in c]
     peds = [[_r(p["x"]), _r(p["y"]), 0 if p.get("alive") is False else 1]
-            for p in _rows(s.get("pedestrians", s.get("peds"))) if "x" in p and "y" in p]
+            for p in _rows(s.get("pedestrians", s.get("peds")))
+            if "x" in p and "y" in p and p.get("visible") is not False]
     return {"agent": agent, "cars": cars, "pedestrians": peds, "signals": _signals(s.get("signals"))}
 
 
@@ -116,9 +118,16 @@ def _rows(value: Any) -> list[dict[str, Any]]:
 
 
 def _signals(value: Any) -> dict[str, str]:
-    """Signal colours keyed ``"<intersection>/<direction>"``, from a list of objects or a dict
-    keyed by signal name (``sig-1-2-eastbound``)."""
+    """Signal colours keyed ``"<intersection>/<direction>"``, from a dict of intersections with a
+    colour per axis (the simulator's snapshot), a list of objects, or a dict keyed by signal name
+    (``sig-1-2-eastbound``)."""
     out: dict[str, str] = {}
+    if isinstance(value, dict) and all(isinstance(v, dict) and AXES.keys() & v.keys() for v in value.values()):
+        for inter, by_axis in value.items():            # {"i-1-2": {"east-west": "red", ...}}
+            for axis, directions in AXES.items():
+                if by_axis.get(axis) in SIGNAL_COLOURS:
+                    out.update({f"{inter}/{d}": by_axis[axis] for d in directions})
+        return out
     if isinstance(value, dict):
         items = [{"name": k, "color": v} if not isinstance(v, dict) else {"name": k, **v}
                  for k, v in value.items()]

@@ -45,6 +45,11 @@ def test_dynamic_scene_accepts_lists_and_columns():
     assert rows["cars"] == [[1.0, 3.0, 0.0, 0], [2.0, 4.0, 90.0, 0]]
     assert rows["pedestrians"] == [[5.0, 6.0, 0]]
     assert rows["signals"] == {"i-3-4/north": "yellow"}           # unknown colour dropped
+    axes = dynamic_scene({"signals": {"i-1-0": {"east-west": "green", "north-south": "red"}},
+                          "pedestrians": {"x": [1, 2], "y": [1, 2], "alive": [True, True], "visible": [True, False]}})
+    assert axes["signals"] == {"i-1-0/east": "green", "i-1-0/west": "green",
+                               "i-1-0/north": "red", "i-1-0/south": "red"}
+    assert axes["pedestrians"] == [[1.0, 1.0, 1]]                # hidden ones are not drawn
     assert dynamic_scene(None) == {"agent": None, "cars": [], "pedestrians": [], "signals": {}}
 
 

@@ -78,7 +78,7 @@
       const colour = SIGNAL[frame.sig.charAt(i)];
       if (!colour) return;
       ctx.fillStyle = colour;
-      ctx.beginPath(); ctx.arc(t.x(s[0]), t.y(s[1]), Math.max(2, 1.6 * t.s), 0, 2 * Math.PI); ctx.fill();
+      ctx.beginPath(); ctx.arc(t.x(s[0]), t.y(s[1]), Math.max(2, 1.1 * t.s), 0, 2 * Math.PI); ctx.fill();
     });
     frame.cars.forEach((c) => vehicle(ctx, t, c[0], c[1], c[2], c[3] ? "#222" : "#9aa4b1", false));
     frame.peds.forEach((p) => {
