@@ -4,6 +4,8 @@ The public API (see docs/api.md)::
 
     program = icarus.load("path.icr")      # ProgramError(.diagnostics) when it has errors
     program = icarus.loads(text, name="<string>")
+    beliefs = icarus.infer(program, percepts)   # list of Belief(.literal, .degree)
+    agent = icarus.Agent(program, environment)  # .step(), .run(), .beliefs, .goals, .query(), .explain()
 """
 
 from __future__ import annotations
@@ -12,6 +14,10 @@ from pathlib import Path
 
 from .lang import Diagnostic, Program, check_file, check_text
 from .lang.loader import CheckResult
+from .runtime.agent import Agent, infer
+from .runtime.errors import RuntimeProblem
+from .runtime.inference import Belief
+from .runtime.values import Percept
 
 __version__ = "0.1.0"
 
@@ -45,4 +51,5 @@ def loads(text: str, name: str = "<string>") -> Program:
     return _program_or_raise(check_text(text, name))
 
 
-__all__ = ["Diagnostic", "Program", "ProgramError", "load", "loads"]
+__all__ = ["Agent", "Belief", "Diagnostic", "Percept", "Program", "ProgramError", "RuntimeProblem", "infer", "load",
+           "loads"]

@@ -1,0 +1,207 @@
+"""The ICARUS cycle over any environment (semantics.md §6), and one-shot inference.
+
+Contract: ``Agent(program, environment, combiner=None, tolerance=None, record_beliefs=False,
+record_world=False, record_percepts=False)``; ``step()`` runs one cycle and returns its
+:class:`~icarus.runtime.record.CycleRecord`: perceive -> infer -> nominate/retract goals ->
+prioritise -> for each unsatisfied goal in priority order find (or keep) a skill path and, if the
+resources its actions use are still free this cycle, execute it -> the environment advances ->
+record. The environment protocol is in docs/api.md. ``agent.beliefs``, ``agent.goals``,
+``agent.paths`` and ``agent.percepts`` describe the last cycle, before its actions took effect.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable, Iterable
+
+from ..lang.ir import Literal, Negation, Program, Var
+from .errors import RuntimeProblem
+from .goals import Goal, GoalMemory, GoalRecord, Nominator
+from .inference import Belief, Inference, beliefs_of
+from .record import CycleRecord
+from .skills import Path, SkillRunner
+from .store import Relation
+from .values import canonical, const_value, format_literal, observe
+
+REQUIRED = ("percepts", "actions", "execute", "advance")
+
+
+def infer(program: Program, percepts: Iterable, combiner: str | None = None,
+          tolerance: float | None = None) -> list[Belief]:
+    """Beliefs for one set of percepts, sorted by predicate (program order) then arguments."""
+    engine = Inference(program, combiner, tolerance)
+    return beliefs_of(engine.run(observe(percepts)), _pred_order(program))
+
+
+def _pred_order(program: Program) -> dict[str, int]:
+    return {name: i for i, name in enumerate(program.concept_names())}
+
+
+class Agent:
+    """An ICARUS agent running ``program`` against ``environment``."""
+
+    def __init__(self, program: Program, environment: Any, *, combiner: str | None = None,
+                 tolerance: float | None = None, record_beliefs: bool = False, record_world: bool = False,
+                 record_percepts: bool = False) -> None:
+        missing = [m for m in REQUIRED if not callable(getattr(environment, m, None))]
+        if missing:
+            raise TypeError("an environment needs the methods percepts(), actions(), execute(name, args) and "
+                            f"advance(); this one lacks {', '.join(m + '()' for m in missing)}")
+        self.program = program
+        self.environment = environment
+        self.record_beliefs = record_beliefs
+        self.record_world = record_world
+        self.record_percepts = record_percepts
+        self.inference = Inference(program, combiner, tolerance)
+        ctx = self.inference.ctx
+        self.nominator = Nominator(program, ctx, self.inference.combine, self.inference.is_continuous)
+        self.skills = SkillRunner(program, ctx, self.inference.is_continuous)
+        self.memory = GoalMemory()
+        self.cycle = 0
+        self.relations: dict[str, Relation] = {}
+        self.goals: list[Goal] = []
+        self.paths: dict[tuple, Path] = {}
+        self.percepts: list[tuple] = []
+        self.last_record: CycleRecord | None = None
+        self._order = _pred_order(program)
+
+    # ---------------------------------------------------------------- the cycle
+
+    def step(self) -> CycleRecord:
+        """Run one cognitive cycle and return its record."""
+        env = self.environment
+        self.cycle += 1
+        cycle = self.cycle
+        observed = observe(env.percepts())
+        self.percepts = [p.as_tuple() for p in observed]
+        self.relations = self.inference.run(observed)
+        goals = self.nominator.nominate(self.relations)
+        listed = self.memory.update(goals, cycle)
+        self.goals = goals
+        resources = self._resources()
+        used: set[str] = set()
+        previous_paths = self.paths
+        self.paths = {}
+        actions, paths = [], []
+        for goal in goals:
+            if goal.satisfied:
+                continue
+            previous = previous_paths.get(goal.key)
+            if previous is None:
+                record = self.memory.history.get(goal.key)
+                previous = record.path if record is not None else None
+            path = self.skills.path_for(goal.key, previous.steps if previous is not None else None)
+            if path is None:
+                continue
+            self.paths[goal.key] = path
+            self.memory.history[goal.key].path = path
+            needed: set[str] = set()
+            for name, _args in path.actions:
+                if name not in resources:
+                    raise RuntimeProblem(f"the environment offers no action `{name}` (skill path for {goal.text}); "
+                                         f"it offers {', '.join(sorted(resources)) or 'none'}")
+                needed |= resources[name]
+            executed = not (needed & used)
+            description = {"goal": goal.text, **self.skills.describe(path), "executed": executed}
+            paths.append(description)
+            if not executed:
+                continue
+            used |= needed
+            for name, args in path.actions:
+                actions.append({"action": name, "args": list(args), "goal": goal.text})
+        for act in actions:
+            env.execute(act["action"], tuple(act["args"]))
+        env.advance()
+        record = CycleRecord(cycle, [g.as_dict() for g in listed], actions, paths, self._events())
+        if self.record_beliefs:
+            record.beliefs = [{"literal": format_literal(b.literal), "degree": b.degree} for b in self.beliefs]
+        if self.record_percepts:
+            record.percepts = [{"type": t, "name": n, "attrs": a} for t, n, a in self.percepts]
+        if self.record_world and callable(getattr(env, "snapshot", None)):
+            record.world = env.snapshot()
+        self.last_record = record
+        return record
+
+    def run(self, max_cycles: int = 1000, until: Callable[["Agent"], bool] | None = None) -> list[CycleRecord]:
+        """Step until ``until(agent)`` is true (checked after each cycle) or ``max_cycles`` have run."""
+        records = []
+        for _ in range(max_cycles):
+            records.append(self.step())
+            if until is not None and until(self):
+                break
+        return records
+
+    def _resources(self) -> dict[str, frozenset[str]]:
+        declared = self.environment.actions() or {}
+        out = {}
+        for name, uses in declared.items():
+            if isinstance(uses, str):
+                uses = (uses,)
+            out[str(name).lower()] = frozenset(str(u) for u in (uses or ()))
+        return out
+
+    def _events(self) -> list:
+        events = getattr(self.environment, "events", None)
+        return list(events() or []) if callable(events) else []
+
+    # ---------------------------------------------------------------- inspection
+
+    @property
+    def beliefs(self) -> list[Belief]:
+        """Last cycle's beliefs, sorted by predicate (program order) then arguments."""
+        return beliefs_of(self.relations, self._order)
+
+    @property
+    def goal_history(self) -> dict[str, GoalRecord]:
+        """The retained record of every goal instance ever nominated, by printed literal."""
+        return {format_literal(k[1], k[0]): r for k, r in self.memory.history.items()}
+
+    def query(self, text: str | Literal) -> list[tuple[dict[str, Any], float]]:
+        """Bindings (variable -> value) and degree of each belief matching a literal such as ``(on ?x ?y)``.
+
+        A negated query ``(not (on a ?y))`` gives ``[({}, 1.0)]`` when nothing matches, else ``[]``.
+        """
+        from .query import parse_literal
+        literal = parse_literal(text) if isinstance(text, str) else text
+        negated = isinstance(literal, Negation)
+        inner = literal.literal if negated else literal
+        relation = self.relations.get(inner.pred)
+        found = []
+        if relation is not None:
+            for args in sorted(relation.facts, key=_sort):
+                bindings = _unify(inner, args)
+                if bindings is not None:
+                    found.append((bindings, relation.facts[args]))
+        if negated:
+            return [] if found else [({}, 1.0)]
+        return found
+
+    def explain(self, text: str) -> dict:
+        """A structured derivation of a belief or goal (see :mod:`icarus.runtime.explain`)."""
+        from .explain import explain
+        return explain(self, text)
+
+    def why_not(self, text: str) -> dict:
+        """Which condition failed first for a literal that is not believed (see :mod:`icarus.runtime.explain`)."""
+        from .explain import why_not
+        return why_not(self, text)
+
+
+def _sort(args):
+    from .values import sort_key
+    return sort_key(args)
+
+
+def _unify(literal: Literal, args: tuple) -> dict[str, Any] | None:
+    if len(literal.args) != len(args):
+        return None
+    bindings: dict[str, Any] = {}
+    for term, value in zip(literal.args, args):
+        if isinstance(term, Var):
+            if bindings.setdefault(term.name, value) != value:
+                return None
+        elif const_value(term) != (value if not term.is_string else value):
+            return None
+    return bindings
+
+
+__all__ = ["Agent", "infer", "canonical"]

@@ -1,0 +1,178 @@
+"""Explanations for people: why a belief holds (or does not), and where a goal's priority came from.
+
+Contract: ``explain(agent, text)`` and ``why_not(agent, text)`` return plain dicts (JSON-able)
+computed on demand, off the hot path, by re-running one clause's plan for the given binding
+against the agent's last cycle. ``explain`` of a belief lists each deriving clause with its
+bindings, matched percepts, sub-beliefs, axes (label and degree), the combiner, the combined
+degree and the threshold; of a goal, the long-term goal that nominated it and its priority as
+``priority x degree``. ``why_not`` names, per clause, the first condition that no candidate passed.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from ..lang.ir import ConceptClause, Literal, Negation, Var, condition_vars
+from .errors import location
+from .functions import UNBOUND
+from .inference import body_of
+from .plan import compile_plan
+from .query import parse_literal
+from .values import const_value, format_literal, format_term
+
+
+def _head_inputs(clause: ConceptClause, literal: Literal) -> dict[str, Any] | None:
+    bindings: dict[str, Any] = {}
+    for term, arg in zip(clause.head.args, literal.args):
+        if isinstance(arg, Var):
+            continue
+        value = const_value(arg)
+        if isinstance(term, Var):
+            if bindings.setdefault(term.name, value) != value:
+                return None
+        elif const_value(term) != value:
+            return None
+    return bindings
+
+
+def _derivations(agent, clause: ConceptClause, inputs: dict[str, Any], probe: bool = False):
+    inference = agent.inference
+    found: list[dict] = []
+    names = tuple(sorted(inputs))
+
+    def finish(plan):
+        def emit(env):
+            found.append({"env": list(env), "axes": list(plan.axes)})
+        return emit
+    head_vars = tuple(t.name for t in clause.head.args if isinstance(t, Var))
+    plan = compile_plan(body_of(clause, inference.tolerance), names, inference.ctx, finish, inference.is_continuous,
+                        probe=probe, extra_vars=head_vars)
+    plan.run([inputs[n] for n in names])
+    return plan, found
+
+
+def _value(env, slots, name):
+    value = env[slots[name]] if name in slots else UNBOUND
+    return None if value is UNBOUND else value
+
+
+def _instantiate(literal: Literal, env, slots) -> str:
+    args = []
+    for t in literal.args:
+        if isinstance(t, Var):
+            v = env[slots[t.name]] if t.name in slots else UNBOUND
+            args.append(t.name if v is UNBOUND else v)
+        else:
+            args.append(const_value(t))
+    return format_literal((literal.pred, *args))
+
+
+def explain(agent, text: str) -> dict:
+    """How a belief was derived, or how a goal was nominated."""
+    literal = parse_literal(text)
+    goal = _goal_explanation(agent, literal)
+    if isinstance(literal, Negation):
+        return {"literal": str(literal), "goal": goal, "holds": not agent.query(literal.literal)}
+    program = agent.program
+    inference = agent.inference
+    derivations = []
+    for index, clause in enumerate(program.concepts):
+        if clause.name != literal.pred or len(clause.head.args) != len(literal.args):
+            continue
+        inputs = _head_inputs(clause, literal)
+        if inputs is None:
+            continue
+        plan, found = _derivations(agent, clause, inputs)
+        threshold = clause.threshold if clause.threshold is not None else program.options.threshold
+        graded = inference.is_continuous(clause.name)
+        for d in found:
+            env = d["env"]
+            slots = plan.slots
+            degree = inference.combine(d["axes"]) if graded else 1.0
+            derivations.append({
+                "clause": index,
+                "where": location(program.path, clause.span),
+                "head": _instantiate(clause.head, env, slots),
+                "bindings": {n: format_term(env[s]) for n, s in slots.items() if not n.startswith("#") and env[s] is not UNBOUND},
+                "percepts": [_percept(env[s]) for s in plan.percept_slots],
+                "relations": [_relation(agent, r, env, slots) for r in clause.relations],
+                "axes": [{"axis": label, "degree": value} for label, value in zip(plan.axis_labels, d["axes"])],
+                "combiner": inference.combiner_name,
+                "degree": degree,
+                "threshold": threshold,
+                "kept": degree > threshold,
+            })
+    return {"literal": str(literal), "believed": bool(agent.query(literal)), "derivations": derivations, "goal": goal}
+
+
+def _percept(p) -> dict:
+    return {"type": p.type, "name": format_term(p.name), "attrs": {k: v for k, v in p.attrs.items()}}
+
+
+def _relation(agent, cond, env, slots) -> dict:
+    if isinstance(cond, Negation):
+        text = _instantiate(cond.literal, env, slots)
+        matches = agent.query(parse_literal(text))
+        return {"condition": f"(not {text})", "matches": [format_literal((cond.pred, *[b for b in m[0].values()])) for m in matches][:5],
+                "degree": 1.0 - max((m[1] for m in matches), default=0.0)}
+    text = _instantiate(cond, env, slots)
+    rel = agent.relations.get(cond.pred)
+    args = tuple(parse_literal(text).args)
+    key = tuple(const_value(a) for a in args)
+    degree = rel.facts.get(key) if rel is not None else None
+    return {"condition": text, "degree": degree}
+
+
+def _goal_explanation(agent, literal) -> dict | None:
+    negated = isinstance(literal, Negation)
+    inner = literal.literal if negated else literal
+    key = (negated, (inner.pred, *[const_value(a) if not isinstance(a, Var) else a.name for a in inner.args]))
+    for goal in agent.goals:
+        if goal.key == key:
+            definition = agent.program.goals[goal.source]
+            return {"goal": goal.text, "nominated_by": location(agent.program.path, definition.span),
+                    "conditions": [str(c) for c in definition.nominate], "base_priority": definition.priority,
+                    "degree": goal.degree, "priority": goal.priority, "satisfied": goal.satisfied,
+                    "computation": f"{definition.priority} x {goal.degree:.6g} = {goal.priority:.6g}"}
+    return None
+
+
+def why_not(agent, text: str) -> dict:
+    """For each clause of the literal's concept: the first condition that nothing passed."""
+    literal = parse_literal(text)
+    if isinstance(literal, Negation):
+        matches = agent.query(literal.literal)
+        return {"literal": str(literal), "holds": not matches,
+                "because": [format_literal((literal.pred, *b.values())) for b, _ in matches]}
+    program = agent.program
+    clauses = []
+    for index, clause in enumerate(program.concepts):
+        if clause.name != literal.pred or len(clause.head.args) != len(literal.args):
+            continue
+        inputs = _head_inputs(clause, literal)
+        where = location(program.path, clause.span)
+        if inputs is None:
+            clauses.append({"clause": index, "where": where, "failed": f"head {clause.head} does not unify with {literal}"})
+            continue
+        plan, found = _derivations(agent, clause, inputs, probe=True)
+        if found:
+            threshold = clause.threshold if clause.threshold is not None else program.options.threshold
+            best = max((agent.inference.combine(d["axes"]) if agent.inference.is_continuous(clause.name) else 1.0)
+                       for d in found)
+            clauses.append({"clause": index, "where": where, "failed": None if best > threshold else
+                            f"degree {best:.6g} is not above the threshold {threshold}", "degree": best})
+            continue
+        failed = None
+        for k, op in enumerate(plan.ops):
+            if plan.counts[k] > 0 and plan.counts[k + 1] == 0:
+                failed = {"kind": op.kind, "condition": str(op.node)}
+                break
+        if failed is None and plan.ops and plan.counts[0] == 0:
+            failed = {"kind": plan.ops[0].kind, "condition": str(plan.ops[0].node)}
+        clauses.append({"clause": index, "where": where, "failed": failed})
+    believed = bool(agent.query(literal))
+    return {"literal": str(literal), "believed": believed, "clauses": clauses,
+            "defined": any(c.name == literal.pred for c in program.concepts)}
+
+
+__all__ = ["explain", "why_not", "condition_vars"]

@@ -1,0 +1,202 @@
+"""Reactive goal management: nomination, priorities, retraction and the record of retracted goals.
+
+Contract (semantics.md §4): :class:`Nominator` compiles each long-term goal's conditions into a
+plan; ``nominate(relations)`` returns this cycle's short-term goals, one per distinct instantiated
+literal (highest priority kept), in priority order (ties: the long-term goal's program order,
+then the bindings' order). A variable the conditions do not bind stays a variable (``"?x"``).
+:class:`GoalMemory` compares each cycle's goals with the last cycle's to give each a status
+(``nominated``, ``kept``, ``retracted``) and keeps a :class:`GoalRecord` per instance that
+survives retraction and is reused when the instance is nominated again.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from ..lang.ir import GoalDef, Literal, Negation, Program, Var
+from .functions import UNBOUND
+from .plan import Body, Context, compile_plan
+from .store import Relation
+from .values import const_value, format_literal, sort_key
+
+SATISFIED_DEGREE = 1.0 - 1e-9
+
+
+def is_var(value: Any) -> bool:
+    return isinstance(value, str) and value.startswith("?")
+
+
+@dataclass
+class Goal:
+    """A short-term goal: an instantiated literal with its priority, degree and status."""
+
+    literal: tuple
+    negated: bool
+    priority: float
+    degree: float
+    satisfied: bool = False
+    status: str = "nominated"
+    since: int = 0
+    source: int = 0  # index of the long-term goal in the program
+
+    @property
+    def key(self) -> tuple:
+        return (self.negated, self.literal)
+
+    @property
+    def text(self) -> str:
+        return format_literal(self.literal, self.negated)
+
+    def as_dict(self) -> dict:
+        return {"goal": self.text, "priority": self.priority, "degree": self.degree, "satisfied": self.satisfied,
+                "status": self.status, "since": self.since}
+
+
+@dataclass
+class GoalRecord:
+    """What is remembered of one goal instance, across retractions."""
+
+    first: int
+    last: int
+    nominations: int = 1  # how many separate runs of nomination it has had
+    cycles: int = 0  # cycles it was nominated in total
+    path: Any = None  # the skill path it last used (a skills.Path)
+    since: int = 0  # first cycle of the current (or last) run of nominations
+
+    def as_dict(self) -> dict:
+        return {"first": self.first, "last": self.last, "nominations": self.nominations, "cycles": self.cycles,
+                "since": self.since}
+
+
+def matches_literal(relation: Relation | None, args: tuple) -> list[tuple]:
+    """Beliefs of one predicate matching ``args`` (``"?x"`` matches anything, repeated ones alike)."""
+    if relation is None or not relation.facts:
+        return []
+    if not any(is_var(a) for a in args):
+        return [args] if args in relation.facts else []
+    out = []
+    for fact in relation.facts:
+        seen: dict[str, Any] = {}
+        ok = True
+        for a, v in zip(args, fact):
+            if is_var(a):
+                if seen.setdefault(a, v) != v:
+                    ok = False
+                    break
+            elif a != v:
+                ok = False
+                break
+        if ok:
+            out.append(fact)
+    return out
+
+
+def is_satisfied(relations: dict[str, Relation], pred: str, args: tuple, negated: bool) -> bool:
+    """A goal holds when a belief matches it with degree 1; a negated goal when none matches."""
+    relation = relations.get(pred)
+    found = matches_literal(relation, args)
+    if negated:
+        return not found
+    return any(relation.facts[f] >= SATISFIED_DEGREE for f in found)
+
+
+class Nominator:
+    """The compiled long-term goal memory."""
+
+    def __init__(self, program: Program, ctx: Context, combine, is_continuous) -> None:
+        self.defs = program.goals
+        self.ctx = ctx
+        self.plans = []
+        self._found: list = []
+        for index, goal in enumerate(program.goals):
+            literal = goal.head.literal if isinstance(goal.head, Negation) else goal.head
+            names = tuple(t.name for t in literal.args if isinstance(t, Var))
+            body = Body(relations=goal.nominate, tolerance=program.options.tolerance)
+            plan = compile_plan(body, (), ctx, self._finish(index, goal, literal, combine, is_continuous),
+                                is_continuous, extra_vars=names)
+            self.plans.append(plan)
+
+    def _finish(self, index: int, goal: GoalDef, literal: Literal, combine, is_continuous):
+        graded = any(is_continuous(c.pred) for c in goal.nominate)
+
+        def finish(plan):
+            getters = [(plan.slots[t.name], t.name) if isinstance(t, Var) else (None, const_value(t)) for t in literal.args]
+            axes = plan.axes
+            found = self._found
+
+            def emit(env):
+                args = []
+                for slot, x in getters:
+                    if slot is None:
+                        args.append(x)
+                    else:
+                        value = env[slot]
+                        args.append(x if value is UNBOUND else value)
+                degree = combine(axes) if graded else 1.0
+                if degree > 0.0:
+                    found.append((index, tuple(args), degree))
+            return emit
+        return finish
+
+    def nominate(self, relations: dict[str, Relation]) -> list[Goal]:
+        """This cycle's short-term goals, in priority order."""
+        self._found.clear()
+        for plan in self.plans:
+            plan.run()
+        best: dict[tuple, Goal] = {}
+        for index, args, degree in self._found:
+            goal_def = self.defs[index]
+            negated = isinstance(goal_def.head, Negation)
+            pred = goal_def.name
+            priority = goal_def.priority * degree
+            key = (negated, (pred, *args))
+            old = best.get(key)
+            if old is None or priority > old.priority:
+                best[key] = Goal((pred, *args), negated, priority, degree, source=index)
+        goals = sorted(best.values(), key=lambda g: (-g.priority, g.source, sort_key(g.literal[1:])))
+        for g in goals:
+            g.satisfied = is_satisfied(relations, g.literal[0], g.literal[1:], g.negated)
+        return goals
+
+
+@dataclass
+class GoalMemory:
+    """Short-term goals across cycles, with the retained record of every instance ever nominated."""
+
+    current: dict[tuple, Goal] = field(default_factory=dict)
+    history: dict[tuple, GoalRecord] = field(default_factory=dict)
+
+    def update(self, goals: list[Goal], cycle: int) -> list[Goal]:
+        """Set statuses and records; return this cycle's goals followed by the ones retracted now."""
+        previous = self.current
+        now: dict[tuple, Goal] = {}
+        for g in goals:
+            record = self.history.get(g.key)
+            if g.key in previous:
+                g.status = "kept"
+                record.last = cycle
+                record.cycles += 1
+            else:
+                g.status = "nominated"
+                if record is None:
+                    record = self.history[g.key] = GoalRecord(first=cycle, last=cycle, cycles=1, since=cycle)
+                else:
+                    record.nominations += 1
+                    record.last = cycle
+                    record.cycles += 1
+                    record.since = cycle
+            g.since = record.since
+            now[g.key] = g
+        retracted = []
+        for key, old in previous.items():
+            if key not in now:
+                gone = Goal(old.literal, old.negated, old.priority, old.degree, old.satisfied, "retracted",
+                            old.since, old.source)
+                retracted.append(gone)
+        self.current = now
+        return list(goals) + retracted
+
+    def retracted(self) -> dict[tuple, GoalRecord]:
+        """Records of instances not nominated now."""
+        return {k: r for k, r in self.history.items() if k not in self.current}
