@@ -149,13 +149,13 @@ class Traffic:
         key = all_path * BIG + all_s
         order = np.argsort(key, kind="stable")
         sp = all_path[order]
-        same = np.r_[sp[1:] == sp[:-1], False]
+        same = np.concatenate((sp[1:] == sp[:-1], (False,)))
         leader = np.full(len(key), -1, dtype=np.int64)
         leader[order[:-1][same[:-1]]] = order[1:][same[:-1]]
         leader = leader[:n]
         # first entity on each path, for cars whose leader is on the next path
         first = np.full(city.n_paths, -1, dtype=np.int64)
-        starts = np.r_[True, sp[1:] != sp[:-1]]
+        starts = np.concatenate(((True,), sp[1:] != sp[:-1]))
         first[sp[starts]] = order[starts]
         conn = city.lane_conn[np.where(on_lane, self.path, 0), self.turn]
         nxt = np.where(on_lane, conn, city.path_out[self.path])

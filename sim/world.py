@@ -196,11 +196,11 @@ class World:
                     paths.append(city.lane_id[ctx.where, ctx.d, ln]); ss.append(ctx.along); like.append(True)
         pp, ps = self.peds.obstacles()
         n_a = len(paths)
-        path = np.r_[np.array(paths, dtype=np.int64), pp]
-        s = np.r_[np.array(ss, dtype=float), ps]
-        v = np.r_[np.full(n_a, self.agent.v), np.zeros(len(pp))]
-        hl = np.r_[np.full(n_a, A_LEN / 2), np.full(len(pp), 0.5)]
-        return path, s, v, hl, np.r_[np.array(like, dtype=bool), np.zeros(len(pp), dtype=bool)]
+        path = np.concatenate((np.array(paths, dtype=np.int64), pp))
+        s = np.concatenate((np.array(ss, dtype=float), ps))
+        v = np.concatenate((np.full(n_a, self.agent.v), np.zeros(len(pp))))
+        hl = np.concatenate((np.full(n_a, A_LEN / 2), np.full(len(pp), 0.5)))
+        return path, s, v, hl, np.concatenate((np.array(like, dtype=bool), np.zeros(len(pp), dtype=bool)))
 
     def _occupied_keys(self):
         return np.r_[self.traffic.keys(), self._agent_lane_key()]
@@ -209,12 +209,13 @@ class World:
         tr, pd, car = self.traffic, self.peds, self.agent
         n = tr.n
         alive = np.nonzero((pd.mode != DEAD) & (pd.mode != HIDDEN))[0]
-        xs = np.r_[tr.x, car.cx, pd.x[alive]]
-        ys = np.r_[tr.y, car.cy, pd.y[alive]]
+        xs = np.concatenate((tr.x, (car.cx,), pd.x[alive]))
+        ys = np.concatenate((tr.y, (car.cy,), pd.y[alive]))
         i, j = near_pairs(xs, ys, 5.0)
         if len(i):
-            hs = np.r_[tr.hdg, car.theta]
-            cc = j <= n                                        # car-car (agent is index n)
+            hs = np.concatenate((tr.hdg, (car.theta,)))
+            # car-car (agent is index n); bodies can only touch within a diagonal (4.85 m)
+            cc = (j <= n) & (np.hypot(xs[i] - xs[j], ys[i] - ys[j]) < 4.9)
             a, b = i[cc], j[cc]
             if len(a):
                 hit = boxes_overlap(xs[a], ys[a], hs[a], 2 * HALF_LEN, CAR_W,
