@@ -1,0 +1,235 @@
+"""``icarus run PROGRAM``: drive an agent in the city and tell what happened, cycle by cycle.
+
+Output: a readable account on stdout in the spirit of the paper's narratives -- goals as they are
+nominated (``+``) and retracted (``-``) with their priorities, the actions executed and the goal
+each served, notable world events -- then a summary (cycles, distance, collisions, pedestrians
+hit, red lights run, cycles per second). ``--quiet`` prints only the summary (with a progress bar
+on stderr when it is a terminal); ``-v`` prints every cycle's goals and actions.
+
+``--trace-json FILE`` writes the JSON-lines trace (header, one line per cycle with the world
+snapshot, summary); an existing file is never overwritten unless ``--force`` is given. The trace
+holds no timings, so the same program, scenario and seed give byte-identical traces.
+
+Exit codes: 0 done; 1 the program or the scenario has errors (a clear message, no traceback);
+2 usage or I/O problems (such as an existing trace file without ``--force``).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import click
+
+from . import cli
+
+DEFAULT_CYCLES = 1000
+TIMINGS = ("cycles-per-second", "agent-seconds", "sim-seconds")  # kept out of the trace: it must be reproducible
+
+
+@cli.command()
+@click.argument("program", type=click.Path(dir_okay=False))
+@click.option("--scenario", default="default", show_default=True, metavar="NAME|FILE",
+              help="A shipped scenario (default, cruiser, ambulance) or a scenario .toml file.")
+@click.option("--seed", type=click.IntRange(min=0), default=None, help="Random seed (default: the scenario's).")
+@click.option("--cycles", type=click.IntRange(min=1), default=DEFAULT_CYCLES, show_default=True,
+              help="How many cycles (0.1 s ticks) to run.")
+@click.option("--trace-json", "trace_path", type=click.Path(dir_okay=False), default=None,
+              help="Write the JSON-lines trace to this file (`-` for stdout, which silences the account).")
+@click.option("--force", is_flag=True, help="Overwrite an existing trace file.")
+@click.option("-q", "--quiet", is_flag=True, help="Only the summary (and a progress bar on a terminal).")
+@click.option("-v", "--verbose", count=True, help="Every cycle's goals and actions (-vv: also the beliefs count).")
+def run(program: str, scenario: str, seed: int | None, cycles: int, trace_path: str | None, force: bool,
+        quiet: bool, verbose: int) -> None:
+    """Run PROGRAM in the city simulator and narrate the run."""
+    import sim
+
+    import icarus
+
+    from .. import drive as driving
+    from ..runtime.trace import TraceWriter
+
+    loaded = _load_program(program, icarus)
+    try:
+        world = driving.open_world(scenario, seed)
+    except sim.ScenarioError as error:
+        click.echo(f"icarus run: scenario error: {error}", err=True)
+        sys.exit(1)
+
+    trace_file = _open_trace(trace_path, force)
+    to_stdout = trace_path == "-"
+    out = _Narrator(quiet=quiet or to_stdout, verbose=verbose)
+    try:
+        session = driving.Drive(loaded, world)
+    except icarus.ProgramError as error:
+        _report_program_error(error)
+    writer = TraceWriter(trace_file) if trace_file is not None else None
+    if writer is not None:
+        writer.header(program=str(program), scenario=world.config["name"], seed=world.config["seed"],
+                      config=world.config, map=world.map_data())
+    out.start(program, world, cycles)
+    try:
+        with _progress(cycles, enabled=quiet and not to_stdout and sys.stderr.isatty()) as bar:
+            for _ in range(cycles):
+                outcome = session.cycle()
+                if writer is not None:
+                    writer.cycle(outcome.record)
+                out.cycle(outcome)
+                bar.update(1)
+    finally:
+        figures = driving.summary(session)
+        if writer is not None:
+            writer.summary(**{k: v for k, v in figures.items() if k not in TIMINGS})
+            if trace_file is not sys.stdout:
+                trace_file.close()
+    out.summary(figures, stream_err=to_stdout)
+
+
+# ---------------------------------------------------------------------------- loading
+
+
+def _load_program(path: str, icarus):
+    if not Path(path).exists():
+        click.echo(f"icarus run: {path}: no such file", err=True)
+        sys.exit(2)
+    try:
+        return icarus.load(path)
+    except icarus.ProgramError as error:
+        _report_program_error(error)
+
+
+def _report_program_error(error) -> None:
+    try:
+        from ..lang.render import render_all_text
+        text = render_all_text(error.diagnostics)
+    except Exception:  # the renderer is optional for this message; the summary line always works
+        text = str(error)
+    click.echo(text.rstrip("\n"), err=True)
+    click.echo("icarus run: the program has errors; nothing was run (see `icarus check`)", err=True)
+    sys.exit(1)
+
+
+def _open_trace(path: str | None, force: bool):
+    if path is None:
+        return None
+    if path == "-":
+        return sys.stdout
+    target = Path(path)
+    if target.exists() and not force:
+        click.echo(f"icarus run: {path} exists; use --force to overwrite it", err=True)
+        sys.exit(2)
+    try:
+        return open(target, "w", encoding="utf-8")
+    except OSError as error:
+        click.echo(f"icarus run: cannot write {path}: {error.strerror or error}", err=True)
+        sys.exit(2)
+
+
+class _NoBar:
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+    def update(self, n: int) -> None:
+        pass
+
+
+def _progress(total: int, enabled: bool):
+    if not enabled:
+        return _NoBar()
+    return click.progressbar(length=total, label="driving", file=sys.stderr)
+
+
+# ---------------------------------------------------------------------------- narration
+
+
+def _number(value) -> str:
+    if isinstance(value, float):
+        return f"{value:.3g}" if abs(value) < 100 else f"{value:.0f}"
+    return str(value)
+
+
+def _action_text(action) -> str:
+    if isinstance(action, dict):
+        name = action.get("action") or action.get("name", "?")
+        args = action.get("args", [])
+    else:
+        name, args = action[0], action[1]
+    return "(" + " ".join([str(name), *(_number(a) for a in args)]) + ")"
+
+
+def _action_goal(action) -> str:
+    return action.get("goal", "") if isinstance(action, dict) else ""
+
+
+QUIET_EVENTS = {"light"}  # lights change everywhere all the time; -v shows them
+
+
+class _Narrator:
+    """Prints the account of a run."""
+
+    def __init__(self, quiet: bool, verbose: int) -> None:
+        self.quiet = quiet
+        self.verbose = verbose
+        self._last_actions: list[str] = []
+
+    def start(self, program: str, world, cycles: int) -> None:
+        if self.quiet:
+            return
+        c = world.config
+        click.echo(f"icarus run {program}: scenario {c['name']} (seed {c['seed']}), {cycles} cycles of {c['sim']['tick']:g} s")
+        if c.get("description"):
+            click.echo(f"  {c['description']}")
+
+    def cycle(self, outcome) -> None:
+        if self.quiet:
+            return
+        record, changes = outcome.record, outcome.changes
+        lines: list[str] = []
+        for event in record.get("events", []):
+            kind = event.get("kind", "") if isinstance(event, dict) else ""
+            if kind in QUIET_EVENTS and not self.verbose:
+                continue
+            text = event.get("text", str(event)) if isinstance(event, dict) else str(event)
+            lines.append(f"  ! {text}")
+        for goal in changes.nominated:
+            lines.append(f"  + nominated {goal['goal']} at priority {_number(goal['priority'])}")
+        for name, before, after in changes.reprioritised:
+            lines.append(f"  ~ {name}: priority {_number(before)} -> {_number(after)}")
+        for name in changes.retracted:
+            lines.append(f"  - retracted {name}")
+        actions = [f"{_action_text(a)} for {_action_goal(a)}" if _action_goal(a) else _action_text(a)
+                   for a in record.get("actions", [])]
+        names = [a.split(" ")[0] for a in actions]
+        if self.verbose:
+            goals = ", ".join(f"{g['goal']} {_number(g['priority'])}{' (satisfied)' if g.get('satisfied') else ''}"
+                              for g in record.get("goals", []))
+            lines.append(f"  goals: {goals or 'none'}")
+            lines.append(f"  actions: {'; '.join(actions) or 'none'}")
+        elif names != self._last_actions and actions:
+            lines.append(f"  does {'; '.join(actions)}")
+        self._last_actions = names
+        if lines:
+            agent = record.get("world", {}).get("agent", {})
+            speed = agent.get("speed")
+            head = f"cycle {record['cycle']}" + (f"  (speed {speed:.1f} m/s)" if isinstance(speed, (int, float)) else "")
+            click.echo(head)
+            for line in lines:
+                click.echo(line)
+
+    def summary(self, figures: dict, stream_err: bool = False) -> None:
+        lines = [
+            "summary:",
+            f"  cycles             {figures['cycles']}  ({figures['simulated-seconds']:.1f} s simulated)",
+            f"  distance           {figures['distance']:.0f} m  (average speed {figures['average-speed']:.1f} m/s)",
+            f"  collisions         {figures['collisions']}",
+            f"  pedestrians hit    {figures['pedestrians-hit']}",
+            f"  red lights run     {figures['red-lights-run']}",
+            f"  stop signs rolled  {figures['stop-signs-run']}",
+            f"  cycles per second  {figures['cycles-per-second']:.0f}  (agent {figures['agent-seconds']:.2f} s, "
+            f"simulator {figures['sim-seconds']:.2f} s)",
+        ]
+        for line in lines:
+            click.echo(line, err=stream_err)
