@@ -63,6 +63,7 @@ def strata(program: Program) -> Strata:
     stack: list[str] = []
     components: list[tuple[str, ...]] = []
     counter = 0
+    order = {n: k for k, n in enumerate(names)}  # built once: per component it made strata() quadratic
     for root in names:
         if root in index:
             continue
@@ -91,7 +92,6 @@ def strata(program: Program) -> Strata:
                     comp.append(member)
                     if member == node:
                         break
-                order = {n: k for k, n in enumerate(names)}
                 components.append(tuple(sorted(comp, key=order.__getitem__)))
             if work:
                 parent = work[-1][0]

@@ -67,7 +67,7 @@ class _ToSExpr(Transformer):
 @lru_cache(maxsize=1)
 def _parser() -> Lark:
     grammar = resources.files(__package__).joinpath("sexpr.lark").read_text(encoding="utf-8")
-    return Lark(grammar, parser="lalr", lexer="basic", propagate_positions=True, transformer=_ToSExpr(), maybe_placeholders=False)
+    return Lark(grammar, parser="lalr", lexer="basic", transformer=_ToSExpr(), maybe_placeholders=False)
 
 
 @lru_cache(maxsize=1)
@@ -81,12 +81,54 @@ def read(source: Source, sink: DiagnosticSink) -> list[SExpr] | None:
     if len(source.text) > MAX_SOURCE_CHARS:
         sink.error("E0003", f"file is too large to be a program ({len(source.text):,} characters; the limit is {MAX_SOURCE_CHARS:,})", None)
         return None
-    try:
+    forms = _read_fast(source.text)
+    if forms is not None:
+        return forms
+    try:  # the text has a problem (or is unusual): the LALR parser finds and classifies it
         forms = _parser().parse(source.text)
     except UnexpectedInput as error:
         _report(source, sink, error)
         return None
     return forms
+
+
+def _read_fast(text: str) -> list[SExpr] | None:
+    """Build the forms from Lark's token stream with a stack; None on any irregularity.
+
+    The same structure the LALR parser builds, several times faster on well-formed programs
+    (the parser's tree builder dominated load time). Errors are left to the parser's path.
+    """
+    convert = _ToSExpr()
+    levels: list[list] = [[]]
+    opens: list[Token] = []
+    try:
+        for token in _lexer().lex(text):
+            kind = token.type
+            if kind == "LPAR":
+                opens.append(token)
+                levels.append([])
+                continue
+            if kind == "QUOTE":
+                levels[-1].append(token)
+                continue
+            if kind == "RPAR":
+                if not opens or (levels[-1] and isinstance(levels[-1][-1], Token)):
+                    return None
+                items = levels.pop()
+                datum = convert.list([opens.pop(), *items, token])
+            elif kind == "ATOM":
+                datum = convert.ATOM(token)
+            else:
+                datum = convert.STRING(token)
+            level = levels[-1]
+            while level and isinstance(level[-1], Token):
+                datum = convert.quoted([level.pop(), datum])
+            level.append(datum)
+    except UnexpectedInput:
+        return None
+    if opens or (levels[0] and isinstance(levels[0][-1], Token)):
+        return None
+    return levels[0]
 
 
 def _report(source: Source, sink: DiagnosticSink, error: UnexpectedInput) -> None:
