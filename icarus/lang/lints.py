@@ -46,7 +46,7 @@ def _unused_concepts(program: Program, sink: DiagnosticSink) -> None:
 
 
 def _unreachable_skills(program: Program, sink: DiagnosticSink) -> None:
-    """Skills whose head no goal reaches, directly or through the subgoals of reachable skills."""
+    """Skills whose head no goal reaches, directly or through the subgoals or start conditions of reachable skills."""
     reachable = {_pred(g.head) for g in program.goals}
     frontier = list(reachable)
     by_head: dict[str, list] = {}
@@ -55,7 +55,7 @@ def _unreachable_skills(program: Program, sink: DiagnosticSink) -> None:
     while frontier:
         name = frontier.pop()
         for skill in by_head.get(name, ()):
-            for sub in skill.subgoals:
+            for sub in (*skill.subgoals, *skill.start):  # the problem solver chains on start conditions
                 if _pred(sub) not in reachable:
                     reachable.add(_pred(sub))
                     frontier.append(_pred(sub))
