@@ -1,4 +1,5 @@
 """Registers every subcommand module with the ``icarus`` group (one import per command)."""
 from . import check  # noqa: F401
 from . import view  # noqa: F401
+from . import repl  # noqa: F401
 from . import run  # noqa: F401

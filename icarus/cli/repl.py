@@ -1,0 +1,124 @@
+"""``icarus repl PROGRAM [--scenario NAME|FILE|none] [--seed N]``: an interactive session.
+
+The interpreter is :class:`icarus.inspect.session.Session`; this module only reads input and
+prints answers. With a terminal it uses prompt_toolkit (line editing, history in the user's data
+directory, completion of commands and concept names, continuation while parentheses are open);
+when input is piped it reads plain lines, joining them until each s-expression is closed, and
+prints only the answers, so sessions can be scripted. Exit code 0 at :quit or end of input, 2 when
+the program file cannot be read or the options are wrong.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+import click
+
+from . import cli
+from ..inspect.session import EmptyEnvironment, Factories, Session, needs_more
+
+
+def history_path() -> Path:
+    """``$XDG_DATA_HOME/icarus/history`` (default ``~/.local/share/icarus/history``): never the repo."""
+    base = os.environ.get("XDG_DATA_HOME") or os.path.join(os.path.expanduser("~"), ".local", "share")
+    return Path(base) / "icarus" / "history"
+
+
+def _factories(program: str, scenario: str, seed: int) -> Factories:
+    from ..lang.loader import check_file
+    from .check import _Environments   # the environments `icarus check` knows (their vocabularies)
+
+    environments = _Environments()
+
+    def load():
+        return check_file(program, None, environments)
+
+    def environment():
+        if scenario.lower() == "none":
+            return EmptyEnvironment()
+        import sim
+        return sim.load_scenario(scenario, seed=seed)
+
+    def agent(prog, env):
+        from .. import Agent
+        return Agent(prog, env)
+
+    return Factories(load, environment, agent)
+
+
+@cli.command()
+@click.argument("program", type=click.Path(dir_okay=False))
+@click.option("--scenario", default="default", show_default=True,
+              help="City scenario name or .toml file; `none` for an environment without percepts.")
+@click.option("--seed", type=int, default=0, show_default=True, help="The scenario's random seed.")
+def repl(program: str, scenario: str, seed: int) -> None:
+    """Explore a program interactively: query beliefs, step cycles, ask why (and why not)."""
+    if not Path(program).is_file():
+        click.echo(f"icarus repl: cannot read {program}: no such file", err=True)
+        sys.exit(2)
+    session = Session(_factories(program, scenario, seed))
+    interactive = sys.stdin.isatty() and sys.stdout.isatty()
+    if interactive:
+        _interactive(session)
+    else:
+        _piped(session)
+
+
+def _show(text: str) -> None:
+    if text:
+        click.echo(text)
+
+
+def _piped(session: Session) -> None:
+    """Read stdin line by line; a query may span lines while its parentheses are open."""
+    _show(session.greeting)
+    pending = ""
+    for line in sys.stdin:
+        pending += line
+        if needs_more(pending):
+            continue
+        _show(session.handle(pending))
+        pending = ""
+        if session.done:
+            return
+    if pending.strip():
+        _show(f"error: input ended inside an unclosed `(`: {pending.strip()[:60]}")
+
+
+def _interactive(session: Session) -> None:
+    from prompt_toolkit import PromptSession
+    from prompt_toolkit.completion import WordCompleter
+    from prompt_toolkit.history import FileHistory, InMemoryHistory
+    from prompt_toolkit.key_binding import KeyBindings
+
+    path = history_path()
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        history = FileHistory(str(path))
+    except OSError:
+        history = InMemoryHistory()
+    keys = KeyBindings()
+
+    @keys.add("enter")
+    def _enter(event) -> None:
+        buffer = event.current_buffer
+        if needs_more(buffer.text):
+            buffer.insert_text("\n")
+        else:
+            buffer.validate_and_handle()
+
+    completer = WordCompleter(lambda: session.names(), sentence=False,
+                              pattern=__import__("re").compile(r"[:\w*?-]+"))
+    prompt = PromptSession(history=history, completer=completer, key_bindings=keys, multiline=True,
+                           prompt_continuation=lambda width, line, wrap: "." * (width - 1) + " ")
+    _show(session.greeting)
+    while not session.done:
+        try:
+            text = prompt.prompt(session.prompt)
+        except KeyboardInterrupt:
+            continue             # Ctrl-C at the prompt clears the line
+        except EOFError:
+            break                # Ctrl-D leaves
+        _show(session.handle(text))

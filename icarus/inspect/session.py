@@ -1,0 +1,351 @@
+"""The REPL's command interpreter: one line (or one balanced s-expression) in, text out.
+
+Contract: a :class:`Session` holds a loaded program, its environment and an agent built from them
+without running a cycle. :meth:`Session.handle` takes one complete input and returns the text to
+show; it never raises for anything the user typed and never prints, so the interpreter can be
+driven by tests and by piped input exactly as by a terminal. :func:`needs_more` says whether an
+input still has open parentheses (the terminal front end then continues the line).
+
+Inputs: a bare s-expression is a query against the current beliefs; ``:command args`` runs a
+command (see :data:`HELP`). A program with errors still gives a session: the diagnostics are shown,
+every command but ``:reload``, ``:help`` and ``:quit`` says that no agent exists, and ``:reload``
+tries again. The session knows nothing of the simulator: the CLI hands it factories.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Callable
+
+from ..lang.loader import CheckResult
+from ..lang.render import render_text
+from ..lang.source import Source
+from . import present
+
+COMMANDS = (":step", ":run", ":goals", ":beliefs", ":percepts", ":path", ":why", ":whynot",
+            ":trace", ":reload", ":help", ":quit")
+RUN_LIMIT = 10_000  # :run without a count stops here at the latest (or at Ctrl-C)
+
+HELP = """\
+(pred arg ...)      query the current beliefs: each binding with its degree; (not ...) works too
+:step [n]           run n cycles (default 1)
+:run [n]            run n cycles (default: until Ctrl-C or %d cycles); Ctrl-C stops cleanly
+:goals              short-term goals: priority, degree, satisfied, since which cycle
+:beliefs [pattern]  all beliefs, those of one predicate (a name), or those matching (pred ...)
+:percepts [type]    this cycle's percepts, optionally of one type
+:path               the skill paths chosen last cycle and their actions
+:why LITERAL        how a belief or goal was derived: clause, percepts, sub-beliefs, degrees
+:whynot LITERAL     which condition failed first, and by how much for a graded test
+:trace on|off       print goals and actions after every cycle
+:reload             reload the program file and rebuild the agent and its environment
+:help               this text
+:quit               leave (Ctrl-D too)""" % RUN_LIMIT
+
+
+def needs_more(text: str) -> bool:
+    """True while ``text`` has more ``(`` than ``)`` outside strings and ``;`` comments."""
+    depth, in_string, escaped, comment = 0, False, False, False
+    for ch in text:
+        if comment:
+            comment = ch != "\n"
+        elif in_string:
+            if escaped:
+                escaped = False
+            elif ch == "\\":
+                escaped = True
+            elif ch == '"':
+                in_string = False
+        elif ch == '"':
+            in_string = True
+        elif ch == ";":
+            comment = True
+        elif ch == "(":
+            depth += 1
+        elif ch == ")":
+            depth -= 1
+    return depth > 0 or in_string
+
+
+@dataclass
+class Factories:
+    """How a session (re)builds its parts: load the program, make a fresh environment, make an agent."""
+
+    load: Callable[[], CheckResult]
+    environment: Callable[[], Any]
+    agent: Callable[[Any, Any], Any]
+
+
+class Session:
+    """A REPL session over one program file (see module docstring)."""
+
+    def __init__(self, factories: Factories) -> None:
+        self.factories = factories
+        self.agent: Any = None
+        self.program: Any = None
+        self.tracing = False
+        self.done = False
+        self.cycles_run = 0
+        self.greeting = self._build()
+
+    # ------------------------------------------------------------------ building
+    def _build(self) -> str:
+        """Load the program and build environment and agent; return what to tell the user."""
+        self.agent, self.cycles_run = None, 0
+        result = self.factories.load()
+        shown = [render_text(d, result.source) for d in result.diagnostics]
+        if not result.ok:
+            self.program = result.program
+            shown.append("the program has errors: no agent; fix the file and :reload")
+            return "\n\n".join(shown)
+        self.program = result.program
+        try:
+            environment = self.factories.environment()
+            self.agent = self.factories.agent(result.program, environment)
+        except Exception as error:     # a scenario or agent that cannot be built: say so, stay open
+            shown.append(f"error: cannot build the agent: {_message(error)}")
+            return "\n\n".join(shown)
+        concepts = len({c.head.pred for c in result.program.concepts})
+        shown.append(f"loaded {result.program.path}: {concepts} concepts, {len(result.program.skills)} skill "
+                     f"clauses, {len(result.program.goals)} goals; no cycle run yet (:step, :help)")
+        return "\n\n".join(shown)
+
+    @property
+    def prompt(self) -> str:
+        return f"icarus[{self.cycle}]> " if self.agent is not None else "icarus[no agent]> "
+
+    @property
+    def cycle(self) -> int:
+        value = getattr(self.agent, "cycle", None)
+        return value if isinstance(value, int) else self.cycles_run
+
+    def names(self) -> list[str]:
+        """Words worth completing: commands, concept and goal predicates, percept types."""
+        words = set(COMMANDS)
+        if self.program is not None:
+            words |= {c.head.pred for c in self.program.concepts}
+            words |= {getattr(g.head, "pred", "") for g in self.program.goals} - {""}
+        return sorted(words)
+
+    # ------------------------------------------------------------------ dispatch
+    def handle(self, text: str) -> str:
+        """Answer one complete input (see module docstring); never raises."""
+        text = text.strip()
+        if not text or text.startswith(";"):
+            return ""
+        try:
+            if text.startswith("("):
+                return self._query(text)
+            if text.startswith(":"):
+                name, _, rest = text.partition(" ")
+                return self._command(name.lower(), rest.strip())
+            return f"error: `{text.split()[0]}` is neither a query nor a command (queries start with `(`, " \
+                   "commands with `:`; :help lists them)"
+        except KeyboardInterrupt:
+            return "interrupted"
+        except Exception as error:  # an error never ends the session
+            return _error_text(error, text)
+
+    def _command(self, name: str, rest: str) -> str:
+        handlers = {":help": lambda: HELP, ":quit": self._quit, ":exit": self._quit, ":reload": self._build,
+                    ":step": lambda: self._step(rest), ":run": lambda: self._run(rest),
+                    ":goals": self._goals, ":beliefs": lambda: self._beliefs(rest),
+                    ":percepts": lambda: self._percepts(rest), ":path": self._path,
+                    ":paths": self._path, ":why": lambda: self._why(rest), ":whynot": lambda: self._whynot(rest),
+                    ":trace": lambda: self._trace(rest)}
+        handler = handlers.get(name)
+        if handler is None:
+            from ..lang.diagnostics import did_you_mean
+            hint = did_you_mean(name, COMMANDS, "a command")
+            return f"error: unknown command `{name}`" + (f"; {hint}" if hint else "; :help lists the commands")
+        if self.agent is None and name not in (":help", ":quit", ":exit", ":reload"):
+            return "error: no agent (the program has errors); fix the file and :reload"
+        return handler()
+
+    def _quit(self) -> str:
+        self.done = True
+        return ""
+
+    # ------------------------------------------------------------------ running
+    def _count(self, rest: str, default: int | None) -> int | None:
+        if not rest:
+            return default
+        if not rest.isdigit() or int(rest) < 1:
+            raise UsageError(f"expected a positive number of cycles, got `{rest}`")
+        return int(rest)
+
+    def _step(self, rest: str) -> str:
+        return self._advance(self._count(rest, 1))
+
+    def _run(self, rest: str) -> str:
+        return self._advance(self._count(rest, None))
+
+    def _advance(self, count: int | None) -> str:
+        limit = RUN_LIMIT if count is None else count
+        lines: list[str] = []
+        done = 0
+        try:
+            while done < limit:
+                self.agent.step()
+                self.cycles_run += 1
+                done += 1
+                if self.tracing:
+                    lines.append(self._cycle_line())
+                if _finished(self.agent):
+                    lines.append("the scenario has ended")
+                    break
+        except KeyboardInterrupt:
+            lines.append(f"stopped by Ctrl-C after {done} cycle{'s' if done != 1 else ''}")
+        if not self.tracing or not lines:
+            lines.append(f"ran {done} cycle{'s' if done != 1 else ''}; now at cycle {self.cycle}")
+        return "\n".join(lines)
+
+    def _cycle_line(self) -> str:
+        goals = [f"{present.literal_text(g)} {present.number(present.field_of(g, 'priority'))}"
+                 for g in self.agent.goals]
+        record = getattr(self.agent, "last_record", None)
+        actions = [present.action_text(a) for a in (record.actions if record is not None else [])]
+        return f"cycle {self.cycle}: goals {'; '.join(goals) or 'none'} | actions {' '.join(actions) or 'none'}"
+
+    def _trace(self, rest: str) -> str:
+        if rest.lower() not in ("on", "off"):
+            raise UsageError(":trace takes on or off")
+        self.tracing = rest.lower() == "on"
+        return f"trace {'on' if self.tracing else 'off'}"
+
+    # ------------------------------------------------------------------ looking
+    def _query(self, text: str) -> str:
+        if self.agent is None:
+            return "error: no agent (the program has errors); fix the file and :reload"
+        unreadable = syntax_errors(text)
+        if unreadable:
+            return unreadable
+        answers = list(self.agent.query(text))
+        shown = present.answers_text(text, answers)
+        words = text.replace("(", " ").replace(")", " ").split()
+        pred = (words[1] if words[:1] == ["not"] and len(words) > 1 else words[0] if words else "").lower()
+        if not answers and self.cycles_run == 0:
+            shown += "\n  (no cycle has run yet, so there are no beliefs: :step perceives and infers)"
+        elif not answers and self.program is not None and pred not in self.program.concept_names():
+            types = {present.percept_type(p) for p in self.agent.percepts}
+            hint = f"; it is a percept type: :percepts {pred}" if pred in types else ""
+            shown += f"\n  (`{pred}` is not a concept of this program{hint})"
+        return shown
+
+    def _goals(self) -> str:
+        return present.goals_text(self.agent.goals)
+
+    def _beliefs(self, pattern: str) -> str:
+        if pattern.startswith("("):
+            answers = list(self.agent.query(pattern))
+            if not answers:
+                return f"nothing matches {pattern}"
+            return present.answers_text(pattern, answers)
+        beliefs = list(_values(self.agent.beliefs))
+        if pattern:
+            wanted = pattern.lower()
+            beliefs = [b for b in beliefs if _predicate(b) == wanted]
+            if not beliefs:
+                return f"no beliefs of `{wanted}`"
+        return present.beliefs_text(beliefs)
+
+    def _percepts(self, kind: str) -> str:
+        percepts = list(self.agent.percepts)
+        if not percepts and self.cycles_run == 0:
+            return "no percepts yet: the agent perceives when it runs a cycle (:step)"
+        if kind:
+            percepts = [p for p in percepts if present.percept_type(p) == kind.lower()]
+            if not percepts:
+                return f"no percepts of type `{kind}`"
+        return "\n".join(present.percept_text(p) for p in percepts) or "no percepts"
+
+    def _path(self) -> str:
+        record = getattr(self.agent, "last_record", None)
+        if record is None:
+            return "no cycle run yet (:step)"
+        return present.paths_text(record.paths, record.actions, getattr(self.program, "path", ""))
+
+    def _why(self, literal: str) -> str:
+        if not literal:
+            raise UsageError(":why takes a literal, e.g. :why (emergency me)")
+        unreadable = syntax_errors(literal)
+        if unreadable:
+            return unreadable
+        return present.explanation_text(self.agent.explain(literal))
+
+    def _whynot(self, literal: str) -> str:
+        if not literal:
+            raise UsageError(":whynot takes a literal, e.g. :whynot (okay-to-go me ?signal)")
+        unreadable = syntax_errors(literal)
+        if unreadable:
+            return unreadable
+        return present.why_not_text(self.agent.why_not(literal))
+
+
+class EmptyEnvironment:
+    """An environment with no percepts and no actions (``--scenario none``): for programs that
+    are not about driving, whose beliefs come from their own concepts alone."""
+
+    def percepts(self) -> list:
+        return []
+
+    def actions(self) -> dict:
+        return {}
+
+    def execute(self, name: str, args: tuple) -> None:
+        raise ValueError(f"the empty environment has no action {name}")
+
+    def advance(self) -> None:
+        return None
+
+
+class UsageError(ValueError):
+    """A command was given arguments it cannot take."""
+
+
+def syntax_errors(text: str) -> str:
+    """The front end's diagnostics for typed input that is not readable s-expression text
+    (rendered as ``<input>:line:col: error[CODE]: ...`` with the caret), else ''."""
+    from ..lang.diagnostics import DiagnosticSink
+    from ..lang.reader import read
+    source = Source("<input>", text)
+    sink = DiagnosticSink("<input>")
+    forms = read(source, sink)
+    if forms is not None and len(forms) > 1:
+        return f"error: one literal at a time, got {len(forms)} forms: {text.strip()}"
+    return "\n\n".join(render_text(d, source) for d in sink.items if d.is_error)
+
+
+def _values(beliefs: Any) -> Any:
+    return beliefs.values() if isinstance(beliefs, dict) and not _is_literal_map(beliefs) else beliefs
+
+
+def _is_literal_map(beliefs: dict) -> bool:
+    return bool(beliefs) and all(isinstance(v, (int, float)) for v in beliefs.values())
+
+
+def _predicate(belief: Any) -> str:
+    text = present.literal_text(belief)
+    return text.strip("() ").split(" ", 1)[0].lower()
+
+
+def _finished(agent: Any) -> bool:
+    done = getattr(agent, "finished", None)
+    return bool(done() if callable(done) else done)
+
+
+def _message(error: BaseException) -> str:
+    return str(error) or type(error).__name__
+
+
+def _error_text(error: Exception, text: str) -> str:
+    """An error in the usual diagnostic form when it carries diagnostics, else one line."""
+    diagnostics = getattr(error, "diagnostics", None)
+    if diagnostics:
+        source = Source("<input>", text)
+        return "\n\n".join(render_text(d, source if d.path in ("<input>", "<query>", "<string>") else None)
+                           for d in diagnostics)
+    if isinstance(error, UsageError):
+        return f"error: {error}"
+    where = getattr(error, "where", "")
+    kind = "error" if isinstance(error, (ValueError, LookupError, TypeError)) or where else "internal error"
+    return f"{kind}: {_message(error)}"
