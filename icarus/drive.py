@@ -78,11 +78,12 @@ class _TimedWorld:
 class Drive:
     """One agent driving in one simulated city."""
 
-    def __init__(self, program: Program, world: "sim.World", *, record_world: bool = True) -> None:
+    def __init__(self, program: Program, world: "sim.World", *, record_world: bool = True,
+                 record_beliefs: bool = False) -> None:
         self.program = program
         self.world = world
         self._timed = _TimedWorld(world)
-        self.agent = Agent(program, self._timed, record_world=record_world)
+        self.agent = Agent(program, self._timed, record_world=record_world, record_beliefs=record_beliefs)
         self.cycles = 0
         self.seconds = 0.0
         self._last_priorities: dict[str, float] = {}

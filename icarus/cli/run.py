@@ -36,11 +36,13 @@ TIMINGS = ("cycles-per-second", "agent-seconds", "sim-seconds")  # kept out of t
               help="How many cycles (0.1 s ticks) to run.")
 @click.option("--trace-json", "trace_path", type=click.Path(dir_okay=False), default=None,
               help="Write the JSON-lines trace to this file (`-` for stdout, which silences the account).")
+@click.option("--trace-beliefs", is_flag=True,
+              help="Also record every cycle's beliefs with their degrees in the trace (for `icarus plot --belief`).")
 @click.option("--force", is_flag=True, help="Overwrite an existing trace file.")
 @click.option("-q", "--quiet", is_flag=True, help="Only the summary (and a progress bar on a terminal).")
 @click.option("-v", "--verbose", count=True, help="Every cycle's goals and actions (-vv: also the beliefs count).")
-def run(program: str, scenario: str, seed: int | None, cycles: int, trace_path: str | None, force: bool,
-        quiet: bool, verbose: int) -> None:
+def run(program: str, scenario: str, seed: int | None, cycles: int, trace_path: str | None, trace_beliefs: bool,
+        force: bool, quiet: bool, verbose: int) -> None:
     """Run PROGRAM in the city simulator and narrate the run."""
     import sim
 
@@ -60,7 +62,7 @@ def run(program: str, scenario: str, seed: int | None, cycles: int, trace_path: 
     to_stdout = trace_path == "-"
     out = _Narrator(quiet=quiet or to_stdout, verbose=verbose)
     try:
-        session = driving.Drive(loaded, world)
+        session = driving.Drive(loaded, world, record_beliefs=trace_beliefs)
     except icarus.ProgramError as error:
         _report_program_error(error)
     writer = TraceWriter(trace_file) if trace_file is not None else None
