@@ -129,6 +129,46 @@ IMPLEMENTATIONS: dict[str, Callable] = {
 }
 
 
+_NUMBER_TYPES = (int, float)
+
+
+def _fast_compare(op: str, fa, fb):
+    """A two-argument comparison without the generic call's list building (the hot path)."""
+    compare = {"=": lambda a, b: a == b, "<": lambda a, b: a < b, "<=": lambda a, b: a <= b,
+               ">": lambda a, b: a > b, ">=": lambda a, b: a >= b, "/=": lambda a, b: a != b}[op]
+
+    def fast(env):
+        a = fa(env)
+        b = fb(env)
+        if type(a) not in _NUMBER_TYPES or type(b) not in _NUMBER_TYPES:
+            raise EvalFailure("comparison of a non-number")
+        return T if compare(a, b) else None
+    if op == "=":
+        def equal(env):
+            a = fa(env)
+            b = fb(env)
+            if type(a) not in _NUMBER_TYPES or type(b) not in _NUMBER_TYPES:
+                raise EvalFailure("comparison of a non-number")
+            return T if a == b else None
+        return equal
+    return fast
+
+
+def _fast_arith(op: str, fa, fb):
+    """Two-argument ``+ - *`` without the generic call's list building."""
+    def fast(env):
+        a = fa(env)
+        b = fb(env)
+        if type(a) not in _NUMBER_TYPES or type(b) not in _NUMBER_TYPES:
+            raise EvalFailure("arithmetic on a non-number")
+        if op == "+":
+            return a + b
+        if op == "-":
+            return a - b
+        return a * b
+    return fast
+
+
 def compile_expr(expr: Expr, slots: dict[str, int]) -> Callable[[list], Any]:
     """A closure evaluating ``expr`` against a slot list; raises :class:`EvalFailure` on failure."""
     if isinstance(expr, Const):
@@ -154,6 +194,10 @@ def compile_expr(expr: Expr, slots: dict[str, int]) -> Callable[[list], Any]:
                 raise EvalFailure(f"unknown function {name}")
             return unknown
         args = [compile_expr(a, slots) for a in expr.args]
+        if len(args) == 2 and expr.fn in ("=", "<", "<=", ">", ">=", "/="):
+            return _fast_compare(expr.fn, *args)
+        if len(args) == 2 and expr.fn in ("+", "-", "*"):
+            return _fast_arith(expr.fn, *args)
 
         def call(env):
             try:

@@ -353,7 +353,6 @@ def _percept_step(op: Op, bound: set[str], slots, pslot: int, earlier: list[int]
         else:
             binds.append((attr, slots[value.name]))
             seen.add(value.name)
-    wanted_attrs = tuple({a for a, _ in const_checks + raw_checks + bound_checks + binds + post_checks})
 
     def step(env):
         if key_fn is not None:
@@ -377,46 +376,43 @@ def _percept_step(op: Op, bound: set[str], slots, pslot: int, earlier: list[int]
                     continue
             attrs = p.attrs
             ok = True
-            for a in wanted_attrs:
-                if a not in attrs:
-                    ok = False
-                    break
-            if not ok:
-                continue
-            for a, v in const_checks:
-                if attrs[a] != v:
-                    ok = False
-                    break
-            if not ok:
-                continue
-            for a, s in bound_checks:
-                if attrs[a] != env[s]:
-                    ok = False
-                    break
-            if not ok:
-                continue
-            if raw_checks:
-                raw = p.raw
-                for a, v in raw_checks:
-                    if raw[a] != v:
+            try:
+                for a, v in const_checks:
+                    if attrs[a] != v:
                         ok = False
                         break
                 if not ok:
                     continue
-            if name_const is not _MISSING and p.name != name_const:
-                continue
-            if name_slot is not None and p.name != env[name_slot]:
+                for a, s in bound_checks:
+                    if attrs[a] != env[s]:
+                        ok = False
+                        break
+                if not ok:
+                    continue
+                if raw_checks:
+                    raw = p.raw
+                    for a, v in raw_checks:
+                        if raw[a] != v:
+                            ok = False
+                            break
+                    if not ok:
+                        continue
+                if name_const is not _MISSING and p.name != name_const:
+                    continue
+                if name_slot is not None and p.name != env[name_slot]:
+                    continue
+                for a, s in binds:
+                    env[s] = attrs[a]
+                for a, s in post_checks:
+                    if attrs[a] != env[s]:
+                        ok = False
+                        break
+                if not ok:
+                    continue
+            except KeyError:  # the percept lacks an attribute the pattern names: no match
                 continue
             if name_bind is not None:
                 env[name_bind] = p.name
-            for a, s in binds:
-                env[s] = attrs[a]
-            for a, s in post_checks:
-                if attrs[a] != env[s]:
-                    ok = False
-                    break
-            if not ok:
-                continue
             env[pslot] = p
             nxt(env)
     return step

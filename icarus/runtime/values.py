@@ -27,7 +27,7 @@ def canonical(value: Any) -> Any:
         return T
     if isinstance(value, str):
         return value.lower()
-    if isinstance(value, (int, float)):
+    if type(value) is int or type(value) is float:
         return value
     if isinstance(value, Integral):
         return int(value)
@@ -84,8 +84,17 @@ def observe(percepts) -> list[Observed]:
                 raise TypeError(f"a percept is (type, name, {{attribute: value}}), got {p!r}") from None
         if not isinstance(type_, str):
             raise TypeError(f"a percept's type must be a string, got {type_!r}")
-        raw = {str(k).lower(): v for k, v in (attrs or {}).items()}
-        out.append(Observed(type_.lower(), canonical(name), {k: canonical(v) for k, v in raw.items()}, raw, i))
+        raw = {k if type(k) is str and k.islower() else str(k).lower(): v for k, v in (attrs or {}).items()}
+        values = {}
+        for k, v in raw.items():
+            kind = type(v)
+            if kind is int or kind is float:
+                values[k] = v
+            elif kind is str:
+                values[k] = v.lower()
+            else:
+                values[k] = canonical(v)
+        out.append(Observed(type_.lower(), canonical(name), values, raw, i))
     return out
 
 
