@@ -30,7 +30,7 @@ def goal_figure(series: GoalSeries, *, title: str = "", size: tuple[int, int] = 
     if belief is None:
         axes = [fig.add_subplot(1, 1, 1)]
     else:
-        grid = fig.add_gridspec(2, 1, height_ratios=(3, 1), hspace=0.08)
+        grid = fig.add_gridspec(2, 1, height_ratios=(3, 1), hspace=0.3)
         axes = [fig.add_subplot(grid[0])]
         axes.append(fig.add_subplot(grid[1], sharex=axes[0]))
     top = axes[0]

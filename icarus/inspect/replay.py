@@ -36,6 +36,7 @@ def replay_data(trace: Trace) -> dict[str, Any]:
         frames.append({
             "c": cycle["cycle"],
             "a": scene["agent"],
+            "s": _agent_state(cycle.get("world")),
             "cars": scene["cars"],
             "peds": scene["pedestrians"],
             "sig": "".join(SIGNAL_CODE.get(scene["signals"].get(k, ""), "-") for k in signal_keys),
@@ -77,6 +78,14 @@ def _num(value: Any) -> float | None:
     return round(float(value), 3)
 
 
+def _agent_state(snapshot: Any) -> list:
+    """[speed m/s, status, emergency level] of the agent's car, when the snapshot has them."""
+    agent = snapshot.get("agent") if isinstance(snapshot, dict) else None
+    if not isinstance(agent, dict):
+        return [None, "", None]
+    return [_num(agent.get("speed")), str(agent.get("status", "") or ""), _num(agent.get("level"))]
+
+
 def _action_text(action: Any) -> str:
     if not isinstance(action, dict):
         return str(action)
@@ -92,6 +101,8 @@ def _atom(value: Any) -> str:
 
 
 def _event_text(event: Any) -> str:
+    if isinstance(event, dict) and isinstance(event.get("text"), str):
+        return event["text"]
     if isinstance(event, dict):
         kind = event.get("type", event.get("event", "event"))
         rest = " ".join(f"{k}={_atom(v)}" for k, v in event.items() if k not in ("type", "event"))

@@ -1,6 +1,6 @@
 // The replay page's behaviour. Reads the JSON embedded in #trace-data (built by
 // icarus/inspect/replay.py): map = static scene, signals = [[x, y, key]], goals = literal table,
-// frames = [{c, a: [x, y, heading], cars: [[x, y, h, crashed]], peds: [[x, y, alive]],
+// frames = [{c, a: [x, y, heading], s: [speed, status, level], cars: [[x, y, h, crashed]], peds: [[x, y, alive]],
 // sig: one char per signal (g/y/r/-), g: [[goal, priority, degree, satisfied, status, since]],
 // act: [[text, goal]], ev: [text]}]. World metres, x east, y north, compass headings.
 (function () {
@@ -138,6 +138,12 @@
         ctx.moveTo(x - 4, y + 4); ctx.lineTo(x + 4, y - 4); ctx.stroke();
       });
     });
+    ctx.strokeStyle = "#999"; ctx.lineWidth = 1;                // a tick under each cycle with events
+    frames.forEach((f, i) => {
+      if (!f.ev.length) return;
+      const ex = timelineX(canvas, i);
+      ctx.beginPath(); ctx.moveTo(ex, canvas.height - PAD.bottom); ctx.lineTo(ex, canvas.height - PAD.bottom + 5); ctx.stroke();
+    });
     const x = timelineX(canvas, state.index);
     ctx.strokeStyle = "#000"; ctx.lineWidth = 1;
     ctx.beginPath(); ctx.moveTo(x, PAD.top); ctx.lineTo(x, canvas.height - PAD.bottom); ctx.stroke();
@@ -154,6 +160,9 @@
   const fmt = (v) => (v === null || v === undefined ? "" : Number(v).toFixed(3));
 
   function drawSide(frame) {
+    const s = frame.s || [null, "", null];
+    $("agent").textContent = (s[0] === null ? "speed ?" : "speed " + s[0].toFixed(1) + " m/s") +
+      (s[1] ? ", status " + s[1] : "") + (s[2] === null ? "" : ", level " + s[2]);
     const body = $("goals").tBodies[0];
     body.textContent = "";
     frame.g.forEach((g) => {
