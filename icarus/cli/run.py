@@ -78,6 +78,9 @@ def run(program: str, scenario: str, seed: int | None, cycles: int, trace_path: 
                     writer.cycle(outcome.record)
                 out.cycle(outcome)
                 bar.update(1)
+    except icarus.RuntimeProblem as problem:
+        click.echo(f"icarus run: {problem}", err=True)
+        sys.exit(1)
     finally:
         figures = driving.summary(session)
         if writer is not None:
