@@ -4,8 +4,8 @@ The interpreter is :class:`icarus.inspect.session.Session`; this module only rea
 prints answers. With a terminal it uses prompt_toolkit (line editing, history in the user's data
 directory, completion of commands and concept names, continuation while parentheses are open);
 when input is piped it reads plain lines, joining them until each s-expression is closed, and
-prints only the answers, so sessions can be scripted. Exit code 0 at :quit or end of input, 2 when
-the program file cannot be read or the options are wrong.
+prints only the answers, so sessions can be scripted. Exit code 0 at :quit or end of input, 1 when
+the scenario is invalid, 2 when the program file cannot be read or the options are wrong.
 """
 
 from __future__ import annotations
@@ -58,6 +58,13 @@ def repl(program: str, scenario: str, seed: int) -> None:
     if not Path(program).is_file():
         click.echo(f"icarus repl: cannot read {program}: no such file", err=True)
         sys.exit(2)
+    if scenario.lower() != "none":
+        import sim
+        try:
+            sim.load_config(scenario)            # a bad scenario is reported before the session opens
+        except sim.ScenarioError as error:
+            click.echo(f"icarus repl: scenario error: {error}", err=True)
+            sys.exit(1)
     session = Session(_factories(program, scenario, seed))
     interactive = sys.stdin.isatty() and sys.stdout.isatty()
     if interactive:

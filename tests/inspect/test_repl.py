@@ -147,6 +147,13 @@ def test_missing_program_is_exit_2(tmp_path):
     assert result.exit_code == 2 and "cannot read" in result.output
 
 
+def test_bad_scenario_is_exit_1_before_the_session_opens():
+    result = CliRunner().invoke(cli, ["repl", str(PROGRAM), "--scenario", "no-such-city"], input=":goals\n")
+    assert result.exit_code == 1
+    assert "scenario error: unknown scenario 'no-such-city'" in result.output
+    assert "loaded" not in result.output
+
+
 def test_history_lives_in_the_user_data_dir(monkeypatch, tmp_path):
     monkeypatch.setenv("XDG_DATA_HOME", str(tmp_path))
     assert history_path() == tmp_path / "icarus" / "history"
