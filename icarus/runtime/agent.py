@@ -92,8 +92,6 @@ class Agent:
             path = self.skills.path_for(goal.key, previous.steps if previous is not None else None)
             if path is None:
                 continue
-            self.paths[goal.key] = path
-            self.memory.history[goal.key].path = path
             needed: set[str] = set()
             for name, _args in path.actions:
                 if name not in resources:
@@ -104,7 +102,9 @@ class Agent:
             description = {"goal": goal.text, **self.skills.describe(path), "executed": executed}
             paths.append(description)
             if not executed:
-                continue
+                continue  # a blocked path was never entered: it is not kept for next cycle
+            self.paths[goal.key] = path
+            self.memory.history[goal.key].path = path
             used |= needed
             for name, args in path.actions:
                 actions.append({"action": name, "args": list(args), "goal": goal.text})

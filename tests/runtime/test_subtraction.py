@@ -6,7 +6,7 @@ import pytest
 
 import icarus
 
-from .subtraction_env import SubtractionEnv
+from icarus.runtime.worlds import SubtractionWorld as SubtractionEnv
 
 PROGRAM = Path(__file__).resolve().parents[2] / "programs" / "subtraction.icr"
 
