@@ -132,6 +132,53 @@ IMPLEMENTATIONS: dict[str, Callable] = {
 _NUMBER_TYPES = (int, float)
 
 
+def _operand(expr: Expr, slots: dict[str, int]):
+    """("slot", i) for a bound-slot variable, ("const", v) for a constant, else ("fn", closure)."""
+    if isinstance(expr, Var) and expr.name in slots:
+        return "slot", slots[expr.name]
+    if isinstance(expr, Const):
+        return "const", const_value(expr)
+    return "fn", compile_expr(expr, slots)
+
+
+def _direct(op: str, a: Expr, b: Expr, slots: dict[str, int]):
+    """A two-operand numeric function reading slots directly (no closure call per operand), or None."""
+    (ka, xa), (kb, xb) = _operand(a, slots), _operand(b, slots)
+    if ka == "fn" or kb == "fn" or (ka == "const" and kb == "const"):
+        return None
+    compute = {"=": lambda x, y: T if x == y else None, "<": lambda x, y: T if x < y else None,
+               "<=": lambda x, y: T if x <= y else None, ">": lambda x, y: T if x > y else None,
+               ">=": lambda x, y: T if x >= y else None, "/=": lambda x, y: T if x != y else None,
+               "+": lambda x, y: x + y, "-": lambda x, y: x - y, "*": lambda x, y: x * y}[op]
+    if ka == "slot" and kb == "slot":
+        def both(env):
+            x = env[xa]
+            y = env[xb]
+            if type(x) not in _NUMBER_TYPES or type(y) not in _NUMBER_TYPES:
+                raise EvalFailure("a non-number (or unbound variable) in arithmetic or a comparison")
+            return compute(x, y)
+        return both
+    if ka == "slot":
+        if type(xb) not in _NUMBER_TYPES:
+            return None
+
+        def left(env):
+            x = env[xa]
+            if type(x) not in _NUMBER_TYPES:
+                raise EvalFailure("a non-number (or unbound variable) in arithmetic or a comparison")
+            return compute(x, xb)
+        return left
+    if type(xa) not in _NUMBER_TYPES:
+        return None
+
+    def right(env):
+        y = env[xb]
+        if type(y) not in _NUMBER_TYPES:
+            raise EvalFailure("a non-number (or unbound variable) in arithmetic or a comparison")
+        return compute(xa, y)
+    return right
+
+
 def _fast_compare(op: str, fa, fb):
     """A two-argument comparison without the generic call's list building (the hot path)."""
     compare = {"=": lambda a, b: a == b, "<": lambda a, b: a < b, "<=": lambda a, b: a <= b,
@@ -193,6 +240,10 @@ def compile_expr(expr: Expr, slots: dict[str, int]) -> Callable[[list], Any]:
             def unknown(env, name=expr.fn):
                 raise EvalFailure(f"unknown function {name}")
             return unknown
+        if len(expr.args) == 2 and expr.fn in ("=", "<", "<=", ">", ">=", "/=", "+", "-", "*"):
+            direct = _direct(expr.fn, expr.args[0], expr.args[1], slots)
+            if direct is not None:
+                return direct
         args = [compile_expr(a, slots) for a in expr.args]
         if len(args) == 2 and expr.fn in ("=", "<", "<=", ">", ">=", "/="):
             return _fast_compare(expr.fn, *args)

@@ -84,7 +84,11 @@ def observe(percepts) -> list[Observed]:
                 raise TypeError(f"a percept is (type, name, {{attribute: value}}), got {p!r}") from None
         if not isinstance(type_, str):
             raise TypeError(f"a percept's type must be a string, got {type_!r}")
-        raw = {k if type(k) is str and k.islower() else str(k).lower(): v for k, v in (attrs or {}).items()}
+        attrs = attrs or {}
+        if all(type(k) is str and (k.islower() or not any(c.isalpha() for c in k)) for k in attrs):
+            raw = attrs
+        else:
+            raw = {str(k).lower(): v for k, v in attrs.items()}
         values = {}
         for k, v in raw.items():
             kind = type(v)
