@@ -11,6 +11,7 @@ the scenario is invalid, 2 when the program file cannot be read or the options a
 from __future__ import annotations
 
 import os
+import signal
 import sys
 from pathlib import Path
 
@@ -73,6 +74,24 @@ def repl(program: str, scenario: str, seed: int) -> None:
         _piped(session)
 
 
+def _answer(session: Session, text: str) -> str:
+    """``session.handle(text)`` with Ctrl-C turned into a request to stop after the current cycle
+    (a second Ctrl-C interrupts at once), so a long :run never leaves a half-done cycle."""
+    def on_interrupt(signum, frame):
+        if session.stop_requested:
+            raise KeyboardInterrupt
+        session.request_stop()
+
+    try:
+        previous = signal.signal(signal.SIGINT, on_interrupt)
+    except ValueError:                      # not the main thread (e.g. under a test runner)
+        return session.handle(text)
+    try:
+        return session.handle(text)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def _show(text: str) -> None:
     if text:
         click.echo(text)
@@ -86,7 +105,7 @@ def _piped(session: Session) -> None:
         pending += line
         if needs_more(pending):
             continue
-        _show(session.handle(pending))
+        _show(_answer(session, pending))
         pending = ""
         if session.done:
             return
@@ -128,4 +147,4 @@ def _interactive(session: Session) -> None:
             continue             # Ctrl-C at the prompt clears the line
         except EOFError:
             break                # Ctrl-D leaves
-        _show(session.handle(text))
+        _show(_answer(session, text))

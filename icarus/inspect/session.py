@@ -85,6 +85,7 @@ class Session:
         self.tracing = False
         self.done = False
         self.cycles_run = 0
+        self.stop_requested = False
         self.greeting = self._build()
 
     # ------------------------------------------------------------------ building
@@ -179,12 +180,19 @@ class Session:
     def _run(self, rest: str) -> str:
         return self._advance(self._count(rest, None))
 
+    def request_stop(self) -> None:
+        """Ask a running :step/:run to stop after the cycle in progress (the CLI's Ctrl-C handler)."""
+        self.stop_requested = True
+
     def _advance(self, count: int | None) -> str:
         limit = RUN_LIMIT if count is None else count
         lines: list[str] = []
         done = 0
+        self.stop_requested = False
         try:
             while done < limit:
+                if self.stop_requested:
+                    raise KeyboardInterrupt
                 self.agent.step()
                 self.cycles_run += 1
                 done += 1

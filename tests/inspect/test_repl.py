@@ -147,6 +147,21 @@ def test_missing_program_is_exit_2(tmp_path):
     assert result.exit_code == 2 and "cannot read" in result.output
 
 
+def test_a_stop_request_ends_run_after_the_cycle_in_progress():
+    session = Session(_factories(str(PROGRAM), str(SCENARIO), 1))
+    real_step = session.agent.step
+
+    def step():                                   # Ctrl-C arrives during the third cycle
+        record = real_step()
+        if session.agent.cycle == 3:
+            session.request_stop()
+        return record
+
+    session.agent.step = step
+    assert session.handle(":run") == "stopped by Ctrl-C after 3 cycles\nran 3 cycles; now at cycle 3"
+    assert session.handle(":step") == "ran 1 cycle; now at cycle 4"      # the next command runs normally
+
+
 def test_bad_scenario_is_exit_1_before_the_session_opens():
     result = CliRunner().invoke(cli, ["repl", str(PROGRAM), "--scenario", "no-such-city"], input=":goals\n")
     assert result.exit_code == 1
