@@ -212,3 +212,37 @@ def test_an_environment_missing_methods_is_refused_clearly():
     with pytest.raises(TypeError, match="lacks advance"):
         icarus.Agent(icarus.loads(CRUISER), type("E", (), {"percepts": lambda s: [], "actions": lambda s: {},
                                                            "execute": lambda s, n, a: None})())
+
+
+def test_negated_goals_are_satisfied_when_nothing_matches_and_negated_skill_heads_achieve_them():
+    program = icarus.loads("""
+      (create-concepts ((on ?x ?y) :percepts ((block ?x on ?y))))
+      (create-skills ((not (on ?x ?y)) :percepts ((block ?x on ?y)) :actions ((*lift ?x))))
+      (create-goals (not (on a b)))""")
+    frames = [[("block", "a", {"on": "b"})], [("block", "a", {"on": "table"})]]
+    env = ScriptedEnv(lambda c: frames[c], {"*lift": ("hand",)})
+    agent = icarus.Agent(program, env)
+    first = agent.step()
+    assert first["goals"][0]["goal"] == "(not (on a b))" and first["goals"][0]["satisfied"] is False
+    second = agent.step()
+    assert second["goals"][0]["satisfied"] is True
+    assert [env.executed(0), env.executed(1)] == [[("*lift", ("a",))], []]
+
+
+def test_an_action_the_environment_does_not_offer_is_a_runtime_problem():
+    env = ScriptedEnv(lambda c: [me(), ("car", "c1", {"forward": 3, "lane": 0})], {"*gas": ("pedals",)})
+    with pytest.raises(icarus.RuntimeProblem, match=r"offers no action `\*steer`.*it offers \*gas"):
+        icarus.Agent(icarus.loads(CRUISER), env).step()
+
+
+def test_existential_goal_variables_stay_variables_and_skills_bind_them():
+    program = icarus.loads("""
+      (create-concepts ((holding ?x) :percepts ((hand ?_h status ?x) (block ?x))))
+      (create-skills ((holding ?x) :percepts ((block ?x color red)) :actions ((*grab ?x))))
+      (goals ((holding ?any) :nominate nil))""")
+    env = ScriptedEnv(lambda c: [("block", "b2", {"color": "red"}), ("block", "b1", {"color": "blue"}),
+                                 ("hand", "h", {"status": "empty"})], {"*grab": ("hand",)})
+    agent = icarus.Agent(program, env)
+    record = agent.step()
+    assert record["goals"][0]["goal"] == "(holding ?any)"
+    assert env.executed(0) == [("*grab", ("b2",))]
