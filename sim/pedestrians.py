@@ -5,7 +5,8 @@ Contract: `Pedestrians(city, cfg, ped_rng, spawn_rng, n_reserved)`; arrays `mode
 CROSS, DEAD, HIDDEN), `block`, `p` (perimeter parameter on the block's ring, counter-clockwise
 from the south-west corner), `dir` (+1 counter-clockwise, -1 clockwise), `speed`, pose `x`, `y`,
 `hdg`, and the straight line of a crossing. `step(t, dt, red_remaining)` moves everyone and
-returns events. All random draws (corner choices, jaywalk decisions, speeds) use the pedestrian
+returns events; `red_remaining` is the [intersection, axis] array of `Signals.red_remaining` or a
+function returning it, called at most once and only when somebody reaches a corner or waits. All random draws (corner choices, jaywalk decisions, speeds) use the pedestrian
 stream; respawn positions use their own spawn stream. `stats` counts jaywalk decisions (one per
 sidewalk side walked that faces a block across the street) and jaywalks. `obstacles()` gives, for
 drones, a stopped virtual leader on every lane a crossing pedestrian is on or still has to cross.
@@ -23,6 +24,19 @@ RADIUS = 0.3
 # corner q of a block ring: x/y sign (-1 west/south, +1 east/north)
 CSX = np.array([-1, 1, 1, -1])
 CSY = np.array([-1, -1, 1, 1])
+
+
+class _Lazy:
+    """Indexable stand-in for an array that is computed on first use."""
+    __slots__ = ("make", "arr")
+
+    def __init__(self, make):
+        self.make, self.arr = make, None
+
+    def __getitem__(self, key):
+        if self.arr is None:
+            self.arr = self.make()
+        return self.arr[key]
 
 
 class Pedestrians:
@@ -54,6 +68,7 @@ class Pedestrians:
         self.jay_p = np.full(n, np.nan)
         self.dead_t = np.zeros(n)
         self.stats = {"jaywalk_decisions": 0, "jaywalks": 0, "crossings": 0}
+        self._geo = None                  # static map data as Python lists, for obstacle_lists()
         self.Ls = city.ring_side
         for i, pl in enumerate(places):
             k, m = pl["block"]
@@ -117,6 +132,8 @@ class Pedestrians:
     # ------------------------------------------------------------------ one tick
     def step(self, t, dt, red_remaining) -> list:
         ev = []
+        if callable(red_remaining):
+            red_remaining = _Lazy(red_remaining)
         city, Ls = self.city, self.Ls
         walk = np.nonzero(self.mode == WALK)[0]
         if len(walk):
@@ -269,41 +286,55 @@ class Pedestrians:
 
     def obstacles(self):
         """(path, s) of a stopped virtual leader on every lane a crossing pedestrian blocks."""
-        city = self.city
-        idx = np.nonzero(self.mode == CROSS)[0]
+        paths, ss = self.obstacle_lists()
+        return np.array(paths, dtype=np.int64), np.array(ss, dtype=float)
+
+    def obstacle_lists(self):
+        """`obstacles()` as two Python lists (plain Python: few pedestrians cross at a time)."""
+        idx = np.flatnonzero(self.mode == CROSS)
         if len(idx) == 0:
-            return np.zeros(0, dtype=np.int64), np.zeros(0)
-        B, hw, n, lw = city.B, city.hw, city.n, city.lw
-        x, y = self.x[idx], self.y[idx]
-        dx_end, dy_end = self.lx1[idx] - x, self.ly1[idx] - y
+            return [], []
+        city = self.city
+        g = self._geo
+        if g is None:
+            n, lw = city.n, city.lw
+            lane_off = [(n - i + 0.5) * lw for i in range(1, n + 1)]   # lane i's offset right of centre
+            g = self._geo = (city.h_seg.tolist(), city.v_seg.tolist(), city.seg_x0.tolist(), city.seg_y0.tolist(),
+                             city.seg_x1.tolist(), city.seg_y1.tolist(), city.lane_id.tolist(), lane_off)
+        h_seg, v_seg, sx0, sy0, sx1, sy1, lane_id, lane_off = g
+        B, hw, lw = city.B, city.hw, city.lw
+        half_lw = lw / 2
+        peds = list(zip(self.x[idx].tolist(), self.y[idx].tolist(), self.lx1[idx].tolist(), self.ly1[idx].tolist()))
         paths, ss = [], []
-        lane_off = (n - np.arange(1, n + 1) + 0.5) * lw          # lane i's offset right of centre
         for horiz in (True, False):
-            along, across = (x, y) if horiz else (y, x)
-            end_across = across + (dy_end if horiz else dx_end)
-            r = np.round(across / B)
-            u = across - r * B                                   # + north (horiz) / + east (vert)
-            u_end = end_across - r * B
             nmax = city.H if horiz else city.V
             kmax = (city.V if horiz else city.H) - 1
-            k = np.floor(along / B)
-            ok = (np.abs(u) <= hw + 1.0) & (r >= 0) & (r < nmax) & (k >= 0) & (k < kmax) & (
-                np.abs(along - k * B - B / 2) <= B / 2 - hw)
-            if not ok.any():
-                continue
-            sgn = np.sign(u_end - u)
-            lo = np.minimum(u - 1.5 * sgn, u_end)
-            hi = np.maximum(u - 1.5 * sgn, u_end)
-            for j in np.nonzero(ok)[0]:
-                seg = city.h_seg[int(r[j]), int(k[j])] if horiz else city.v_seg[int(r[j]), int(k[j])]
-                start = city.seg_x0[seg] if horiz else city.seg_y0[seg]
-                end = city.seg_x1[seg] if horiz else city.seg_y1[seg]
-                dpos, dneg = (0, 2) if horiz else (1, 3)
-                # right-hand traffic: eastbound lanes lie south of the centre line, northbound east of it
-                pos_side = -lane_off if horiz else lane_off
-                for d, centres, s_val in ((dpos, pos_side, along[j] - start), (dneg, -pos_side, end - along[j])):
-                    m = (centres >= lo[j] - lw / 2) & (centres <= hi[j] + lw / 2)
-                    for li in np.nonzero(m)[0]:
-                        paths.append(city.lane_id[seg, d, li + 1])
-                        ss.append(s_val)
-        return np.array(paths, dtype=np.int64), np.array(ss, dtype=float)
+            # right-hand traffic: eastbound lanes lie south of the centre line, northbound east of it
+            pos_side = [-o for o in lane_off] if horiz else lane_off
+            neg_side = [-c for c in pos_side]
+            dpos, dneg = (0, 2) if horiz else (1, 3)
+            for x, y, x1, y1 in peds:
+                if horiz:
+                    along, across, end_across = x, y, y + (y1 - y)
+                else:
+                    along, across, end_across = y, x, x + (x1 - x)
+                r = round(across / B)
+                u = across - r * B                               # + north (horiz) / + east (vert)
+                k = math.floor(along / B)
+                if not (abs(u) <= hw + 1.0 and 0 <= r < nmax and 0 <= k < kmax
+                        and abs(along - k * B - B / 2) <= B / 2 - hw):
+                    continue
+                u_end = end_across - r * B
+                sgn = float((u_end > u) - (u_end < u))
+                lo = min(u - 1.5 * sgn, u_end) - half_lw
+                hi = max(u - 1.5 * sgn, u_end) + half_lw
+                seg = h_seg[r][k] if horiz else v_seg[r][k]
+                start = sx0[seg] if horiz else sy0[seg]
+                end = sx1[seg] if horiz else sy1[seg]
+                for d, centres, s_val in ((dpos, pos_side, along - start), (dneg, neg_side, end - along)):
+                    ids = lane_id[seg][d]
+                    for li, c in enumerate(centres):
+                        if lo <= c <= hi:
+                            paths.append(ids[li + 1])
+                            ss.append(s_val)
+        return paths, ss

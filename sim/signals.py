@@ -8,6 +8,8 @@ offset, is: axis 0 green, axis 0 yellow, all red, axis 1 green, axis 1 yellow, a
 then red for `duration` s while the other axis is green, and the cycle resumes afterwards with the
 held axis's green. `red_remaining(t)` gives, per intersection and axis, seconds until that axis
 stops being red (0 if not red), used by pedestrians to decide whether they can cross.
+`colors(t)` returns a shared read-only array, reused for as long as no phase changes (colours only
+change at phase boundaries, and recomputing them every tick is a fixed cost of several numpy calls).
 """
 
 from __future__ import annotations
@@ -36,18 +38,32 @@ class Signals:
         # colour of axis 0 and axis 1 in each of the six phases
         self.table = np.array([[GREEN, RED], [YELLOW, RED], [RED, RED],
                                [RED, GREEN], [RED, YELLOW], [RED, RED]], dtype=np.int8)
+        self._cache = None                 # (colours, valid from t, valid until t)
 
     def phase(self, t: float) -> np.ndarray:
         tc = np.mod(t + self.offset, self.cycle)
         return np.searchsorted(self.bounds, tc, side="right").clip(0, 5)
 
     def colors(self, t: float) -> np.ndarray:
-        col = self.table[self.phase(t)]
+        c = self._cache
+        if c is not None and c[1] <= t < c[2]:
+            return c[0]
+        tc = np.mod(t + self.offset, self.cycle)
+        ph = np.searchsorted(self.bounds, tc, side="right").clip(0, 5)
+        col = self.table[ph]
         held = (self.hold_end > t) & (self.hold_start <= t)
         if held.any():
             for i in np.nonzero(held)[0]:
                 col[i] = self._held_color(i, t)
         col[~self.is_signal] = GREEN
+        col.flags.writeable = False
+        if (self.hold_end > t).any():
+            self._cache = None             # a hold is running or pending: no caching
+        else:
+            # the phase of every intersection holds until its next bound; the 1e-6 s margin
+            # absorbs the rounding of t + offset (mod cycle), so a cached t never disagrees
+            left = (self.bounds[ph] - tc)[self.is_signal]
+            self._cache = (col, t, t + (float(left.min()) if len(left) else np.inf) - 1e-6)
         return col
 
     def _held_color(self, i: int, t: float) -> np.ndarray:
@@ -67,6 +83,7 @@ class Signals:
 
     def hold_red(self, i: int, axis: int, t: float, duration: float) -> None:
         cur = self.colors(t)[i]
+        self._cache = None
         self.hold_axis[i] = axis
         self.hold_start[i] = t
         self.hold_yellow[i] = self.y if cur[axis] == GREEN else (self.y / 2 if cur[axis] == YELLOW else 0.0)

@@ -344,8 +344,13 @@ class Traffic:
         self.lc_cool[cand] = 4.0
 
     def respawn(self, t, agent_xy, sight, occupied_keys) -> list:
+        """Move cars crashed for `respawn` s elsewhere; occupied_keys: array, or a function giving it."""
+        if not self.crashed.any():
+            return []
         due = np.nonzero(self.crashed & (t - self.crash_t >= self.respawn_after))[0]
         if len(due) == 0:
             return []
+        if callable(occupied_keys):
+            occupied_keys = occupied_keys()
         self.place_random(due, agent_xy, sight, occupied_keys)
         return [{"kind": "respawn", "object": f"car{i + 1}", "text": f"car{i + 1} respawned"} for i in due]

@@ -73,6 +73,7 @@ class World:
         self.m_distance = 0.0
         self.m_collisions = self.m_ped_hits = self.m_red = self.m_stop = 0
         self._in_building = False
+        self._bld_near = None
         self._min_v_approach = math.inf
         self._prev_ctx = None
         self.ctx = perception.localise(self)
@@ -137,9 +138,10 @@ class World:
         ob = self._obstacles(ctx)
         agent_int = ctx.where if ctx.kind == "int" else -1
         ev += self.traffic.step(self.t, dt, self.colors, ob, agent_int)
-        ev += self.peds.step(self.t, dt, self.signals.red_remaining(self.t))
+        t = self.t
+        ev += self.peds.step(t, dt, lambda: self.signals.red_remaining(t))
         self._collisions(ev)
-        ev += self.traffic.respawn(self.t, (car.cx, car.cy), self.visibility, self._occupied_keys())
+        ev += self.traffic.respawn(self.t, (car.cx, car.cy), self.visibility, self._occupied_keys)
         ev += self.peds.respawn(self.t, (car.cx, car.cy), self.visibility)
         self.tick += 1
         self.t = self.tick * dt
@@ -185,7 +187,7 @@ class World:
 
     def _obstacles(self, ctx):
         city = self.city
-        paths, ss, like = [], [], []
+        paths, ss = [], []
         if ctx.kind == "seg" and not self.agent.crashed:
             off = (city.n - ctx.lane + 0.5) * city.lw - ctx.right_off
             lanes = [ctx.lane]
@@ -193,14 +195,13 @@ class World:
                 lanes.append(ctx.lane + (1 if off > 0 else -1))
             for ln in lanes:
                 if 1 <= ln <= city.n:
-                    paths.append(city.lane_id[ctx.where, ctx.d, ln]); ss.append(ctx.along); like.append(True)
-        pp, ps = self.peds.obstacles()
+                    paths.append(int(city.lane_id[ctx.where, ctx.d, ln])); ss.append(ctx.along)
         n_a = len(paths)
-        path = np.concatenate((np.array(paths, dtype=np.int64), pp))
-        s = np.concatenate((np.array(ss, dtype=float), ps))
-        v = np.concatenate((np.full(n_a, self.agent.v), np.zeros(len(pp))))
-        hl = np.concatenate((np.full(n_a, A_LEN / 2), np.full(len(pp), 0.5)))
-        return path, s, v, hl, np.concatenate((np.array(like, dtype=bool), np.zeros(len(pp), dtype=bool)))
+        pp, ps = self.peds.obstacle_lists()
+        n_p = len(pp)
+        return (np.array(paths + pp, dtype=np.int64), np.array(ss + ps, dtype=float),
+                np.array([self.agent.v] * n_a + [0.0] * n_p), np.array([A_LEN / 2] * n_a + [0.5] * n_p),
+                np.array([True] * n_a + [False] * n_p, dtype=bool))
 
     def _occupied_keys(self):
         return np.r_[self.traffic.keys(), self._agent_lane_key()]
@@ -208,7 +209,7 @@ class World:
     def _collisions(self, ev):
         tr, pd, car = self.traffic, self.peds, self.agent
         n = tr.n
-        alive = np.nonzero((pd.mode != DEAD) & (pd.mode != HIDDEN))[0]
+        alive = np.flatnonzero(pd.mode < DEAD)                 # not DEAD, not HIDDEN
         xs = np.concatenate((tr.x, (car.cx,), pd.x[alive]))
         ys = np.concatenate((tr.y, (car.cy,), pd.y[alive]))
         i, j = near_pairs(xs, ys, 5.0)
@@ -252,14 +253,14 @@ class World:
                         self.m_ped_hits += 1
                     ev.append({"kind": "pedestrian-hit", "objects": [f"ped{k + 1}", "me" if p == n else f"car{p + 1}"],
                                "text": f"{who} hit ped{k + 1}"})
-        # the agent against buildings
-        corners = np.array(car.corners())
-        cb = self.city.bld
-        near = np.nonzero(np.hypot(self.city.bld_cx - car.cx, self.city.bld_cy - car.cy) < 60.0)[0]
+        # the agent against buildings whose centre is within 60 m
+        cx, cy = car.cx, car.cy
+        corners = car.corners()
         inside = False
-        for b in near.tolist():
-            x0, y0, x1, y1 = cb[b]
-            if ((corners[:, 0] >= x0) & (corners[:, 0] <= x1) & (corners[:, 1] >= y0) & (corners[:, 1] <= y1)).any():
+        for b, bx, by, x0, y0, x1, y1 in self._near_buildings(cx, cy):
+            if math.hypot(bx - cx, by - cy) >= 60.0:
+                continue
+            if any(x0 <= px <= x1 and y0 <= py <= y1 for px, py in corners):
                 inside = True
                 if not self._in_building:
                     self.m_collisions += 1
@@ -269,6 +270,17 @@ class World:
         if inside:
             car.v = 0.0
         self._in_building = inside
+
+    def _near_buildings(self, x, y):
+        """Buildings whose centre is within 80 m of a reference point less than 20 m from (x, y), by
+        index, as (index, centre x, centre y, x0, y0, x1, y1); recomputed when the agent has moved on."""
+        c = self._bld_near
+        if c is None or math.hypot(x - c[0], y - c[1]) > 20.0:
+            city = self.city
+            idx = np.flatnonzero(np.hypot(city.bld_cx - x, city.bld_cy - y) < 80.0)
+            rows = zip(idx.tolist(), city.bld_cx[idx].tolist(), city.bld_cy[idx].tolist(), *city.bld[idx].T.tolist())
+            c = self._bld_near = (x, y, list(rows))
+        return c[2]
 
     def _light_events(self, old, ev):
         changed = np.nonzero((old != self.colors).any(1))[0]
