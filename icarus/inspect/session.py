@@ -248,7 +248,7 @@ class Session:
             if not answers:
                 return f"nothing matches {pattern}"
             return present.answers_text(pattern, answers)
-        beliefs = list(_values(self.agent.beliefs))
+        beliefs = list(self.agent.beliefs)
         if pattern:
             wanted = pattern.lower()
             beliefs = [b for b in beliefs if _predicate(b) == wanted]
@@ -321,14 +321,6 @@ def syntax_errors(text: str) -> str:
     if forms is not None and len(forms) > 1:
         return f"error: one literal at a time, got {len(forms)} forms: {text.strip()}"
     return "\n\n".join(render_text(d, source) for d in sink.items if d.is_error)
-
-
-def _values(beliefs: Any) -> Any:
-    return beliefs.values() if isinstance(beliefs, dict) and not _is_literal_map(beliefs) else beliefs
-
-
-def _is_literal_map(beliefs: dict) -> bool:
-    return bool(beliefs) and all(isinstance(v, (int, float)) for v in beliefs.values())
 
 
 def _predicate(belief: Any) -> str:
