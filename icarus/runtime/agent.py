@@ -20,7 +20,7 @@ from .inference import Belief, Inference, beliefs_of
 from .record import CycleRecord
 from .skills import Path, SkillRunner
 from .store import Relation
-from .values import canonical, const_value, format_literal, observe
+from .values import const_value, format_literal, observe, sort_key
 
 REQUIRED = ("percepts", "actions", "execute", "advance")
 
@@ -167,7 +167,7 @@ class Agent:
         relation = self.relations.get(inner.pred)
         found = []
         if relation is not None:
-            for args in sorted(relation.facts, key=_sort):
+            for args in sorted(relation.facts, key=sort_key):
                 bindings = _unify(inner, args)
                 if bindings is not None:
                     found.append((bindings, relation.facts[args]))
@@ -186,11 +186,6 @@ class Agent:
         return why_not(self, text)
 
 
-def _sort(args):
-    from .values import sort_key
-    return sort_key(args)
-
-
 def _unify(literal: Literal, args: tuple) -> dict[str, Any] | None:
     if len(literal.args) != len(args):
         return None
@@ -199,9 +194,9 @@ def _unify(literal: Literal, args: tuple) -> dict[str, Any] | None:
         if isinstance(term, Var):
             if bindings.setdefault(term.name, value) != value:
                 return None
-        elif const_value(term) != (value if not term.is_string else value):
+        elif const_value(term) != value:
             return None
     return bindings
 
 
-__all__ = ["Agent", "infer", "canonical"]
+__all__ = ["Agent", "infer"]

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from ..lang.ir import ConceptClause, Literal, Negation, Var, condition_vars
+from ..lang.ir import ConceptClause, Literal, Negation, Var
 from .errors import location
 from .functions import UNBOUND
 from .inference import body_of
@@ -175,4 +175,4 @@ def why_not(agent, text: str) -> dict:
             "defined": any(c.name == literal.pred for c in program.concepts)}
 
 
-__all__ = ["explain", "why_not", "condition_vars"]
+__all__ = ["explain", "why_not"]

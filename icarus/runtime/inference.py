@@ -13,13 +13,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..lang.deps import strata
-from ..lang.ir import ConceptClause, Literal, Negation, Program, Var
+from ..lang.ir import ConceptClause, Literal, Program, Var
 from .degrees import COMBINERS
 from .errors import RuntimeProblem, location
 from .functions import UNBOUND
 from .plan import Body, Context, Plan, compile_plan
 from .store import PerceptIndex, Relation
-from .values import canonical, const_value, sort_key
+from .values import const_value, sort_key
 
 MAX_ROUNDS = 100_000  # a safety net for fixpoints; real programs stop long before
 
@@ -205,4 +205,4 @@ def beliefs_of(relations: dict[str, Relation], order: dict[str, int] | None = No
     return out
 
 
-__all__ = ["Belief", "Inference", "beliefs_of", "canonical", "continuous_concepts"]
+__all__ = ["Belief", "Inference", "beliefs_of", "continuous_concepts"]

@@ -19,7 +19,7 @@ the same order. Program values only ever reach closures as constants; no source 
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Callable
 
 from ..lang.ir import Call, Condition, Const, Expr, Literal, Negation, PerceptPattern, Var, expr_vars
@@ -82,7 +82,6 @@ class Plan:
     percept_slots: list[int]
     entry: Callable[[list], None] = None
     counts: list[int] | None = None
-    unbound_tests: list = field(default_factory=list)
 
     def run(self, inputs=()) -> None:
         env = [UNBOUND] * len(self.slots)
@@ -211,13 +210,11 @@ def compile_plan(body: Body, inputs: tuple[str, ...], ctx: Context, finish: Call
     slots: dict[str, int] = {}
     for name in inputs:
         slots.setdefault(name, len(slots))
-    percept_slots: list[int] = []
     for op in ops:
         if op.kind == "percept":
             for v in _pattern_terms(op.node):
                 if isinstance(v, Var):
                     slots.setdefault(v.name, len(slots))
-            percept_slots.append(0)  # numbered after every variable, below
         elif op.kind in ("relation", "delta", "negation"):
             for v in _lit(op.node).args:
                 if isinstance(v, Var):
@@ -227,10 +224,12 @@ def compile_plan(body: Body, inputs: tuple[str, ...], ctx: Context, finish: Call
                 slots.setdefault(v.name, len(slots))
     for name in extra_vars:
         slots.setdefault(name, len(slots))
+    # One slot per percept pattern (after every variable) holds the percept it matched, so that
+    # two patterns of one clause never match the same percept and explanations can show it.
     base = len(slots)
-    percept_slots = [base + i for i in range(len(percept_slots))]
-    for i, s in enumerate(percept_slots):
-        slots[f"#p{i}"] = s
+    percept_slots = [base + i for i in range(sum(op.kind == "percept" for op in ops))]
+    for i, slot in enumerate(percept_slots):
+        slots[f"#p{i}"] = slot
     axes: list = []
     plan = Plan(slots, tuple(inputs), ops, [], axes, percept_slots)
     plan.counts = [0] * (len(ops) + 1) if probe else None
