@@ -60,6 +60,7 @@ class SkillRunner:
             self.by_head.setdefault((isinstance(clause.head, Negation), clause.name), []).append(i)
         self._plans: dict[tuple, Any] = {}
         self._solutions: list = []
+        self._actions: dict[tuple, list] = {}  # compiled action arguments by (action, bound names)
 
     # ---------------------------------------------------------------- matching one clause
 
@@ -194,18 +195,24 @@ class SkillRunner:
         return None  # every subgoal holds but the head does not: nothing left to do here
 
     def _action(self, clause: SkillClause, action, bindings: dict[str, Any]) -> tuple[str, tuple]:
-        names = list(bindings)
-        slots = {n: i for i, n in enumerate(names)}
+        names = tuple(sorted(bindings))
+        key = (id(action), names)
+        compiled = self._actions.get(key)
+        where = location(self.program.path, action.span)
+        if compiled is None:
+            slots = {n: i for i, n in enumerate(names)}
+            for arg in action.args:
+                missing = [v.name for v in expr_vars(arg) if v.name not in bindings]
+                if missing:
+                    raise RuntimeProblem(f"action `{action}` of skill `{clause.head}` has unbound "
+                                         f"{'variable' if len(missing) == 1 else 'variables'} {', '.join(missing)}",
+                                         where)
+            compiled = self._actions[key] = [(arg, compile_expr(arg, slots)) for arg in action.args]
         env = [bindings[n] for n in names]
         values = []
-        for arg in action.args:
-            missing = [v.name for v in expr_vars(arg) if v.name not in bindings]
-            where = location(self.program.path, action.span)
-            if missing:
-                raise RuntimeProblem(f"action `{action}` of skill `{clause.head}` has unbound "
-                                     f"{'variable' if len(missing) == 1 else 'variables'} {', '.join(missing)}", where)
+        for arg, fn in compiled:
             try:
-                values.append(compile_expr(arg, slots)(env))
+                values.append(fn(env))
             except EvalFailure as failure:
                 raise RuntimeProblem(f"action `{action}` of skill `{clause.head}`: cannot evaluate `{arg}` ({failure})",
                                      where) from None

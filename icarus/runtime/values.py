@@ -71,6 +71,9 @@ class Observed:
         return f"Observed({self.type!r}, {self.name!r}, {self.attrs!r})"
 
 
+_PLAIN_KEYS: dict[tuple, bool] = {}  # attribute-name tuples already known to be lower-case strings
+
+
 def observe(percepts) -> list[Observed]:
     """Canonicalise an environment's percepts (tuples or :class:`Percept`) in the order given."""
     out = []
@@ -85,10 +88,13 @@ def observe(percepts) -> list[Observed]:
         if not isinstance(type_, str):
             raise TypeError(f"a percept's type must be a string, got {type_!r}")
         attrs = attrs or {}
-        if all(type(k) is str and (k.islower() or not any(c.isalpha() for c in k)) for k in attrs):
-            raw = attrs
-        else:
-            raw = {str(k).lower(): v for k, v in attrs.items()}
+        keys = tuple(attrs)
+        plain = _PLAIN_KEYS.get(keys)
+        if plain is None:
+            plain = all(type(k) is str and k == k.lower() for k in keys)
+            if len(_PLAIN_KEYS) < 4096:
+                _PLAIN_KEYS[keys] = plain
+        raw = attrs if plain else {str(k).lower(): v for k, v in attrs.items()}
         values = {}
         for k, v in raw.items():
             kind = type(v)

@@ -127,3 +127,9 @@ def test_percept_objects_and_numpy_values_are_accepted():
     text = "(create-concepts ((fast ?x) :percepts ((car ?x speed ?s)) :tests ((> ?s 10))))"
     got = beliefs(text, [icarus.Percept("car", "c1", {"speed": np.float64(12.5)}), ("car", "c2", {"speed": np.int64(3)})])
     assert set(got) == {("fast", "c1")}
+
+
+def test_attribute_names_and_types_from_the_environment_are_case_insensitive():
+    text = "(create-concepts ((red ?x) :percepts ((light ?x color red))))"
+    got = beliefs(text, [("Light", "L1", {"Color": "RED"}), ("light", "l2", {"color": "Red"}), ("light", "l3", {"colour": "red"})])
+    assert set(got) == {("red", "l1"), ("red", "l2")}
