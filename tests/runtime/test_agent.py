@@ -246,3 +246,23 @@ def test_existential_goal_variables_stay_variables_and_skills_bind_them():
     record = agent.step()
     assert record["goals"][0]["goal"] == "(holding ?any)"
     assert env.executed(0) == [("*grab", ("b2",))]
+
+
+class EventfulEnv(ScriptedEnv):
+    def events(self):
+        return [{"event": "tick", "n": self.cycle}]
+
+    def snapshot(self):
+        return {"cycle": self.cycle, "x": 1 / 3}
+
+
+def test_events_world_and_percepts_are_copied_into_the_record_on_request():
+    env = EventfulEnv(lambda c: [me()], RESOURCES)
+    plain = icarus.Agent(icarus.loads(CRUISER), env).step().as_dict()
+    assert plain["events"] == [{"event": "tick", "n": 1}]  # what happened in this cycle's advance()
+    assert "world" not in plain and "beliefs" not in plain and "percepts" not in plain
+    env = EventfulEnv(lambda c: [me()], RESOURCES)
+    full = icarus.Agent(icarus.loads(CRUISER), env, record_world=True, record_percepts=True).step()
+    data = json.loads(full.to_json())
+    assert data["world"] == {"cycle": 1, "x": 0.333333}
+    assert data["percepts"] == [{"type": "self", "name": "me", "attrs": {"speed": 15}}]
