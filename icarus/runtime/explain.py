@@ -57,14 +57,7 @@ def _value(env, slots, name):
 
 
 def _instantiate(literal: Literal, env, slots) -> str:
-    args = []
-    for t in literal.args:
-        if isinstance(t, Var):
-            v = env[slots[t.name]] if t.name in slots else UNBOUND
-            args.append(t.name if v is UNBOUND else v)
-        else:
-            args.append(const_value(t))
-    return format_literal((literal.pred, *args))
+    return format_literal((literal.pred, *_values(literal, env, slots)))
 
 
 def explain(agent, text: str) -> dict:
@@ -109,18 +102,30 @@ def _percept(p) -> dict:
     return {"type": p.type, "name": format_term(p.name), "attrs": {k: v for k, v in p.attrs.items()}}
 
 
+def _values(literal: Literal, env, slots) -> tuple:
+    """The literal's arguments under a solution (an unbound variable stays its name)."""
+    out = []
+    for t in literal.args:
+        if isinstance(t, Var):
+            v = env[slots[t.name]] if t.name in slots else UNBOUND
+            out.append(t.name if v is UNBOUND else v)
+        else:
+            out.append(const_value(t))
+    return tuple(out)
+
+
 def _relation(agent, cond, env, slots) -> dict:
+    """A relation of a derivation, instantiated, with the degree it contributed."""
+    from .goals import matches_literal
+    literal = cond.literal if isinstance(cond, Negation) else cond
+    args = _values(literal, env, slots)
+    relation = agent.relations.get(literal.pred)
+    found = matches_literal(relation, args)
+    text = format_literal((literal.pred, *args))
     if isinstance(cond, Negation):
-        text = _instantiate(cond.literal, env, slots)
-        matches = agent.query(parse_literal(text))
-        return {"condition": f"(not {text})", "matches": [format_literal((cond.pred, *[b for b in m[0].values()])) for m in matches][:5],
-                "degree": 1.0 - max((m[1] for m in matches), default=0.0)}
-    text = _instantiate(cond, env, slots)
-    rel = agent.relations.get(cond.pred)
-    args = tuple(parse_literal(text).args)
-    key = tuple(const_value(a) for a in args)
-    degree = rel.facts.get(key) if rel is not None else None
-    return {"condition": text, "degree": degree}
+        return {"condition": f"(not {text})", "matches": [format_literal((literal.pred, *f)) for f in found[:5]],
+                "degree": 1.0 - max((relation.facts[f] for f in found), default=0.0)}
+    return {"condition": text, "degree": max((relation.facts[f] for f in found), default=None)}
 
 
 def _goal_explanation(agent, literal) -> dict | None:

@@ -266,3 +266,23 @@ def test_events_world_and_percepts_are_copied_into_the_record_on_request():
     data = json.loads(full.to_json())
     assert data["world"] == {"cycle": 1, "x": 0.333333}
     assert data["percepts"] == [{"type": "self", "name": "me", "attrs": {"speed": 15}}]
+
+
+def test_explain_reports_axes_and_relations_of_a_graded_belief():
+    program = icarus.loads("""
+      (create-concepts
+        ((slow ?c) :percepts ((car ?c speed ?s)) :tests ((<= ?s 10)) :pivot (?s) :tolerance 3)
+        ((stuck ?c) :percepts ((car ?c)) :relations ((slow ?c) (not (moving ?c))))
+        ((moving ?c) :percepts ((car ?c speed ?s)) :tests ((> ?s 20))))""")
+    env = ScriptedEnv(lambda c: [("car", "k", {"speed": 11.5})], {})
+    agent = icarus.Agent(program, env)
+    agent.step()
+    d = agent.explain("(stuck k)")["derivations"][0]
+    assert d["axes"] == [{"axis": "(slow ?c)", "degree": pytest.approx(0.5)}]  # 1 - 1.5/3
+    assert d["relations"] == [{"condition": "(slow k)", "degree": pytest.approx(0.5)},
+                              {"condition": "(not (moving k))", "matches": [], "degree": 1.0}]
+    assert d["degree"] == pytest.approx(0.5) and d["kept"] is True
+    slow = agent.explain("(slow k)")["derivations"][0]
+    assert slow["axes"] == [{"axis": "(<= ?s 10)", "degree": pytest.approx(0.5)}]
+    assert slow["percepts"] == [{"type": "car", "name": "k", "attrs": {"speed": 11.5}}]
+    assert agent.why_not("(moving k)")["clauses"][0]["failed"] == {"kind": "test", "condition": "(> ?s 20)"}
