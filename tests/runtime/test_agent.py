@@ -286,3 +286,19 @@ def test_explain_reports_axes_and_relations_of_a_graded_belief():
     assert slow["axes"] == [{"axis": "(<= ?s 10)", "degree": pytest.approx(0.5)}]
     assert slow["percepts"] == [{"type": "car", "name": "k", "attrs": {"speed": 11.5}}]
     assert agent.why_not("(moving k)")["clauses"][0]["failed"] == {"kind": "test", "condition": "(> ?s 20)"}
+
+
+def test_one_goal_per_literal_keeps_the_highest_priority_and_ties_follow_program_order():
+    program = icarus.loads("""
+      (create-concepts ((seen ?x) :percepts ((thing ?x))) ((got ?x) :percepts ((thing ?x got t))))
+      (goals ((got ?x) :nominate ((seen ?x)) :priority 1)
+             ((got b) :priority 3)
+             ((got ?y) :nominate ((seen ?y)) :priority 3)
+             ((seen a) :priority 1))""")
+    env = ScriptedEnv(lambda c: [("thing", "b", {"got": False}), ("thing", "a", {"got": False})], {})
+    agent = icarus.Agent(program, env)
+    agent.step()
+    # (got b) is nominated by three definitions: one goal, priority 3, from the first definition giving 3.
+    assert [(g.text, g.priority, g.source) for g in agent.goals] == [
+        ("(got b)", 3, 1), ("(got a)", 3, 2), ("(seen a)", 1, 3)]
+    assert agent.goals[2].satisfied is True
