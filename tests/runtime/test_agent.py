@@ -302,3 +302,14 @@ def test_one_goal_per_literal_keeps_the_highest_priority_and_ties_follow_program
     assert [(g.text, g.priority, g.source) for g in agent.goals] == [
         ("(got b)", 3, 1), ("(got a)", 3, 2), ("(seen a)", 1, 3)]
     assert agent.goals[2].satisfied is True
+
+
+def test_a_path_never_holds_the_same_instantiated_goal_twice():
+    program = icarus.loads("""
+      (create-concepts ((ready ?x) :percepts ((thing ?x ready t))) ((set ?x) :percepts ((thing ?x set t))))
+      (create-skills ((ready ?x) :percepts ((thing ?x)) :subgoals ((set ?x) (ready ?x)))
+                     ((set ?x) :percepts ((thing ?x)) :subgoals ((ready ?x))))
+      (create-goals (ready a))""")
+    env = ScriptedEnv(lambda c: [("thing", "a", {"ready": False, "set": False})], {})
+    record = icarus.Agent(program, env).step()
+    assert record["paths"] == [] and record["actions"] == []  # (ready a) -> (set a) -> (ready a) is refused

@@ -36,3 +36,10 @@ def test_borrowing_across_two_zeros_goes_through_the_recursive_path():
     assert env.history[6] == ("*write-difference", ("c1", 8))  # 15 - 7
     assert env.tops == [15, 9, 9, 1]
     assert agent.goals[0].text == "(all-processed)"
+
+
+def test_borrowing_across_many_zeros_has_no_small_depth_cap():
+    env, _agent, records = solve(10 ** 15, 1, max_cycles=200)
+    assert env.answer() == 10 ** 15 - 1
+    deepest = max(len(p["skills"]) for r in records for p in r["paths"])
+    assert deepest == 3 + 14  # all-processed, processed c1, greater-or-equal c1, then c2..c15 borrow in turn
