@@ -51,21 +51,22 @@ def near_pairs(x: np.ndarray, y: np.ndarray, cell: float):
     return pairs // n, pairs % n
 
 
-def _axes(h):
-    return np.stack([np.cos(h), np.sin(h)], -1), np.stack([-np.sin(h), np.cos(h)], -1)
-
-
 def boxes_overlap(xa, ya, ha, la, wa, xb, yb, hb, lb, wb) -> np.ndarray:
     """Separating-axis test for pairs of oriented rectangles (centre, heading, length, width)."""
-    d = np.stack([xb - xa, yb - ya], -1)
-    fa, sa = _axes(ha)
-    fb, sb = _axes(hb)
-    ok = np.ones(len(xa), dtype=bool)
-    for axis in (fa, sa, fb, sb):
-        proj_d = np.abs((d * axis).sum(-1))
-        ra = 0.5 * la * np.abs((fa * axis).sum(-1)) + 0.5 * wa * np.abs((sa * axis).sum(-1))
-        rb = 0.5 * lb * np.abs((fb * axis).sum(-1)) + 0.5 * wb * np.abs((sb * axis).sum(-1))
-        ok &= proj_d <= ra + rb
+    dx, dy = xb - xa, yb - ya
+    ca, sa, cb, sb = np.cos(ha), np.sin(ha), np.cos(hb), np.sin(hb)
+    nsa, nsb = -sa, -sb
+    # dot products of the unit axes fa = (ca, sa), ga = (-sa, ca), fb, gb; fa.ga = fb.gb = 0
+    # exactly, |fa.gb| = |ga.fb| = |q| and ga.gb = fa.fb = p, so each is computed once
+    p = np.abs(ca * cb + sa * sb)
+    q = np.abs(nsa * cb + ca * sb)
+    naa = ca * ca + sa * sa
+    nbb = cb * cb + sb * sb
+    hla, hwa, hlb, hwb = 0.5 * la, 0.5 * wa, 0.5 * lb, 0.5 * wb
+    ok = np.abs(dx * ca + dy * sa) <= hla * naa + (hlb * p + hwb * q)
+    ok &= np.abs(dx * nsa + dy * ca) <= hwa * naa + (hlb * q + hwb * p)
+    ok &= np.abs(dx * cb + dy * sb) <= (hla * p + hwa * q) + hlb * nbb
+    ok &= np.abs(dx * nsb + dy * cb) <= (hla * q + hwa * p) + hwb * nbb
     return ok
 
 

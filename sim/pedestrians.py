@@ -6,7 +6,7 @@ CROSS, DEAD, HIDDEN), `block`, `p` (perimeter parameter on the block's ring, cou
 from the south-west corner), `dir` (+1 counter-clockwise, -1 clockwise), `speed`, pose `x`, `y`,
 `hdg`, and the straight line of a crossing. `step(t, dt, red_remaining)` moves everyone and
 returns events; `red_remaining` is the [intersection, axis] array of `Signals.red_remaining` or a
-function returning it, called at most once and only when somebody reaches a corner or waits. All random draws (corner choices, jaywalk decisions, speeds) use the pedestrian
+function (intersection, axis) -> seconds, asked only when somebody reaches a corner or waits. All random draws (corner choices, jaywalk decisions, speeds) use the pedestrian
 stream; respawn positions use their own spawn stream. `stats` counts jaywalk decisions (one per
 sidewalk side walked that faces a block across the street) and jaywalks. `obstacles()` gives, for
 drones, a stopped virtual leader on every lane a crossing pedestrian is on or still has to cross.
@@ -26,17 +26,15 @@ CSX = np.array([-1, 1, 1, -1])
 CSY = np.array([-1, -1, 1, 1])
 
 
-class _Lazy:
-    """Indexable stand-in for an array that is computed on first use."""
-    __slots__ = ("make", "arr")
+class _Indexable:
+    """Lets a function f(intersection, axis) stand in for the red_remaining array."""
+    __slots__ = ("f",)
 
-    def __init__(self, make):
-        self.make, self.arr = make, None
+    def __init__(self, f):
+        self.f = f
 
     def __getitem__(self, key):
-        if self.arr is None:
-            self.arr = self.make()
-        return self.arr[key]
+        return self.f(*key)
 
 
 class Pedestrians:
@@ -133,7 +131,7 @@ class Pedestrians:
     def step(self, t, dt, red_remaining) -> list:
         ev = []
         if callable(red_remaining):
-            red_remaining = _Lazy(red_remaining)
+            red_remaining = _Indexable(red_remaining)
         city, Ls = self.city, self.Ls
         walk = np.nonzero(self.mode == WALK)[0]
         if len(walk):

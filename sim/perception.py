@@ -10,6 +10,7 @@ buildings (each by index). Angles are degrees, + left; `forward`/`lateral` are i
 from __future__ import annotations
 
 import math
+from bisect import bisect_left
 
 import numpy as np
 
@@ -54,24 +55,55 @@ def localise(world) -> Context:
     return c
 
 
-def _frame(world, px, py):
-    car = world.agent
-    c, s = math.cos(car.theta), math.sin(car.theta)
-    dx, dy = px - car.cx, py - car.cy
-    fwd = dx * c + dy * s
-    lat = -dx * s + dy * c
-    return fwd, lat, np.hypot(fwd, lat), np.degrees(np.arctan2(lat, fwd))
+class _Static:
+    """Per-city constants for percepts, as Python lists where they are read per object."""
+
+    def __init__(self, city):
+        self.seg_xlo = np.minimum(city.seg_x0, city.seg_x1)
+        self.seg_xhi = np.maximum(city.seg_x0, city.seg_x1)
+        self.seg_ylo = np.minimum(city.seg_y0, city.seg_y1)
+        self.seg_yhi = np.maximum(city.seg_y0, city.seg_y1)
+        self.seg_street = [city.street_names[st] for st in city.seg_street.tolist()]
+        self.n_seg, self.n_int = len(city.seg_names), len(city.int_names)
+        self.int_x, self.int_y = city.int_x.astype(float), city.int_y.astype(float)
+        self.int_hs = city.int_r.tolist()
+        self.int_vs = (city.H + city.int_c).tolist()
+        self.int_control = [CONTROL_NAMES[c] for c in city.control.tolist()]
+        self.path_seg = city.path_seg.tolist()
+        self.path_kind = city.path_kind.tolist()
+        self.bld = [(f"b-{a}", a, city.street_names[st], num)
+                    for a, st, num in zip(city.bld_address, city.bld_street.tolist(), city.bld_number.tolist())]
+        self.bld_near = None                 # (x, y, candidate indices) for building percepts
+
+
+def _static(world) -> _Static:
+    st = world.__dict__.get("_percept_static")
+    if st is None:
+        st = world._percept_static = _Static(world.city)
+    return st
+
+
+def _near_buildings(world, st, ax, ay, reach):
+    """Indices of buildings whose centre is within `reach` of (ax, ay): a superset kept from a
+    reference point, recomputed once the agent has moved more than 20 m from it."""
+    c = st.bld_near
+    if c is None or math.hypot(ax - c[0], ay - c[1]) > 20.0 or c[3] != reach:
+        city = world.city
+        c = st.bld_near = (ax, ay, np.flatnonzero(np.hypot(city.bld_cx - ax, city.bld_cy - ay) <= reach + 20.0), reach)
+    return c[2]
 
 
 def percepts(world, ctx: Context) -> list:
     city, car, tr, pd = world.city, world.agent, world.traffic, world.peds
+    st = _static(world)
     vis = world.visibility
     out = []
     n, lw = city.n, city.lw
     on_seg = ctx.kind == "seg"
     seg_name = city.seg_names[ctx.where] if on_seg else None
+    ax, ay, th = car.cx, car.cy, car.theta
     out.append(("self", "me", {
-        "speed": car.v, "heading": (90.0 - math.degrees(car.theta)) % 360.0, "steering": car.wheel,
+        "speed": car.v, "heading": (90.0 - math.degrees(th)) % 360.0, "steering": car.wheel,
         "throttle": car.throttle, "max-throttle": car.max_throttle, "brake": car.brake,
         "segment": seg_name, "street": city.street_names[city.seg_street[ctx.where]] if on_seg else None,
         "lane": ctx.lane, "lanes": n if on_seg else None,
@@ -82,93 +114,117 @@ def percepts(world, ctx: Context) -> list:
         "next-intersection": city.int_names[ctx.next_int] if ctx.next_int is not None else None,
         "stop-distance": ctx.stop_dist, "speed-limit": float(city.speed_limit),
         "ped-hits": world.m_ped_hits, "collisions": world.m_collisions,
-        "status": world.status, "level": world.level, "x": car.cx, "y": car.cy, "time": world.t,
+        "status": world.status, "level": world.level, "x": ax, "y": ay, "time": world.t,
     }))
-    th_deg = math.degrees(car.theta)
+    th_deg = math.degrees(th)
+    cos_t, sin_t = math.cos(th), math.sin(th)
+    atan2, degrees = math.atan2, math.degrees
+    if on_seg:
+        d = ctx.d
+        cxl = float(city.seg_x0[ctx.where] if d in (0, 1) else city.seg_x1[ctx.where])
+        cyl = float(city.seg_y0[ctx.where] if d in (0, 1) else city.seg_y1[ctx.where])
+        ux, uy = float(DX[d]), float(DY[d])
+    # every point-like object in one pass: cars, pedestrians, closest points of segments, intersections
+    nc, npd = tr.n, pd.n
+    qx = np.clip(ax, st.seg_xlo, st.seg_xhi)
+    qy = np.clip(ay, st.seg_ylo, st.seg_yhi)
+    px = np.concatenate((tr.x, pd.x, qx, st.int_x))
+    py = np.concatenate((tr.y, pd.y, qy, st.int_y))
+    dx, dy = px - ax, py - ay
+    fwd = dx * cos_t + dy * sin_t
+    lat = dy * cos_t - dx * sin_t
+    dist = np.hypot(fwd, lat)
+    vi = np.flatnonzero(dist <= vis)
+    fwd_l, lat_l, dist_l = fwd[vi].tolist(), lat[vi].tolist(), dist[vi].tolist()
+    vi = vi.tolist()
+    n_vc = bisect_left(vi, nc)
+    n_vp = bisect_left(vi, nc + npd, n_vc)
+    n_vs = bisect_left(vi, nc + npd + st.n_seg, n_vp)
     # cars
-    fwd, lat, dist, ang = _frame(world, tr.x, tr.y)
-    vis_c = np.nonzero(dist <= vis)[0]
-    if len(vis_c):
-        lanes = [None] * len(vis_c)
+    if n_vc:
+        vc = vi[:n_vc]
+        hd_l, v_l, cr_l = tr.hdg[vc].tolist(), tr.v[vc].tolist(), tr.crashed[vc].tolist()
         if on_seg:
-            p = tr.path[vis_c]
-            same = (city.path_seg[p] == ctx.where) & (city.path_kind[p] == 0)
-            if same.any():
-                d = ctx.d
-                cxl = city.seg_x0[ctx.where] if d in (0, 1) else city.seg_x1[ctx.where]
-                cyl = city.seg_y0[ctx.where] if d in (0, 1) else city.seg_y1[ctx.where]
-                ro = (tr.x[vis_c] - cxl) * DY[d] - (tr.y[vis_c] - cyl) * DX[d]
-                rel = (n - np.floor(ro / lw)).astype(int) - ctx.lane
-                lanes = [int(r) if s_ else None for r, s_ in zip(rel.tolist(), same.tolist())]
-        hd = _wrap_deg(np.degrees(tr.hdg[vis_c]) - th_deg)
-        for i, di, an, h, sp, f, la, ln, cr in zip(vis_c.tolist(), dist[vis_c].tolist(), ang[vis_c].tolist(),
-                                                   hd.tolist(), tr.v[vis_c].tolist(), fwd[vis_c].tolist(),
-                                                   lat[vis_c].tolist(), lanes, tr.crashed[vis_c].tolist()):
-            out.append(("car", f"car{i + 1}", {"distance": di, "angle": an, "heading": h, "speed": sp,
-                                              "forward": f, "lateral": la, "lane": ln, "crashed": cr}))
-    # pedestrians
-    if pd.n:
-        fwd, lat, dist, ang = _frame(world, pd.x, pd.y)
-        vis_p = np.nonzero((dist <= vis) & (pd.mode != HIDDEN))[0]
-        if len(vis_p):
-            mode = pd.mode[vis_p]
-            in_road = city.on_road(pd.x[vis_p], pd.y[vis_p])
-            in_path = np.zeros(len(vis_p), dtype=bool)
+            path_l, x_l, y_l = tr.path[vc].tolist(), px[vc].tolist(), py[vc].tolist()
+            where, lane0, path_seg, path_kind = ctx.where, ctx.lane, st.path_seg, st.path_kind
+        for j, i in enumerate(vc):
+            f, la = fwd_l[j], lat_l[j]
+            ln = None
             if on_seg:
-                d = ctx.d
-                cxl = city.seg_x0[ctx.where] if d in (0, 1) else city.seg_x1[ctx.where]
-                cyl = city.seg_y0[ctx.where] if d in (0, 1) else city.seg_y1[ctx.where]
-                ro = (pd.x[vis_p] - cxl) * DY[d] - (pd.y[vis_p] - cyl) * DX[d]
-                centre = (n - ctx.lane + 0.5) * lw
-                in_path = in_road & (fwd[vis_p] > 0) & (np.abs(ro - centre) <= lw / 2 + 1.0)
-            speed = np.where((mode == DEAD) | (mode == WAIT), 0.0, pd.speed[vis_p])
-            hd = _wrap_deg(np.degrees(pd.hdg[vis_p]) - th_deg)
-            for i, di, an, h, sp, al, f, la, ir, ip in zip(
-                    vis_p.tolist(), dist[vis_p].tolist(), ang[vis_p].tolist(), hd.tolist(), speed.tolist(),
-                    (mode != DEAD).tolist(), fwd[vis_p].tolist(), lat[vis_p].tolist(), in_road.tolist(),
-                    in_path.tolist()):
-                out.append(("pedestrian", f"ped{i + 1}", {"distance": di, "angle": an, "heading": h, "speed": sp,
-                                                        "alive": al, "forward": f, "lateral": la, "in-road": ir,
-                                                        "in-path": ip}))
+                p = path_l[j]
+                if path_seg[p] == where and path_kind[p] == 0:
+                    ro = (x_l[j] - cxl) * uy - (y_l[j] - cyl) * ux
+                    ln = int(n - math.floor(ro / lw)) - lane0
+            out.append(("car", f"car{i + 1}", {"distance": dist_l[j], "angle": degrees(atan2(la, f)),
+                                              "heading": (degrees(hd_l[j]) - th_deg + 180.0) % 360.0 - 180.0,
+                                              "speed": v_l[j], "forward": f, "lateral": la, "lane": ln,
+                                              "crashed": cr_l[j]}))
+    # pedestrians
+    if n_vp > n_vc:
+        vp = [i - nc for i in vi[n_vc:n_vp]]
+        mode_l, sp_l, hd_l = pd.mode[vp].tolist(), pd.speed[vp].tolist(), pd.hdg[vp].tolist()
+        x_l, y_l = pd.x[vp].tolist(), pd.y[vp].tolist()
+        B, hw = city.B, city.hw
+        xmax, ymax = (city.V - 1) * B + hw, (city.H - 1) * B + hw
+        if on_seg:
+            centre = (n - ctx.lane + 0.5) * lw
+            near = lw / 2 + 1.0
+        for j, i in enumerate(vp):
+            m = mode_l[j]
+            if m == HIDDEN:
+                continue
+            k = n_vc + j
+            f, la = fwd_l[k], lat_l[k]
+            x, y = x_l[j], y_l[j]
+            in_road = (-hw <= x <= xmax and -hw <= y <= ymax
+                       and (abs(x - round(x / B) * B) <= hw or abs(y - round(y / B) * B) <= hw))
+            in_path = False
+            if on_seg and in_road and f > 0:
+                ro = (x - cxl) * uy - (y - cyl) * ux
+                in_path = abs(ro - centre) <= near
+            out.append(("pedestrian", f"ped{i + 1}", {
+                "distance": dist_l[k], "angle": degrees(atan2(la, f)),
+                "heading": (degrees(hd_l[j]) - th_deg + 180.0) % 360.0 - 180.0,
+                "speed": 0.0 if m == DEAD or m == WAIT else sp_l[j], "alive": m != DEAD, "forward": f,
+                "lateral": la, "in-road": in_road, "in-path": in_path}))
     # street segments: closest point of the centre line
-    ax, ay = car.cx, car.cy
-    qx = np.clip(ax, np.minimum(city.seg_x0, city.seg_x1), np.maximum(city.seg_x0, city.seg_x1))
-    qy = np.clip(ay, np.minimum(city.seg_y0, city.seg_y1), np.maximum(city.seg_y0, city.seg_y1))
-    fwd, lat, dist, ang = _frame(world, qx, qy)
-    for s in np.nonzero(dist <= vis)[0].tolist():
+    base = nc + npd
+    for k in range(n_vp, n_vs):
+        s = vi[k] - base
         out.append(("street-segment", city.seg_names[s], {
-            "street": city.street_names[city.seg_street[s]], "distance": float(dist[s]), "angle": float(ang[s]),
+            "street": st.seg_street[s], "distance": dist_l[k], "angle": degrees(atan2(lat_l[k], fwd_l[k])),
             "on": on_seg and s == ctx.where}))
     # intersections
-    fwd, lat, dist, ang = _frame(world, city.int_x, city.int_y)
+    base += st.n_seg
     cur_street = city.seg_street[ctx.where] if on_seg else -1
-    for i in np.nonzero(dist <= vis)[0].tolist():
-        hs, vs = city.int_r[i], city.H + city.int_c[i]
-        st, cs = (vs, hs) if cur_street == vs else (hs, vs)
+    names = city.street_names
+    for k in range(n_vs, len(vi)):
+        i = vi[k] - base
+        hs, vs = st.int_hs[i], st.int_vs[i]
+        a, b = (vs, hs) if cur_street == vs else (hs, vs)
         out.append(("intersection", city.int_names[i], {
-            "street": city.street_names[st], "cross-street": city.street_names[cs], "distance": float(dist[i]),
-            "angle": float(ang[i]), "forward": float(fwd[i]), "lateral": float(lat[i]),
-            "control": CONTROL_NAMES[city.control[i]], "ahead": i == ctx.next_int}))
+            "street": names[a], "cross-street": names[b], "distance": dist_l[k],
+            "angle": degrees(atan2(lat_l[k], fwd_l[k])), "forward": fwd_l[k], "lateral": lat_l[k],
+            "control": st.int_control[i], "ahead": i == ctx.next_int}))
     # signal / stop sign of the next intersection
     if ctx.next_int is not None and ctx.stop_dist is not None and ctx.stop_dist > -city.cw:
         it = ctx.next_int
         ctl = city.control[it]
-        d = ctx.d
-        s = ctx.where
-        cxl = city.seg_x0[s] if d in (0, 1) else city.seg_x1[s]
-        cyl = city.seg_y0[s] if d in (0, 1) else city.seg_y1[s]
-        px = cxl + city.stop_s * DX[d] + city.hw / 2 * DY[d]
-        py = cyl + city.stop_s * DY[d] - city.hw / 2 * DX[d]
-        f, la, di, an = _frame(world, np.array([px]), np.array([py]))
-        base = f"{city.int_c[it]}-{city.int_r[it]}-{DIR_NAMES[d]}bound"
-        if ctl == 2:
-            out.append(("signal", f"sig-{base}", {
-                "intersection": city.int_names[it], "color": COLOR_NAMES[world.colors[it, d % 2]],
-                "distance": ctx.stop_dist, "angle": float(an[0]), "forward": float(f[0]), "lateral": float(la[0])}))
-        elif ctl == 1:
-            out.append(("stop-sign", f"stop-{base}", {
-                "intersection": city.int_names[it], "distance": ctx.stop_dist, "angle": float(an[0]),
-                "forward": float(f[0]), "lateral": float(la[0])}))
+        if ctl:
+            sx = cxl + city.stop_s * ux + city.hw / 2 * uy - ax
+            sy = cyl + city.stop_s * uy - city.hw / 2 * ux - ay
+            f = sx * cos_t + sy * sin_t
+            la = sy * cos_t - sx * sin_t
+            an = degrees(atan2(la, f))
+            base_name = f"{city.int_c[it]}-{city.int_r[it]}-{DIR_NAMES[d]}bound"
+            if ctl == 2:
+                out.append(("signal", f"sig-{base_name}", {
+                    "intersection": city.int_names[it], "color": COLOR_NAMES[world.colors[it, d % 2]],
+                    "distance": ctx.stop_dist, "angle": an, "forward": f, "lateral": la}))
+            elif ctl == 1:
+                out.append(("stop-sign", f"stop-{base_name}", {
+                    "intersection": city.int_names[it], "distance": ctx.stop_dist, "angle": an,
+                    "forward": f, "lateral": la}))
     # lane lines of the agent's segment and direction
     if on_seg:
         ang_line = -ctx.lane_angle
@@ -179,19 +235,27 @@ def percepts(world, ctx: Context) -> list:
                 "color": "yellow" if k == 0 else "white", "kind": "centre" if k == 0 else ("edge" if k == n else "divider"),
                 "distance": abs(lat_k), "angle": ang_line, "lateral": lat_k, "segment": seg_name}))
     # buildings: the two closest corners
-    bd = np.hypot(city.bld_cx - ax, city.bld_cy - ay)
-    vb = np.nonzero(bd <= vis + 30.0)[0]
-    if len(vb):
-        cs = city.bld_corners[vb]
-        f, la, di, an = _frame(world, cs[..., 0], cs[..., 1])
-        o = np.argsort(di, axis=1)[:, :2]
-        r = np.arange(len(vb))[:, None]
-        d2, a2 = di[r, o], an[r, o]
-        ok = d2[:, 0] <= vis
-        for j in np.nonzero(ok)[0].tolist():
-            b = int(vb[j])
-            out.append(("building", f"b-{city.bld_address[b]}", {
-                "address": city.bld_address[b], "street": city.street_names[city.bld_street[b]],
-                "number": int(city.bld_number[b]), "distance1": float(d2[j, 0]), "angle1": float(a2[j, 0]),
-                "distance2": float(d2[j, 1]), "angle2": float(a2[j, 1])}))
+    cand = _near_buildings(world, st, ax, ay, vis + 30.0)
+    if len(cand):
+        bd = np.hypot(city.bld_cx[cand] - ax, city.bld_cy[cand] - ay)
+        vb = cand[bd <= vis + 30.0]
+        if len(vb):
+            cs = city.bld_corners[vb]
+            cdx, cdy = cs[..., 0] - ax, cs[..., 1] - ay
+            f = cdx * cos_t + cdy * sin_t
+            la = cdy * cos_t - cdx * sin_t
+            di = np.hypot(f, la)
+            o = np.argsort(di, axis=1)[:, :2]
+            d2 = np.take_along_axis(di, o, 1)
+            ok = np.flatnonzero(d2[:, 0] <= vis)
+            if len(ok):
+                o = o[ok]
+                d2 = d2[ok].tolist()
+                r = ok[:, None]
+                a2 = np.degrees(np.arctan2(la[r, o], f[r, o])).tolist()
+                for b, (d1, dd2), (a1, aa2) in zip(vb[ok].tolist(), d2, a2):
+                    name, addr, street, num = st.bld[b]
+                    out.append(("building", name, {
+                        "address": addr, "street": street, "number": num, "distance1": d1, "angle1": a1,
+                        "distance2": dd2, "angle2": aa2}))
     return out

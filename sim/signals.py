@@ -92,6 +92,21 @@ class Signals:
         start_green = 0.0 if axis == 0 else self.g + self.y + self.r
         self.offset[i] = np.mod(start_green - self.hold_end[i], self.cycle)
 
+    def red_left(self, i: int, axis: int, t: float) -> float:
+        """red_remaining(t)[i, axis], computed for one intersection in plain Python."""
+        i, axis = int(i), int(axis)
+        if not self.is_signal[i]:
+            return 0.0
+        if self.hold_end[i] > t and self.hold_start[i] <= t:
+            return float(self.hold_end[i] - t) if axis == self.hold_axis[i] else 0.0
+        g, y, r, cyc = self.g, self.y, self.r, self.cycle
+        tc = (t + float(self.offset[i])) % cyc
+        if axis == 0:
+            return cyc - tc if tc >= g + y else 0.0
+        if tc < g + y + r:
+            return g + y + r - tc
+        return cyc - tc + g + y + r if tc >= 2 * g + 2 * y + r else 0.0
+
     def red_remaining(self, t: float) -> np.ndarray:
         """Seconds until each axis stops being red, [n, 2] (0 where not red); holds included."""
         tc = np.mod(t + self.offset, self.cycle)

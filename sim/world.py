@@ -139,7 +139,7 @@ class World:
         agent_int = ctx.where if ctx.kind == "int" else -1
         ev += self.traffic.step(self.t, dt, self.colors, ob, agent_int)
         t = self.t
-        ev += self.peds.step(t, dt, lambda: self.signals.red_remaining(t))
+        ev += self.peds.step(t, dt, lambda i, axis: self.signals.red_left(i, axis, t))
         self._collisions(ev)
         ev += self.traffic.respawn(self.t, (car.cx, car.cy), self.visibility, self._occupied_keys)
         ev += self.peds.respawn(self.t, (car.cx, car.cy), self.visibility)
