@@ -81,7 +81,7 @@ class Agent:
         used: set[str] = set()
         previous_paths = self.paths
         self.paths = {}
-        actions, paths = [], []
+        actions, paths, impasses = [], [], []
         for goal in goals:
             if goal.satisfied:
                 continue
@@ -91,6 +91,7 @@ class Agent:
                 previous = record.path if record is not None else None
             path = self.skills.path_for(goal.key, previous.steps if previous is not None else None)
             if path is None:
+                impasses.append(goal.text)
                 continue
             needed: set[str] = set()
             for name, _args in path.actions:
@@ -111,7 +112,7 @@ class Agent:
         for act in actions:
             env.execute(act["action"], tuple(act["args"]))
         env.advance()
-        record = CycleRecord(cycle, [g.as_dict() for g in listed], actions, paths, self._events())
+        record = CycleRecord(cycle, [g.as_dict() for g in listed], actions, paths, impasses, self._events())
         if self.record_beliefs:
             record.beliefs = [{"literal": format_literal(b.literal), "degree": b.degree} for b in self.beliefs]
         if self.record_percepts:

@@ -313,3 +313,4 @@ def test_a_path_never_holds_the_same_instantiated_goal_twice():
     env = ScriptedEnv(lambda c: [("thing", "a", {"ready": False, "set": False})], {})
     record = icarus.Agent(program, env).step()
     assert record["paths"] == [] and record["actions"] == []  # (ready a) -> (set a) -> (ready a) is refused
+    assert record["impasses"] == ["(ready a)"]
