@@ -19,20 +19,16 @@ def near_pairs(x: np.ndarray, y: np.ndarray, cell: float):
     # each point's square of side `cell` centred on it covers at most 4 grid cells; two points
     # closer than `cell` on both axes have overlapping squares, hence share a cell
     h = cell / 2
-    x0 = np.floor((x - h) / cell).astype(np.int64)
-    y0 = np.floor((y - h) / cell).astype(np.int64)
-    x1 = np.floor((x + h) / cell).astype(np.int64)
-    y1 = np.floor((y + h) / cell).astype(np.int64)
+    cx = np.floor(np.concatenate((x - h, x + h)) / cell).astype(np.int64)
+    cy = np.floor(np.concatenate((y - h, y + h)) / cell).astype(np.int64)
+    x0, x1, y0, y1 = cx[:n], cx[n:], cy[:n], cy[n:]
     M = 1 << 20
-    ids = np.tile(np.arange(n), 4)
-    kx = np.concatenate([x0, x1, x0, x1])
-    ky = np.concatenate([y0, y0, y1, y1])
-    keep = np.ones(4 * n, dtype=bool)
-    keep[n:2 * n] = x1 != x0
-    keep[2 * n:3 * n] = y1 != y0
-    keep[3 * n:] = (x1 != x0) & (y1 != y0)
+    kx = np.concatenate((x0, x1, x0, x1))
+    ky = np.concatenate((y0, y0, y1, y1))
+    ex, ey = x1 != x0, y1 != y0
+    keep = np.flatnonzero(np.concatenate((np.ones(n, dtype=bool), ex, ey, ex & ey)))
     keys = ((kx + M) * (2 * M) + (ky + M))[keep]
-    ids = ids[keep]
+    ids = keep % n
     order = np.argsort(keys, kind="stable")
     k, d = keys[order], ids[order]
     ii, jj = [], []
@@ -46,8 +42,8 @@ def near_pairs(x: np.ndarray, y: np.ndarray, cell: float):
     if not ii:
         return empty, empty
     i = np.concatenate(ii); j = np.concatenate(jj)
-    lo, hi = np.minimum(i, j), np.maximum(i, j)
-    pairs = np.unique(lo * n + hi)
+    pairs = np.sort(np.minimum(i, j) * n + np.maximum(i, j))
+    pairs = pairs[np.concatenate(((True,), pairs[1:] != pairs[:-1]))]
     return pairs // n, pairs % n
 
 

@@ -136,11 +136,12 @@ class Pedestrians:
         walk = np.nonzero(self.mode == WALK)[0]
         if len(walk):
             old = self.p[walk]
-            new = old + self.dir[walk] * self.speed[walk] * dt
+            dw = self.dir[walk]
+            new = old + dw * self.speed[walk] * dt
             # corners passed (a corner is a multiple of Ls)
             oc = np.floor(old / Ls)
             nc = np.floor(new / Ls)
-            hit_corner = np.where(self.dir[walk] > 0, nc > oc, np.ceil(new / Ls) < np.ceil(old / Ls))
+            hit_corner = np.where(dw > 0, nc > oc, np.ceil(new / Ls) < np.ceil(old / Ls))
             jp = self.jay_p[walk]
             hit_jay = ~np.isnan(jp) & (np.minimum(old, new) <= jp) & (jp <= np.maximum(old, new))
             self.p[walk] = np.mod(new, 4 * Ls)

@@ -76,6 +76,8 @@ class Traffic:
             self.can_lc[i] = self.can_lc[i] and p["lane_changes"]
         self._ev = []
         self.t = 0.0
+        self._half_len = np.full(n, HALF_LEN)
+        self._true = np.ones(n, dtype=bool)
 
     # ------------------------------------------------------------------ spawning
     def place_random(self, idx: np.ndarray, avoid_xy, avoid_r: float, occupied_keys: np.ndarray) -> None:
@@ -145,7 +147,7 @@ class Traffic:
         all_path = np.concatenate([self.path, ob_path])
         all_s = np.concatenate([self.s, ob_s])
         all_v = np.concatenate([np.where(self.crashed, 0.0, self.v), ob_v])
-        all_hl = np.concatenate([np.full(n, HALF_LEN), ob_hl])
+        all_hl = np.concatenate([self._half_len, ob_hl])
         key = all_path * BIG + all_s
         order = np.argsort(key, kind="stable")
         sp = all_path[order]
@@ -169,7 +171,7 @@ class Traffic:
         hn = (~has) & (nl >= 0)
         gap[hn] = (city.path_len[self.path[hn]] - self.s[hn]) + all_s[nl[hn]] - HALF_LEN - all_hl[nl[hn]]
         vl[hn] = all_v[nl[hn]]
-        all_like = np.concatenate([np.ones(n, dtype=bool), ob_like])
+        all_like = np.concatenate([self._true, ob_like])
         lead_is_car = np.where(has, all_like[np.maximum(leader, 0)], False)
 
         # ---------------------------------------------------- intersection permissions
@@ -205,9 +207,9 @@ class Traffic:
         d_stop = city.stop_s - self.s - HALF_LEN
         approaching = on_lane & ~self.crashed
         # occupancy: per intersection and approach direction
-        occ = np.zeros((len(city.int_names), 4))
-        inside = (~on_lane) | (on_lane & self.granted)
-        np.add.at(occ, (inter[inside], d[inside]), 1.0)
+        ni = len(city.int_names)
+        inside = (~on_lane) | self.granted
+        occ = np.bincount(inter[inside] * 4 + d[inside], minlength=4 * ni).reshape(ni, 4).astype(float)
         if agent_int >= 0:
             occ[agent_int] += 1.0
         total = occ.sum(1)
