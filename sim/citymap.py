@@ -197,6 +197,8 @@ class CityMap:
         seg = np.diff(self.pts, axis=1)
         self.path_len = np.sqrt((seg ** 2).sum(-1)).sum(-1)
         self.path_hdg = np.arctan2(seg[..., 1], seg[..., 0])
+        self._pts_x, self._pts_y = self.pts[..., 0].ravel(), self.pts[..., 1].ravel()
+        self._hdg_flat = self.path_hdg.ravel()
         self.path_kind = np.array(kind, dtype=np.int8)
         self.path_seg = np.array(p_seg)
         self.path_dir = np.array(p_dir)
@@ -220,14 +222,14 @@ class CityMap:
 
     def path_pose(self, path: np.ndarray, s: np.ndarray):
         """Positions (x, y) and headings (rad) at distance s along each path (vectorised)."""
-        f = np.clip(s / self.path_len[path], 0.0, 1.0) * (K - 1)
+        f = np.minimum(np.maximum(s / self.path_len[path], 0.0), 1.0) * (K - 1)
         i = np.minimum(f.astype(np.int64), K - 2)
         w = f - i
-        a = self.pts[path, i]
-        b = self.pts[path, i + 1]
-        x = a[..., 0] + (b[..., 0] - a[..., 0]) * w
-        y = a[..., 1] + (b[..., 1] - a[..., 1]) * w
-        return x, y, self.path_hdg[path, i]
+        j = path * K + i                       # flat index into the (path, point) tables
+        ax, ay = self._pts_x[j], self._pts_y[j]
+        x = ax + (self._pts_x[j + 1] - ax) * w
+        y = ay + (self._pts_y[j + 1] - ay) * w
+        return x, y, self._hdg_flat[path * (K - 1) + i]
 
     # ---------------------------------------------------------------- blocks, sidewalks, buildings
     def _build_blocks(self, lot: float):

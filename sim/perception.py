@@ -126,8 +126,8 @@ def percepts(world, ctx: Context) -> list:
         ux, uy = float(DX[d]), float(DY[d])
     # every point-like object in one pass: cars, pedestrians, closest points of segments, intersections
     nc, npd = tr.n, pd.n
-    qx = np.clip(ax, st.seg_xlo, st.seg_xhi)
-    qy = np.clip(ay, st.seg_ylo, st.seg_yhi)
+    qx = np.minimum(np.maximum(ax, st.seg_xlo), st.seg_xhi)
+    qy = np.minimum(np.maximum(ay, st.seg_ylo), st.seg_yhi)
     px = np.concatenate((tr.x, pd.x, qx, st.int_x))
     py = np.concatenate((tr.y, pd.y, qy, st.int_y))
     dx, dy = px - ax, py - ay

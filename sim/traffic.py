@@ -180,7 +180,7 @@ class Traffic:
         gap = np.where(use_stop, stop_gap, gap)
         vl = np.where(use_stop, 0.0, vl)
         acc = idm_accel(self.v, self.v0, gap, self.v - vl, self.a, self.b, self.T, self.s0, self.delta)
-        acc = np.clip(acc, -9.0, self.a)
+        acc = np.minimum(np.maximum(acc, -9.0), self.a)
         v_new = np.maximum(self.v + acc * dt, 0.0)
         v_new[self.crashed] = 0.0
         ds = 0.5 * (self.v + v_new) * dt
