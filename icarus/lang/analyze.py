@@ -53,9 +53,10 @@ class _Analyzer:
         self.program = program
         self.vocabulary = vocabulary
         self.sink = sink
-        self.arity: dict[str, int] = {}
-        for clause in program.concepts:
-            self.arity.setdefault(clause.name, clause.head.arity)
+        self.definition: dict[str, Literal] = {}  # each concept's first head (malformed clauses count)
+        for head in (*(c.head for c in program.concepts), *program.malformed_concepts):
+            self.definition.setdefault(head.pred, head)
+        self.arity = {name: head.arity for name, head in self.definition.items()}
         self.percept_types = {p.type for p in _all_patterns(program)}
         if vocabulary is not None:
             self.percept_types |= set(vocabulary.percepts)
@@ -121,9 +122,9 @@ class _Analyzer:
     def check_arity(self, literal: Literal) -> None:
         expected = self.arity[literal.pred]
         if literal.arity != expected:
-            definition = next(c for c in self.program.concepts if c.name == literal.pred)
+            head = self.definition[literal.pred]
             self.sink.error("E0302", f"concept `{literal.pred}` takes {_args(expected)}, but is given {literal.arity}",
-                            literal.span, notes=[f"`{definition.head}` is defined at line {definition.head.span.line}"])
+                            literal.span, notes=[f"`{head}` is defined at line {head.span.line}"])
 
     def name_helps(self, name: str) -> list[str]:
         helps = [did_you_mean(name, self.arity, "a concept")]

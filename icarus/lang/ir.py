@@ -203,6 +203,9 @@ class Program:
     goals: tuple[GoalDef, ...] = ()
     options: Options = Options()
     path: str = "<string>"
+    malformed_concepts: tuple[Literal, ...] = ()
+    """Heads of concept clauses that could not be lowered (already reported): the analyzer
+    counts them as definitions, so one malformed clause does not make its name undefined."""
 
     def concept_names(self) -> list[str]:
         """Defined concept names in first-definition order."""

@@ -47,6 +47,7 @@ class _Lowerer:
     def __init__(self, sink: DiagnosticSink) -> None:
         self.sink = sink
         self.concepts: list[ConceptClause] = []
+        self.malformed_concepts: list[Literal] = []
         self.skills: list[SkillClause] = []
         self.goals: list[GoalDef] = []
         self.options = Options()
@@ -56,7 +57,8 @@ class _Lowerer:
     def program(self, forms: list[SExpr]) -> Program:
         for form in forms:
             self.top_level(form)
-        return Program(tuple(self.concepts), tuple(self.skills), tuple(self.goals), self.options, self.sink.path)
+        return Program(tuple(self.concepts), tuple(self.skills), tuple(self.goals), self.options, self.sink.path,
+                       tuple(self.malformed_concepts))
 
     def top_level(self, form: SExpr) -> None:
         if not (isinstance(form, SList) and form.items and isinstance(form.items[0], Symbol)):
@@ -136,8 +138,9 @@ class _Lowerer:
     def concept(self, item: SExpr) -> ConceptClause:
         clause = self.clause_parts(item, "concept")
         head = self.head(clause.items[0])
+        self.malformed_concepts.append(head)  # until the whole clause has lowered
         f = self.fields(clause, CONCEPT_FIELDS, "concept")
-        return ConceptClause(
+        lowered = ConceptClause(
             head=head,
             percepts=self.list_of(f.get(":percepts"), self.percept, "percept patterns"),
             relations=self.list_of(f.get(":relations"), self.condition, "concept references"),
@@ -147,6 +150,8 @@ class _Lowerer:
             threshold=self.number(f.get(":threshold"), unit=True),
             span=clause.span,
         )
+        self.malformed_concepts.pop()
+        return lowered
 
     def skill(self, item: SExpr) -> SkillClause:
         clause = self.clause_parts(item, "skill")
