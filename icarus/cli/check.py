@@ -19,30 +19,9 @@ from ..lang.diagnostics import Diagnostic, did_you_mean
 from ..lang.loader import CheckResult, check_file, check_text
 from ..lang.render import render_all_concise, render_all_text, render_json, render_text
 from . import cli
+from .programs import ENVIRONMENT_NAMES, ENVIRONMENTS
 
-ENVIRONMENTS = ("city",)
 DOCS = Path(__file__).resolve().parents[2] / "docs" / "diagnostics"
-
-
-class _Environments(Mapping):
-    """The environments ``icarus`` knows, each vocabulary loaded only when a program asks for it."""
-
-    def __init__(self) -> None:
-        self._loaded: dict[str, Vocabulary] = {}
-
-    def __getitem__(self, name: str) -> Vocabulary:
-        if name not in ENVIRONMENTS:
-            raise KeyError(name)
-        if name not in self._loaded:
-            from sim import vocabulary  # the simulator's tables; imported only when needed
-            self._loaded[name] = Vocabulary.from_mapping(vocabulary.vocabulary(), name)
-        return self._loaded[name]
-
-    def __iter__(self):
-        return iter(ENVIRONMENTS)
-
-    def __len__(self) -> int:
-        return len(ENVIRONMENTS)
 
 
 @cli.command()
@@ -50,12 +29,12 @@ class _Environments(Mapping):
 @click.option("--format", "output_format", type=click.Choice(["text", "concise", "json"]), default="text",
               show_default=True, help="How to print the diagnostics.")
 @click.option("--strict", is_flag=True, help="Fail (exit 1) on warnings too.")
-@click.option("--env", "env", type=click.Choice(ENVIRONMENTS), default=None,
+@click.option("--env", "env", type=click.Choice(ENVIRONMENT_NAMES), default=None,
               help="Check percept types, attributes and actions against this environment's vocabulary "
                    "(default: the one the program's (options :environment ...) names, if any).")
 def check(files: tuple[str, ...], output_format: str, strict: bool, env: str | None) -> None:
     """Check ICARUS programs and report every problem found (use `-` for standard input)."""
-    environments = _Environments()
+    environments = ENVIRONMENTS
     vocabulary = environments[env] if env else None
     results: list[CheckResult] = []
     io_failed = False

@@ -28,13 +28,10 @@ def history_path() -> Path:
 
 
 def _factories(program: str, scenario: str, seed: int) -> Factories:
-    from ..lang.loader import check_file
-    from .check import _Environments   # the environments `icarus check` knows (their vocabularies)
-
-    environments = _Environments()
+    from .programs import check_program
 
     def load():
-        return check_file(program, None, environments)
+        return check_program(program)
 
     def environment():
         if scenario.lower() == "none":

@@ -22,6 +22,7 @@ from pathlib import Path
 import click
 
 from . import cli
+from .programs import load_or_exit
 
 DEFAULT_CYCLES = 1000
 TIMINGS = ("cycles-per-second", "agent-seconds", "sim-seconds")  # kept out of the trace: it must be reproducible
@@ -51,7 +52,7 @@ def run(program: str, scenario: str, seed: int | None, cycles: int, trace_path: 
     from .. import drive as driving
     from ..runtime.trace import TraceWriter
 
-    loaded = _load_program(program, icarus)
+    loaded = load_or_exit("run", program)
     try:
         world = driving.open_world(scenario, seed)
     except sim.ScenarioError as error:
@@ -61,10 +62,7 @@ def run(program: str, scenario: str, seed: int | None, cycles: int, trace_path: 
     trace_file = _open_trace(trace_path, force)
     to_stdout = trace_path == "-"
     out = _Narrator(quiet=quiet or to_stdout, verbose=verbose)
-    try:
-        session = driving.Drive(loaded, world, record_beliefs=trace_beliefs)
-    except icarus.ProgramError as error:
-        _report_program_error(error)
+    session = driving.Drive(loaded, world, record_beliefs=trace_beliefs)
     writer = TraceWriter(trace_file) if trace_file is not None else None
     if writer is not None:
         writer.header(program=str(program), scenario=world.config["name"], seed=world.config["seed"],
@@ -90,28 +88,7 @@ def run(program: str, scenario: str, seed: int | None, cycles: int, trace_path: 
     out.summary(figures, stream_err=to_stdout)
 
 
-# ---------------------------------------------------------------------------- loading
-
-
-def _load_program(path: str, icarus):
-    if not Path(path).exists():
-        click.echo(f"icarus run: {path}: no such file", err=True)
-        sys.exit(2)
-    try:
-        return icarus.load(path)
-    except icarus.ProgramError as error:
-        _report_program_error(error)
-
-
-def _report_program_error(error) -> None:
-    try:
-        from ..lang.render import render_all_text
-        text = render_all_text(error.diagnostics)
-    except Exception:  # the renderer is optional for this message; the summary line always works
-        text = str(error)
-    click.echo(text.rstrip("\n"), err=True)
-    click.echo("icarus run: the program has errors; nothing was run (see `icarus check`)", err=True)
-    sys.exit(1)
+# ---------------------------------------------------------------------------- trace file
 
 
 def _open_trace(path: str | None, force: bool):

@@ -50,6 +50,9 @@ def read_source(path: str | Path) -> tuple[Source | None, list[Diagnostic]]:
             sink.error("E0003", f"file is too large to be a program ({size:,} bytes)", None)
             return None, sink.items
         data = p.read_bytes()
+    except FileNotFoundError:
+        sink.error("E0001", "cannot read the file: no such file", None)
+        return None, sink.items
     except IsADirectoryError:
         sink.error("E0001", "is a directory, not a program file", None)
         return None, sink.items

@@ -14,14 +14,13 @@ from pathlib import Path
 
 import pytest
 
-from icarus.cli.check import _Environments
+from icarus.cli.programs import ENVIRONMENTS
 from icarus.lang.codes import CODES
 from icarus.lang.loader import check_file
 
 CASES = Path(__file__).parent / "cases"
 EXPECT = re.compile(rb";!\s*([EW]\d{4})\s+(?:(\d+):(\d+)|-)")
 ENV = re.compile(rb";!\s*env\s+(\S+)")
-ENVIRONMENTS = _Environments()
 
 
 def expected(path: Path) -> set[tuple[str, int | None, int | None]]:
