@@ -129,7 +129,8 @@ def _progress(total: int, enabled: bool):
 
 def _number(value) -> str:
     if isinstance(value, float):
-        return f"{value:.3g}" if abs(value) < 100 else f"{value:.0f}"
+        text = f"{value:.3g}" if abs(value) < 100 else f"{value:.0f}"
+        return "0" if text == "-0" else text  # a tiny negative steer is no steer
     return str(value)
 
 
