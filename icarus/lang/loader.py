@@ -12,8 +12,8 @@ from typing import Mapping
 
 from .analyze import Vocabulary, analyze
 from .diagnostics import Diagnostic, DiagnosticSink, did_you_mean, sort_key
-from .ir import Program
-from .lower import lower
+from .ir import Condition, Program
+from .lower import lower, lower_condition
 from .reader import MAX_SOURCE_CHARS, read
 from .source import Source
 
@@ -120,3 +120,21 @@ def check_file(path: str | Path, vocabulary: Vocabulary | None = None,
     if source is None:
         return CheckResult(None, None, tuple(diagnostics))
     return check_source(source, vocabulary, environments)
+
+
+def parse_condition(text: str, name: str = "<input>") -> tuple[Condition | None, list[Diagnostic]]:
+    """Read one literal or negation typed by a user, such as ``(on ?x b)`` or ``(not (clear a))``.
+
+    The same reader and lowering as programs use, so a query means what it would mean in a
+    program; problems come back as diagnostics against ``name``.
+    """
+    source = Source(name, text)
+    sink = DiagnosticSink(name)
+    forms = read(source, sink)
+    if forms is None:
+        return None, sink.items
+    if len(forms) != 1:
+        where = source.span_at(0, len(text)) if text else None
+        sink.error("E0204", f"expected one literal such as `(on ?x ?y)`, found {len(forms)} forms", where)
+        return None, sink.items
+    return lower_condition(forms[0], sink), sink.items

@@ -33,6 +33,14 @@ def lower(forms: list[SExpr], sink: DiagnosticSink) -> Program:
     return _Lowerer(sink).program(forms)
 
 
+def lower_condition(expr: SExpr, sink: DiagnosticSink) -> Condition | None:
+    """Lower one literal or ``(not literal)`` on its own (a query typed by a user)."""
+    try:
+        return _Lowerer(sink).condition(expr)
+    except _Skip:
+        return None
+
+
 def describe(expr: SExpr) -> str:
     """A short printed form of an s-expression for messages."""
     text = to_text(expr)
