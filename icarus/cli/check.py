@@ -21,7 +21,9 @@ from ..lang.render import render_all_concise, render_all_text, render_json, rend
 from . import cli
 from .programs import ENVIRONMENT_NAMES, ENVIRONMENTS
 
-DOCS = Path(__file__).resolve().parents[2] / "docs" / "diagnostics"
+# Where the diagnostic pages are: the checkout's docs/ (editable installs), else where the wheel put them.
+PAGE_DIRS = (Path(__file__).resolve().parents[2] / "docs" / "diagnostics",
+             Path(sys.prefix) / "share" / "icarus" / "diagnostics")
 
 
 @cli.command()
@@ -81,10 +83,10 @@ def explain(code: str) -> None:
         click.echo(f"icarus explain: unknown code `{code}`" + (f" ({hint})" if hint else "")
                    + "; codes look like E0301 or W0403", err=True)
         sys.exit(2)
-    page = DOCS / f"{code}.md"
+    pages = [d / f"{code}.md" for d in PAGE_DIRS if (d / f"{code}.md").is_file()]
     try:
-        click.echo(page.read_text(encoding="utf-8"), nl=False)
-    except OSError:
+        click.echo(pages[0].read_text(encoding="utf-8"), nl=False)
+    except (IndexError, OSError):
         severity, title = CODES[code]
         click.echo(f"{code} ({severity}): {title}\n\n(the full page, docs/diagnostics/{code}.md, is not installed)")
 
