@@ -157,7 +157,8 @@ class Traffic:
         leader = leader[:n]
         # first entity on each path, for cars whose leader is on the next path
         first = np.full(city.n_paths, -1, dtype=np.int64)
-        starts = np.concatenate(((True,), sp[1:] != sp[:-1]))
+        starts = np.ones(len(sp), dtype=bool)   # not concatenate((True,), ...): with nothing on the roads sp is empty
+        starts[1:] = sp[1:] != sp[:-1]
         first[sp[starts]] = order[starts]
         conn = city.lane_conn[np.where(on_lane, self.path, 0), self.turn]
         nxt = np.where(on_lane, conn, city.path_out[self.path])

@@ -245,3 +245,17 @@ def test_protocol_shapes():
             assert v is None or type(v) in (int, float, str, bool)
     import json
     json.dumps(w.snapshot()); json.dumps(w.map_data()); json.dumps(w.events())
+
+
+def test_empty_roads_no_cars_no_pedestrians_step_through_an_intersection():
+    # with no drones and no pedestrians, the agent is the only object on the lanes -- and none at
+    # all once it is inside an intersection box; the leader search must cope with nothing to sort
+    w = sim.load_scenario("default", overrides={"traffic.cars": 0, "pedestrians.count": 0, "city.signal": "none"})
+    assert w.traffic.n == 0
+    seen_inside = False
+    for _ in range(400):
+        w.execute("*gas", (30,))
+        w.advance()
+        seen_inside |= w.percepts()[0][2]["in-intersection"]
+    assert seen_inside
+    assert w.metrics()["distance"] > 100 and w.metrics()["collisions"] == 0
