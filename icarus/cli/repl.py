@@ -110,13 +110,20 @@ def _piped(session: Session) -> None:
         _show(f"error: input ended inside an unclosed `(`: {pending.strip()[:60]}")
 
 
-def _interactive(session: Session) -> None:
+def prompt_session(session: Session, history_file: Path | None = None, input=None, output=None):
+    """The prompt_toolkit session of the terminal front end: line editing, history kept in
+    ``history_file`` (default :func:`history_path`; in memory when it cannot be written),
+    completion of the session's words (commands, concept names), and Enter that continues the
+    input while parentheses are open. ``input``/``output`` are for tests (a pipe input and a
+    dummy output); by default the terminal."""
+    import re
+
     from prompt_toolkit import PromptSession
     from prompt_toolkit.completion import WordCompleter
     from prompt_toolkit.history import FileHistory, InMemoryHistory
     from prompt_toolkit.key_binding import KeyBindings
 
-    path = history_path()
+    path = history_file or history_path()
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         history = FileHistory(str(path))
@@ -132,16 +139,21 @@ def _interactive(session: Session) -> None:
         else:
             buffer.validate_and_handle()
 
-    completer = WordCompleter(lambda: session.names(), sentence=False,
-                              pattern=__import__("re").compile(r"[:\w*?-]+"))
-    prompt = PromptSession(history=history, completer=completer, key_bindings=keys, multiline=True,
-                           prompt_continuation=lambda width, line, wrap: "." * (width - 1) + " ")
+    completer = WordCompleter(lambda: session.names(), sentence=False, pattern=re.compile(r"[:\w*?-]+"))
+    return PromptSession(history=history, completer=completer, key_bindings=keys, multiline=True,
+                         prompt_continuation=lambda width, line, wrap: "." * (width - 1) + " ",
+                         input=input, output=output)
+
+
+def _interactive(session: Session, prompt=None) -> None:
+    """Prompt, answer, repeat until :quit or Ctrl-D; Ctrl-C at the prompt clears the line."""
+    prompt = prompt or prompt_session(session)
     _show(session.greeting)
     while not session.done:
         try:
             text = prompt.prompt(session.prompt)
         except KeyboardInterrupt:
-            continue             # Ctrl-C at the prompt clears the line
+            continue
         except EOFError:
-            break                # Ctrl-D leaves
+            break
         _show(_answer(session, text))

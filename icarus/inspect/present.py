@@ -72,14 +72,23 @@ def beliefs_text(beliefs: Iterable[Any]) -> str:
     return "\n".join(lines) if lines else "no beliefs"
 
 
-def percept_text(p: Any) -> str:
-    """``(type name attr value ...)`` from a ``(type, name, attrs)`` tuple or an object."""
+def percept_text(p: Any, only: Iterable[str] | None = None) -> str:
+    """``(type name attr value ...)`` from a ``(type, name, attrs)`` tuple or an object. With
+    ``only`` (the attributes a pattern mentions) the other attributes are left out, and ``...``
+    says that there are more (``:percepts TYPE`` shows them all)."""
     if isinstance(p, (tuple, list)) and len(p) == 3:
         kind, name, attrs = p
     else:
         kind, name = field_of(p, "type"), field_of(p, "name")
         attrs = field_of(p, "attrs", "attributes", default={})
-    body = " ".join(f"{k} {number(v)}" for k, v in (attrs or {}).items())
+    attrs = dict(attrs or {})
+    more = False
+    if only is not None:
+        wanted = list(only)
+        more = any(k not in wanted for k in attrs)
+        attrs = {k: attrs[k] for k in wanted if k in attrs}
+    body = " ".join(f"{k} {number(v)}" for k, v in attrs.items()) + (" ..." if more else "")
+    body = body.strip()
     return f"({kind} {name}{' ' + body if body else ''})"
 
 
@@ -155,6 +164,8 @@ def explanation_text(explanation: Any) -> str:
     elif "holds" in explanation:
         lines.append(f"{literal}: {'holds' if explanation['holds'] else 'does not hold'} "
                      "(a negation holds when no belief matches its literal)")
+    if any(line.startswith("    percept  ") and line.endswith(" ...)") for line in lines):
+        lines.append("  (a percept shows the attributes its pattern mentions; :percepts TYPE shows them all)")
     goal = explanation.get("goal")
     if goal:
         lines.append(f"  goal {goal['goal']}: nominated by the long-term goal at {goal['nominated_by']}")
@@ -171,8 +182,10 @@ def _derivation_lines(d: Mapping) -> list[str]:
     bindings = d.get("bindings") or {}
     if bindings:
         lines.append("    bindings " + ", ".join(f"{k} = {v}" for k, v in bindings.items()))
-    for percept in d.get("percepts", []):
-        lines.append("    percept  " + percept_text(percept))
+    patterns = d.get("patterns") or []
+    for k, percept in enumerate(d.get("percepts", [])):
+        mentioned = patterns[k].get("attrs") if k < len(patterns) and isinstance(patterns[k], Mapping) else None
+        lines.append("    percept  " + percept_text(percept, mentioned))
     for relation in d.get("relations", []):
         degree = relation.get("degree")
         lines.append(f"    relation {relation['condition']}  degree {number(degree)}")
@@ -207,6 +220,23 @@ def why_not_text(answer: Any) -> str:
             lines.append(f"  clause at {where}: holds, degree {number(clause.get('degree'))}")
         elif isinstance(failed, Mapping):
             lines.append(f"  clause at {where}: first failed {failed.get('kind', 'condition')} {failed.get('condition')}")
+            seen = clause.get("saw")
+            if seen:
+                shown = "; ".join(", ".join(f"{k} = {v}" for k, v in binding.items()) for binding in seen)
+                lines.append(f"    it saw {shown}")
+            elif seen is not None:
+                lines.append("    no candidate reached it")
         else:
             lines.append(f"  clause at {where}: {failed}")
+            for axis in clause.get("axes") or []:
+                lines.append("    " + _axis_text(axis))
     return "\n".join(lines)
+
+
+def _axis_text(axis: Mapping) -> str:
+    """``axis (= ?level 10)  degree 0.2: value 2, bound 10, off by 8 (tolerance 10)``."""
+    text = f"axis {axis.get('axis')}  degree {number(axis.get('degree'))}"
+    if "value" in axis and "bound" in axis:
+        text += (f": value {number(axis['value'])}, bound {number(axis['bound'])}, "
+                 f"off by {number(axis.get('off_by'))} (tolerance {number(axis.get('tolerance'))})")
+    return text

@@ -5,18 +5,22 @@ computed on demand, off the hot path, by re-running one clause's plan for the gi
 against the agent's last cycle. ``explain`` of a belief lists each deriving clause with its
 bindings, matched percepts, sub-beliefs, axes (label and degree), the combiner, the combined
 degree and the threshold; of a goal, the long-term goal that nominated it and its priority as
-``priority x degree``. ``why_not`` names, per clause, the first condition that no candidate passed.
+``priority x degree``; a goal is found up to renaming its variables. ``why_not`` names, per
+clause, the first condition that no candidate passed, with the values its variables had in the
+candidates that reached it (``saw``), or, when the best degree stayed at or below the threshold,
+each axis with its degree and, for a graded test, the value, the bound and how far apart they are.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-from ..lang.ir import ConceptClause, Literal, Negation, Var
+from ..lang.ir import ConceptClause, Literal, Negation, Var, expr_vars
+from .degrees import MIRROR
 from .errors import location
-from .functions import UNBOUND
+from .functions import UNBOUND, EvalFailure, compile_expr
 from .inference import body_of
-from .plan import compile_plan
+from .plan import Body, compile_plan
 from .query import parse_literal
 from .values import const_value, format_literal, format_term
 
@@ -88,6 +92,7 @@ def explain(agent, text: str) -> dict:
                 "head": _instantiate(clause.head, env, slots),
                 "bindings": {n: format_term(env[s]) for n, s in slots.items() if not n.startswith("#") and env[s] is not UNBOUND},
                 "percepts": [_percept(env[s]) for s in plan.percept_slots],
+                "patterns": _patterns(plan),
                 "relations": [_relation(agent, r, env, slots) for r in clause.relations],
                 "axes": [{"axis": label, "degree": value} for label, value in zip(plan.axis_labels, d["axes"])],
                 "combiner": inference.combiner_name,
@@ -96,6 +101,13 @@ def explain(agent, text: str) -> dict:
                 "kept": degree > threshold,
             })
     return {"literal": str(literal), "believed": bool(agent.query(literal)), "derivations": derivations, "goal": goal}
+
+
+def _patterns(plan) -> list[dict]:
+    """The clause's percept patterns in the order of ``percepts`` (the plan's join order), each
+    with the attributes it mentions, so a viewer can show just the part of a percept that mattered."""
+    return [{"pattern": str(op.node), "attrs": [name for name, _ in op.node.attrs]}
+            for op in plan.ops if op.kind == "percept"]
 
 
 def _percept(p) -> dict:
@@ -128,12 +140,23 @@ def _relation(agent, cond, env, slots) -> dict:
     return {"condition": text, "degree": max((relation.facts[f] for f in found), default=None)}
 
 
+def _renamed(args) -> tuple:
+    """Arguments with each variable replaced by the position of its first occurrence, so that
+    two literals that differ only in their variables' names compare equal."""
+    first: dict[str, int] = {}
+    return tuple(("?", first.setdefault(a, len(first))) if isinstance(a, str) and a.startswith("?") else a
+                 for a in args)
+
+
 def _goal_explanation(agent, literal) -> dict | None:
+    """The current goal the literal names, up to renaming its variables (a goal's unbound
+    arguments print as the nominating definition's variable names, e.g. ``?line1``)."""
     negated = isinstance(literal, Negation)
     inner = literal.literal if negated else literal
-    key = (negated, (inner.pred, *[const_value(a) if not isinstance(a, Var) else a.name for a in inner.args]))
+    typed = [a.name if isinstance(a, Var) else const_value(a) for a in inner.args]
+    key = (negated, inner.pred, _renamed(typed))
     for goal in agent.goals:
-        if goal.key == key:
+        if (goal.negated, goal.literal[0], _renamed(goal.literal[1:])) == key:
             definition = agent.program.goals[goal.source]
             return {"goal": goal.text, "nominated_by": location(agent.program.path, definition.span),
                     "conditions": [str(c) for c in definition.nominate], "base_priority": definition.priority,
@@ -162,22 +185,88 @@ def why_not(agent, text: str) -> dict:
         plan, found = _derivations(agent, clause, inputs, probe=True)
         if found:
             threshold = clause.threshold if clause.threshold is not None else program.options.threshold
-            best = max((agent.inference.combine(d["axes"]) if agent.inference.is_continuous(clause.name) else 1.0)
-                       for d in found)
-            clauses.append({"clause": index, "where": where, "failed": None if best > threshold else
-                            f"degree {best:.6g} is not above the threshold {threshold}", "degree": best})
+            graded = agent.inference.is_continuous(clause.name)
+            degrees = [agent.inference.combine(d["axes"]) if graded else 1.0 for d in found]
+            best = max(degrees)
+            entry = {"clause": index, "where": where, "failed": None if best > threshold else
+                     f"degree {best:.6g} is not above the threshold {threshold}", "degree": best}
+            if best <= threshold and graded:
+                entry["axes"] = _graded_axes(plan, found[degrees.index(best)], clause, agent.inference.tolerance)
+            clauses.append(entry)
             continue
-        failed = None
+        failed, at = None, None
         for k, op in enumerate(plan.ops):
             if plan.counts[k] > 0 and plan.counts[k + 1] == 0:
-                failed = {"kind": op.kind, "condition": str(op.node)}
+                failed, at = {"kind": op.kind, "condition": str(op.node)}, k
                 break
         if failed is None and plan.ops and plan.counts[0] == 0:
             failed = {"kind": plan.ops[0].kind, "condition": str(plan.ops[0].node)}
-        clauses.append({"clause": index, "where": where, "failed": failed})
+        entry = {"clause": index, "where": where, "failed": failed}
+        if at is not None and plan.ops[at].kind == "test":
+            entry["saw"] = _values_seen(agent, clause, plan, at, inputs)
+        clauses.append(entry)
     believed = bool(agent.query(literal))
     return {"literal": str(literal), "believed": believed, "clauses": clauses,
             "defined": any(c.name == literal.pred for c in program.concepts)}
+
+
+SEEN_LIMIT = 5  # at most this many distinct bindings of a failed test's variables are reported
+
+
+def _values_seen(agent, clause: ConceptClause, plan, at: int, inputs: dict[str, Any]) -> list[dict[str, str]]:
+    """The values of the failed test's variables in the candidates that reached it: the
+    solutions of the conditions joined before it (the first ``at`` steps of the plan)."""
+    earlier = plan.ops[:at]
+    joined = [op.joined_tests[0] for op in earlier if op.joined_tests]
+    prefix = Body(tuple(op.node for op in earlier if op.kind == "percept"),
+                  tuple(op.node for op in earlier if op.kind in ("relation", "delta", "negation")),
+                  tuple(op.node for op in earlier if op.kind in ("test", "graded")) + tuple(joined),
+                  frozenset(v.name for v in clause.pivot),
+                  clause.tolerance if clause.tolerance is not None else agent.inference.tolerance)
+    names = list(dict.fromkeys(v.name for v in expr_vars(plan.ops[at].node)))
+    seen: list[dict[str, str]] = []
+
+    def finish(sub):
+        def emit(env):
+            shown = {n: format_term(_value(env, sub.slots, n)) for n in names}
+            if shown not in seen and len(seen) < SEEN_LIMIT:
+                seen.append(shown)
+        return emit
+    keys = tuple(sorted(inputs))
+    sub = compile_plan(prefix, keys, agent.inference.ctx, finish, agent.inference.is_continuous, extra_vars=tuple(names))
+    sub.run([inputs[n] for n in keys])
+    return seen
+
+
+def _graded_axes(plan, derivation: dict, clause: ConceptClause, tolerance: float) -> list[dict]:
+    """Each axis of the best (sub-threshold) derivation with its degree; for a graded test also
+    the value of its pivot side, the bound it is compared with and how far the value is from it."""
+    env = derivation["env"]
+    pivot = {v.name for v in clause.pivot}
+    width = clause.tolerance if clause.tolerance is not None else tolerance
+    graded: dict[str, Any] = {}
+    for op in plan.ops:
+        if op.kind == "graded":
+            graded.setdefault(str(op.node), op)
+    axes = []
+    for label, degree in zip(plan.axis_labels, derivation["axes"]):
+        axis: dict[str, Any] = {"axis": label, "degree": degree}
+        op = graded.get(label)
+        if op is not None and len(op.node.args) == 2:
+            a, b = op.node.args
+            value_side, bound_side, use = (a, b, op.node.fn) if {v.name for v in expr_vars(a)} & pivot \
+                else (b, a, MIRROR[op.node.fn])
+            try:
+                value = compile_expr(value_side, plan.slots)(env)
+                bound = compile_expr(bound_side, plan.slots)(env)
+            except EvalFailure:
+                value = bound = None
+            if isinstance(value, (int, float)) and isinstance(bound, (int, float)):
+                off = abs(value - bound) if use == "=" else max(0.0, (bound - value) if use in (">", ">=") else
+                                                               (value - bound))
+                axis.update({"value": value, "bound": bound, "op": use, "off_by": off, "tolerance": width})
+        axes.append(axis)
+    return axes
 
 
 __all__ = ["explain", "why_not"]

@@ -180,3 +180,47 @@ def test_history_lives_in_the_user_data_dir(monkeypatch, tmp_path):
                                         ("(a ; )\n", True), ("(a ; )\n)", False), ("", False), (":step", False)])
 def test_needs_more_counts_parens_outside_strings_and_comments(text, more):
     assert needs_more(text) is more
+
+
+def session_on(tmp_path, text: str) -> Session:
+    program = tmp_path / "p.icr"
+    program.write_text("(options :environment city)\n" + text)
+    session = Session(_factories(str(program), str(SCENARIO), 1))
+    assert session.agent is not None, session.greeting
+    return session
+
+
+def test_why_finds_a_goal_whatever_its_variables_are_called(tmp_path):
+    session = session_on(tmp_path, """
+      (create-concepts ((moving ?self ?a ?b) :percepts ((self ?self speed ?a heading ?b)) :tests ((> ?a 1))))
+      (create-goals ((moving me ?first ?second) :priority 1) ((moving me ?same ?same) :priority 3))""")
+    session.handle(":step")
+    assert "nominated by the long-term goal at" in session.handle(":why (moving me ?first ?second)")
+    renamed = session.handle(":why (moving me ?a ?b)")
+    assert "goal (moving me ?first ?second): nominated" in renamed and "1 x 1 = 1" in renamed
+    repeated = session.handle(":why (moving me ?x ?x)")            # same repetition: the other goal
+    assert "goal (moving me ?same ?same): nominated" in repeated and "3 x 1 = 3" in repeated
+    assert "nominated" not in session.handle(":why (moving me ?x 5)")
+
+
+def test_why_shows_only_the_percept_attributes_the_clause_mentions():
+    text = "\n".join(answers(":step\n:why (emergency me)\n:percepts self\n"))
+    why, percepts = text.split("\n(self me ", 1)
+    assert "percept  (self me status emergency level 8.0 ...)" in why     # the pattern's two attributes
+    assert "speed" not in why and ":percepts TYPE shows them all" in why
+    assert "speed 0.0" in percepts and "status emergency" in percepts   # the whole percept is still there
+
+
+def test_whynot_shows_the_values_a_failed_test_saw_and_graded_distances(tmp_path):
+    session = session_on(tmp_path, """
+      (create-concepts
+        ((normal ?self) :percepts ((self ?self status ?status)) :tests ((equal ?status normal)))
+        ((calm ?self) :percepts ((self ?self level ?level)) :tests ((<= ?level 2)) :pivot (?level) :tolerance 5))""")
+    session.handle(":step")
+    normal = session.handle(":whynot (normal me)").splitlines()
+    assert normal[1].endswith("first failed test (equal ?status normal)")
+    assert normal[2] == "    it saw ?status = emergency"                # calm.toml: status emergency
+    calm = session.handle(":whynot (calm me)").splitlines()
+    # level 8 against (<= ?level 2), tolerance 5: 1 - 6/5 < 0, so degree 0, not above the threshold 0
+    assert calm[1].endswith("degree 0 is not above the threshold 0.0")
+    assert calm[2] == "    axis (<= ?level 2)  degree 0.0: value 8.0, bound 2, off by 6.0 (tolerance 5)"

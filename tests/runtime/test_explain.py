@@ -1,0 +1,54 @@
+"""Explanations: goals found up to variable renaming, percept patterns, the values a failed test saw."""
+
+import pytest
+
+import icarus
+
+from .envs import ScriptedEnv
+
+PROGRAM = """
+  (create-concepts
+    ((slow ?c) :percepts ((car ?c speed ?s colour ?k)) :tests ((<= ?s 10)) :pivot (?s) :tolerance 4 :threshold 0.5)
+    ((red ?c) :percepts ((car ?c colour ?k)) :tests ((equal ?k red)))
+    ((pair ?a ?b) :percepts ((car ?a) (car ?b))))
+  (create-goals ((red ?x) :priority 1) ((pair ?p ?p) :priority 2) ((pair ?p ?q) :priority 3))"""
+CARS = [("car", "k", {"speed": 13, "colour": "blue"}), ("car", "j", {"speed": 14, "colour": "green"})]
+
+
+@pytest.fixture
+def agent():
+    agent = icarus.Agent(icarus.loads(PROGRAM), ScriptedEnv(lambda c: CARS, {}))
+    agent.step()
+    return agent
+
+
+def test_a_goal_is_found_whatever_its_variables_are_called(agent):
+    assert agent.explain("(red ?x)")["goal"]["goal"] == "(red ?x)"
+    assert agent.explain("(red ?anything)")["goal"]["goal"] == "(red ?x)"
+    assert agent.explain("(red k)")["goal"] is None                  # a constant is not a variable
+    # the repetition pattern must match too: (pair ?p ?p) and (pair ?p ?q) are different goals
+    assert agent.explain("(pair ?u ?u)")["goal"]["base_priority"] == 2
+    assert agent.explain("(pair ?u ?v)")["goal"]["base_priority"] == 3
+
+
+def test_derivations_name_the_percept_patterns_and_their_attributes(agent):
+    d = agent.explain("(slow k)")["derivations"][0]
+    assert d["patterns"] == [{"pattern": "(car ?c speed ?s colour ?k)", "attrs": ["speed", "colour"]}]
+    same = agent.explain("(pair k j)")["derivations"][0]
+    assert [p["attrs"] for p in same["patterns"]] == [[], []] and len(same["percepts"]) == 2
+
+
+def test_why_not_shows_the_values_a_failed_test_saw(agent):
+    clause = agent.why_not("(red ?c)")["clauses"][0]
+    assert clause["failed"] == {"kind": "test", "condition": "(equal ?k red)"}
+    assert sorted(clause["saw"], key=str) == [{"?k": "blue"}, {"?k": "green"}]
+    only_k = agent.why_not("(red k)")["clauses"][0]                  # the head's constant narrows them
+    assert only_k["saw"] == [{"?k": "blue"}]
+
+
+def test_why_not_of_a_graded_belief_gives_degree_value_bound_and_distance(agent):
+    clause = agent.why_not("(slow k)")["clauses"][0]
+    # speed 13 against (<= ?s 10) with tolerance 4: 1 - (13 - 10) / 4 = 0.25, not above 0.5
+    assert clause["degree"] == pytest.approx(0.25)
+    assert clause["axes"] == [{"axis": "(<= ?s 10)", "degree": pytest.approx(0.25), "value": 13, "bound": 10,
+                               "op": "<=", "off_by": 3, "tolerance": 4}]
