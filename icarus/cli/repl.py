@@ -1,11 +1,13 @@
-"""``icarus repl PROGRAM [--scenario NAME|FILE|none] [--seed N]``: an interactive session.
+"""``icarus repl PROGRAM [--scenario NAME|FILE|none | --world NAME[:ARGS]] [--seed N]``: an interactive session.
 
 The interpreter is :class:`icarus.inspect.session.Session`; this module only reads input and
 prints answers. With a terminal it uses prompt_toolkit (line editing, history in the user's data
 directory, completion of commands and concept names, continuation while parentheses are open);
 when input is piped it reads plain lines, joining them until each s-expression is closed, and
-prints only the answers, so sessions can be scripted. Exit code 0 at :quit or end of input, 1 when
-the scenario is invalid, 2 when the program file cannot be read or the options are wrong.
+prints only the answers, so sessions can be scripted. ``--world`` opens the session on a classic
+program's world instead of the city (:mod:`icarus.inspect.worlds`). Exit code 0 at :quit or end of
+input, 1 when the scenario is invalid, 2 when the program file cannot be read or the options are
+wrong (including a ``--world`` spec that cannot be read).
 """
 
 from __future__ import annotations
@@ -27,13 +29,16 @@ def history_path() -> Path:
     return Path(base) / "icarus" / "history"
 
 
-def _factories(program: str, scenario: str, seed: int) -> Factories:
+def _factories(program: str, scenario: str, seed: int, world: str | None = None) -> Factories:
     from .programs import check_program
 
     def load():
         return check_program(program)
 
     def environment():
+        if world is not None:
+            from ..inspect.worlds import open_world
+            return open_world(world)
         if scenario.lower() == "none":
             return EmptyEnvironment()
         import sim
@@ -48,22 +53,37 @@ def _factories(program: str, scenario: str, seed: int) -> Factories:
 
 @cli.command()
 @click.argument("program", type=click.Path(dir_okay=False))
-@click.option("--scenario", default="default", show_default=True,
-              help="City scenario name or .toml file; `none` for an environment without percepts.")
+@click.option("--scenario", default=None,
+              help="City scenario name or .toml file (default: `default`); `none` for an environment "
+                   "without percepts.")
+@click.option("--world", default=None, metavar="NAME[:ARGS]",
+              help="Instead of the city, a classic program's world: `blocks[:TOWERS]` (e.g. blocks:b,a/c; "
+                   "default a/b/c) or `subtraction[:TOP-BOTTOM]` (default 805-237).")
 @click.option("--seed", type=int, default=0, show_default=True, help="The scenario's random seed.")
-def repl(program: str, scenario: str, seed: int) -> None:
+def repl(program: str, scenario: str | None, world: str | None, seed: int) -> None:
     """Explore a program interactively: query beliefs, step cycles, ask why (and why not)."""
     if not Path(program).is_file():
         click.echo(f"icarus repl: cannot read {program}: no such file", err=True)
         sys.exit(2)
-    if scenario.lower() != "none":
+    if world is not None:
+        from ..inspect.worlds import WorldError, open_world
+        if scenario is not None:
+            click.echo("icarus repl: --world and --scenario exclude each other (a world replaces the city)", err=True)
+            sys.exit(2)
+        try:
+            open_world(world)                    # a bad spec is reported before the session opens
+        except WorldError as error:
+            click.echo(f"icarus repl: --world: {error}", err=True)
+            sys.exit(2)
+    scenario = scenario or "default"
+    if world is None and scenario.lower() != "none":
         import sim
         try:
             sim.load_config(scenario)            # a bad scenario is reported before the session opens
         except sim.ScenarioError as error:
             click.echo(f"icarus repl: scenario error: {error}", err=True)
             sys.exit(1)
-    session = Session(_factories(program, scenario, seed))
+    session = Session(_factories(program, scenario, seed, world))
     interactive = sys.stdin.isatty() and sys.stdout.isatty()
     if interactive:
         _interactive(session)

@@ -189,6 +189,9 @@ class Session:
         lines: list[str] = []
         done = 0
         self.stop_requested = False
+        already = _finished(self.agent)
+        if already and count is None:
+            return "the world is already finished; :step [n] runs cycles anyway"
         try:
             while done < limit:
                 if self.stop_requested:
@@ -198,8 +201,9 @@ class Session:
                 done += 1
                 if self.tracing:
                     lines.append(self._cycle_line())
-                if _finished(self.agent):
-                    lines.append("the scenario has ended")
+                if not already and _finished(self.agent):
+                    describe = getattr(getattr(self.agent, "environment", None), "describe", None)
+                    lines.append(f"the world is finished: {describe()} (:step once more to perceive it)" if callable(describe) else "the scenario has ended")
                     break
         except KeyboardInterrupt:
             lines.append(f"stopped by Ctrl-C after {done} cycle{'s' if done != 1 else ''}")
@@ -329,8 +333,12 @@ def _predicate(belief: Any) -> str:
 
 
 def _finished(agent: Any) -> bool:
-    done = getattr(agent, "finished", None)
-    return bool(done() if callable(done) else done)
+    """Whether the agent, or its environment, says the run is over (``finished`` attribute or method)."""
+    for owner in (agent, getattr(agent, "environment", None)):
+        done = getattr(owner, "finished", None)
+        if done is not None and (done() if callable(done) else done):
+            return True
+    return False
 
 
 def _message(error: BaseException) -> str:
