@@ -2,7 +2,7 @@
 
 Contract: :func:`frame_figure` draws a static scene and a dynamic scene from
 :mod:`icarus.inspect.scene` into a Figure of the given pixel size: roads, sidewalks, buildings,
-lane lines, crosswalks, signal lights in their colours, drone cars (grey; crashed ones black),
+lane lines, crosswalks, signal lights in their colours, stop signs (red octagons), drone cars (grey; crashed ones black),
 pedestrians (blue; dead ones crossed out) and the agent's car (red). ``around`` = (x, y, radius)
 zooms on a point, otherwise the whole city is shown. Nothing here reads files or prints.
 """
@@ -16,7 +16,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 from matplotlib.figure import Figure  # noqa: E402
-from matplotlib.patches import Circle, Polygon, Rectangle  # noqa: E402
+from matplotlib.patches import Circle, Polygon, Rectangle, RegularPolygon  # noqa: E402
 
 from .plot import DPI  # noqa: E402
 
@@ -24,7 +24,8 @@ CAR_LENGTH, CAR_WIDTH = 4.6, 1.9
 COLOURS = {"ground": "#cfd8c4", "road": "#555a5f", "sidewalk": "#b9b6ad", "building": "#c9a77c",
            "crosswalk": "#e8e8e8", "white": "#f4f4f4", "yellow": "#f2c744", "agent": "#d62728",
            "car": "#9aa4b1", "crashed": "#222222", "pedestrian": "#1f5fbf",
-           "green": "#2ca02c", "red": "#e03131", "yellow_light": "#f2b705"}
+           "green": "#2ca02c", "red": "#e03131", "yellow_light": "#f2b705", "stop": "#b00020"}
+STOP_RADIUS = 1.4   # metres: a stop sign is drawn as a red octagon with a white rim
 
 
 def car_outline(x: float, y: float, heading: float) -> list[tuple[float, float]]:
@@ -57,6 +58,9 @@ def frame_figure(static: dict[str, Any], dynamic: dict[str, Any],
     for x0, y0, x1, y1, yellow in static["lines"]:
         ax.plot([x0, x1], [y0, y1], color=COLOURS["yellow" if yellow else "white"],
                 linewidth=1.0 if yellow else 0.5, dashes=() if yellow else (4, 4))
+    for x, y, _key in static.get("stops", []):
+        ax.add_patch(RegularPolygon((x, y), 8, radius=STOP_RADIUS, orientation=math.pi / 8, zorder=4,
+                                    facecolor=COLOURS["stop"], edgecolor=COLOURS["white"], lw=0.8))
     for key, colour in dynamic["signals"].items():
         if key in signal_at:
             ax.add_patch(Circle(signal_at[key], 1.1, color=COLOURS.get(colour + "_light", COLOURS.get(colour)),

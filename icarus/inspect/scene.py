@@ -1,7 +1,7 @@
 """What to draw for a city at one moment, as plain lists: shared by the PNG render and the replay.
 
 Contract: :func:`static_scene` turns the simulator's ``map_data()`` dict into drawing primitives
-(road rectangles, lane lines, crosswalks, sidewalks, buildings, intersections) and
+(road rectangles, lane lines, crosswalks, sidewalks, buildings, intersections, stop signs) and
 :func:`dynamic_scene` turns one ``snapshot()`` dict into the moving things (the agent, cars,
 pedestrians, signal colours), all in world metres (x east, y north) with compass headings in
 degrees (0 north, 90 east). Both are tolerant of the shape of their input (a list of objects or a
@@ -57,6 +57,7 @@ def static_scene(map_data: dict[str, Any] | None) -> dict[str, Any]:
         "sidewalks": sidewalks,
         "buildings": [[_r(v) for v in b["rect"]] for b in m.get("buildings", [])],
         "intersections": intersections,
+        "stops": stop_sign_positions(m),
         "bounds": _bounds(roads),
     }
 
@@ -85,6 +86,29 @@ def signal_positions(map_data: dict[str, Any] | None) -> dict[str, tuple[float, 
             right = (dy, -dx)
             out[f"{node['name']}/{direction}"] = (_r(x - dx * (hw + 2) + right[0] * hw * 0.6),
                                                   _r(y - dy * (hw + 2) + right[1] * hw * 0.6))
+    return out
+
+
+def stop_sign_positions(map_data: dict[str, Any] | None) -> list[list]:
+    """Where to draw the stop signs: ``[x, y, "<intersection>/<direction>"]`` for every approach of
+    an all-way-stop intersection (``control`` ``stop``) that a road segment arrives on, standing on
+    the sidewalk at the approaching traffic's right, 4 m before the intersection box."""
+    m = map_data or {}
+    hw = float(m.get("half_width", 7.0))
+    ends = [tuple(float(v) for v in point) for seg in m.get("segments", []) for point in (seg["from"], seg["to"])]
+    out = []
+    for node in m.get("intersections", []):
+        if node.get("control") != "stop":
+            continue
+        x, y = float(node["x"]), float(node["y"])
+        for direction, (dx, dy) in DIRECTIONS.items():
+            arrival = (x - dx * hw, y - dy * hw)       # where traffic heading `direction` enters the box
+            if not any(abs(ex - arrival[0]) < 1.0 and abs(ey - arrival[1]) < 1.0 for ex, ey in ends):
+                continue
+            right = (dy, -dx)
+            back, side = hw + 4.0, hw + 1.5            # past the crosswalk, on the sidewalk
+            out.append([_r(x - dx * back + right[0] * side), _r(y - dy * back + right[1] * side),
+                        f"{node['name']}/{direction}"])
     return out
 
 

@@ -56,5 +56,12 @@ def test_page_loads_shows_first_frame_and_steps(trace_file, tmp_path, browser):
         "const c = document.getElementById('map'), d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;"
         "let n = 0; for (let i = 0; i < d.length; i += 4) if (d[i] !== 0xcf || d[i+1] !== 0xd8) n++; return n;")
     assert painted > 1000
+    # the whole city: the stop sign before i-2-0 (tracebuilder's only one, at 189, -8.5) is drawn red
+    browser.find_element("id", "follow").click()
+    red = browser.execute_script(
+        "const [x, y] = window.icarusReplay.toCanvas(189, -8.5);"
+        "return Array.from(document.getElementById('map').getContext('2d')"
+        ".getImageData(Math.round(x), Math.round(y), 1, 1).data.slice(0, 3));")
+    assert red == [0xb0, 0x00, 0x20]
     errors = [entry for entry in browser.get_log("browser") if entry["level"] == "SEVERE"]
     assert errors == []

@@ -6,7 +6,8 @@ import pytest
 
 from icarus.inspect.render import car_outline
 from icarus.inspect.replay import replay_data, replay_html
-from icarus.inspect.scene import dynamic_scene, signal_positions, static_scene
+from icarus.inspect.render import STOP_RADIUS, frame_figure
+from icarus.inspect.scene import dynamic_scene, signal_positions, static_scene, stop_sign_positions
 from icarus.inspect.tracefile import read_trace
 from tracebuilder import GO, MAP
 
@@ -73,3 +74,32 @@ def test_replay_html_embeds_data_safely(trace_file):
     payload = page[start:page.index("</script>", start)]
     assert json.loads(payload)["meta"]["program"] == "</script><b>x"
     assert "<title>icarus replay: &lt;/script&gt;&lt;b&gt;x" in page
+
+
+def test_stop_signs_stand_on_each_approach_that_has_a_road():
+    # i-2-0 (x = 200) is the only stop-controlled intersection, reached only by oak-street-2 from
+    # the west: one sign, for eastbound traffic, 7 + 4 = 11 m before the centre and 7 + 1.5 = 8.5 m
+    # to its right (south), on the sidewalk
+    assert stop_sign_positions(MAP) == [[189.0, -8.5, "i-2-0/east"]]
+    assert static_scene(MAP)["stops"] == [[189.0, -8.5, "i-2-0/east"]]
+    import sim
+    real = sim.load_scenario("default", seed=0).map_data()
+    stops = [n["name"] for n in real["intersections"] if n["control"] == "stop"]
+    signs = stop_sign_positions(real)
+    assert {key.split("/")[0] for _, _, key in signs} == set(stops)
+    # an intersection on the city's southern edge (row 0) has no road arriving northbound
+    edge = sorted(key.split("/")[1] for _, _, key in signs if key.startswith("i-2-0/"))
+    assert edge == ["east", "south", "west"]
+
+
+def test_render_draws_each_stop_sign_as_an_octagon():
+    from matplotlib.patches import RegularPolygon
+    fig = frame_figure(static_scene(MAP), dynamic_scene(None), signal_positions(MAP), size=(300, 300))
+    octagons = [p for p in fig.axes[0].patches if isinstance(p, RegularPolygon)]
+    assert len(octagons) == 1
+    assert octagons[0].numvertices == 8 and octagons[0].radius == STOP_RADIUS
+    assert tuple(octagons[0].xy) == (189.0, -8.5)
+
+
+def test_replay_data_carries_the_stop_signs(trace_file):
+    assert replay_data(read_trace(trace_file))["map"]["stops"] == [[189.0, -8.5, "i-2-0/east"]]

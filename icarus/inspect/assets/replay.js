@@ -11,6 +11,7 @@
   const PALETTE = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
                    "#7f7f7f", "#bcbd22", "#17becf"];
   const SIGNAL = { g: "#2ca02c", y: "#f2b705", r: "#e03131" };
+  const STOP = "#b00020";
   const CAR_L = 4.6, CAR_W = 1.9;
   const state = { index: 0, timer: null, zoom: 1 };
   const $ = (id) => document.getElementById(id);
@@ -74,6 +75,18 @@
       ctx.beginPath(); ctx.moveTo(t.x(l[0]), t.y(l[1])); ctx.lineTo(t.x(l[2]), t.y(l[3])); ctx.stroke();
     });
     ctx.setLineDash([]);
+    (map.stops || []).forEach((s) => {              // stop signs: red octagons with a white rim
+      const r = Math.max(3, 1.4 * t.s);
+      ctx.beginPath();
+      for (let k = 0; k < 8; k++) {
+        const a = Math.PI / 8 + k * Math.PI / 4;
+        const px = t.x(s[0]) + r * Math.cos(a), py = t.y(s[1]) + r * Math.sin(a);
+        if (k === 0) ctx.moveTo(px, py); else ctx.lineTo(px, py);
+      }
+      ctx.closePath();
+      ctx.fillStyle = STOP; ctx.fill();
+      ctx.strokeStyle = "#f4f4f4"; ctx.lineWidth = 1; ctx.stroke();
+    });
     data.signals.forEach((s, i) => {
       const colour = SIGNAL[frame.sig.charAt(i)];
       if (!colour) return;
@@ -248,6 +261,8 @@
     item.appendChild(document.createTextNode(goal));
     legend.appendChild(item);
   });
-  window.icarusReplay = { state: state, show: show, frames: frames };
+  // toCanvas(x, y): where a world point is drawn on the map for the cycle shown (for tests)
+  const toCanvas = (x, y) => { const t = view($("map"), frames[state.index] || {}); return [t.x(x), t.y(y)]; };
+  window.icarusReplay = { state: state, show: show, frames: frames, toCanvas: toCanvas };
   show(0);
 })();
