@@ -125,6 +125,8 @@ class Session:
         if self.program is not None:
             words |= {c.head.pred for c in self.program.concepts}
             words |= {getattr(g.head, "pred", "") for g in self.program.goals} - {""}
+        if self.agent is not None:
+            words |= {present.percept_type(p) for p in self.agent.percepts}
         return sorted(words)
 
     # ------------------------------------------------------------------ dispatch

@@ -64,6 +64,9 @@ def test_completion_of_commands_and_concept_names(data_home, capsys):
     assert proposals(":w") == [":why", ":whynot"]
     assert proposals("(emerg") == ["emergency"]
     assert proposals("(not-e") == ["not-emergency"]
+    assert proposals(":percepts se") == []                       # no percept seen before a cycle
+    session.handle(":step")
+    assert proposals(":percepts se") == ["self"]                 # then the percept types complete too
 
 
 def test_tab_in_the_live_session_completes(data_home, capsys):
