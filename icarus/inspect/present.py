@@ -213,6 +213,9 @@ def why_not_text(answer: Any) -> str:
     if answer.get("defined") is False:
         return f"{literal}: no concept of this program is called `{str(literal).strip('()').split()[0]}`"
     lines = [f"{literal}: {'believed (nothing failed)' if answer.get('believed') else 'not believed'}"]
+    if not answer.get("clauses") and answer.get("defined"):
+        words = str(literal).strip("()").split()
+        lines.append(f"  no clause of `{words[0]}` has {len(words) - 1} argument{'s' if len(words) != 2 else ''}")
     for clause in answer.get("clauses", []):
         failed = clause.get("failed")
         where = clause.get("where", "?")

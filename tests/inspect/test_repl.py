@@ -79,8 +79,9 @@ def test_why_of_a_goal_shows_how_its_priority_was_computed():
 
 
 def test_whynot_names_the_failed_condition():
-    text = "\n".join(answers(":step\n:whynot (parked me)\n:whynot (nonsense me)\n"))
+    text = "\n".join(answers(":step\n:whynot (parked me)\n:whynot (nonsense me)\n:whynot (fast me you)\n"))
     assert "first failed test (> ?speed 200)" in text
+    assert "no clause of `fast` has 2 arguments" in text
     assert "no concept of this program is called `nonsense`" in text
 
 
