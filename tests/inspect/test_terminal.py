@@ -118,7 +118,7 @@ def test_ctrl_c_during_run_stops_it_and_the_session_goes_on(tmp_path):
         assert child.stdout.readline() == "ran 1 cycle; now at cycle 1\n"     # the session is ready
         child.stdin.write(":run\n")
         child.stdin.flush()
-        time.sleep(0.5)                                          # well inside the 10,000-cycle run
+        time.sleep(0.3)                  # well inside the 10,000-cycle run (about 2.5 s here)
         child.send_signal(signal.SIGINT)
         out, err = child.communicate(":step\n:quit\n", timeout=60)
     finally:
