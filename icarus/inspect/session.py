@@ -235,8 +235,7 @@ class Session:
             return unreadable
         answers = list(self.agent.query(text))
         shown = present.answers_text(text, answers)
-        words = text.replace("(", " ").replace(")", " ").split()
-        pred = (words[1] if words[:1] == ["not"] and len(words) > 1 else words[0] if words else "").lower()
+        pred = _query_predicate(text)
         if not answers and self.cycles_run == 0:
             shown += "\n  (no cycle has run yet, so there are no beliefs: :step perceives and infers)"
         elif not answers and self.program is not None and pred not in self.program.concept_names():
@@ -317,16 +316,21 @@ class UsageError(ValueError):
 
 
 def syntax_errors(text: str) -> str:
-    """The front end's diagnostics for typed input that is not readable s-expression text
-    (rendered as ``<input>:line:col: error[CODE]: ...`` with the caret), else ''."""
-    from ..lang.diagnostics import DiagnosticSink
-    from ..lang.reader import read
+    """The front end's diagnostics for typed input that is not one readable literal (rendered as
+    ``<input>:line:col: error[CODE]: ...`` with the caret), else ''."""
+    from ..lang.loader import parse_condition
+    condition, diagnostics = parse_condition(text, "<input>")
+    if condition is not None:
+        return ""
     source = Source("<input>", text)
-    sink = DiagnosticSink("<input>")
-    forms = read(source, sink)
-    if forms is not None and len(forms) > 1:
-        return f"error: one literal at a time, got {len(forms)} forms: {text.strip()}"
-    return "\n\n".join(render_text(d, source) for d in sink.items if d.is_error)
+    return "\n\n".join(render_text(d, source) for d in diagnostics if d.is_error) or f"error: cannot read {text.strip()!r}"
+
+
+def _query_predicate(text: str) -> str:
+    """The concept a (readable) typed literal or negation names."""
+    from ..lang.loader import parse_condition
+    condition, _ = parse_condition(text, "<input>")
+    return condition.pred if condition is not None else ""
 
 
 def _predicate(belief: Any) -> str:
