@@ -4,7 +4,8 @@ violations, as structure-of-arrays state.
 Contract: `Traffic(city, cfg, traffic_rng, violation_rng, spawn_rng)` holds one array per
 attribute: `path` (lane or turn connector), `s` (m along it), `v`, `v0` (desired speed), `lat`
 (m left of the path, non-zero while changing lanes), `turn` (planned movement at the lane's end),
-`violate` (this approach ignores the control), `granted` (may cross the stop line), `crashed`,
+`violate` (this approach ignores the control), `broke_rule` (this movement ran a red light, rolled a
+stop sign or turned from the wrong lane), `granted` (may cross the stop line), `crashed`,
 and the derived pose `x`, `y`, `hdg`. `step(t, dt, colors, obstacles, blocked)` advances one tick
 and returns event dicts. Each tick, in order: leaders are found by sorting every car and virtual
 obstacle (the agent, pedestrians crossing a lane) on (path, s); intersection permissions are
@@ -49,6 +50,7 @@ class Traffic:
         self.violate = np.zeros(n, dtype=bool)
         self.granted = np.zeros(n, dtype=bool)
         self.stopped_ok = np.zeros(n, dtype=bool)
+        self.broke_rule = np.zeros(n, dtype=bool)   # ran a red, rolled a stop or turned illegally on this movement
         self.crashed = np.zeros(n, dtype=bool)
         self.crash_t = np.zeros(n)
         self.lc_cool = np.zeros(n)
@@ -126,6 +128,7 @@ class Traffic:
         self.violate[idx] = self.rng_v.random(len(idx)) < self.p_illegal
         self.granted[idx] = False
         self.stopped_ok[idx] = False
+        self.broke_rule[idx] = False
         self.stats["approaches"] += len(idx)
         self.stats["violating_approaches"] += int(self.violate[idx].sum())
 
@@ -136,8 +139,10 @@ class Traffic:
         self.hdg = h
 
     # ------------------------------------------------------------------ one tick
-    def step(self, t, dt, colors, obstacles, agent_int: int):
-        """obstacles: (path, s, v, half_len, car_like) arrays of virtual leaders (agent, pedestrians)."""
+    def step(self, t, dt, colors, obstacles, agent_int: int, agent_approach=None):
+        """obstacles: (path, s, v, half_len, car_like) arrays of virtual leaders (agent, pedestrians);
+        agent_int: the intersection the agent is in, else -1; agent_approach: (intersection, direction)
+        the agent is approaching within 35 m of its stop line, else None (left-turners yield to it)."""
         city = self.city
         self.t = t
         ev = []
@@ -176,7 +181,7 @@ class Traffic:
         lead_is_car = np.where(has, all_like[np.maximum(leader, 0)], False)
 
         # ---------------------------------------------------- intersection permissions
-        stop_gap = self._permissions(on_lane, has, colors, agent_int, ev)
+        stop_gap = self._permissions(on_lane, has, colors, agent_int, ev, agent_approach)
         use_stop = stop_gap < gap
         gap = np.where(use_stop, stop_gap, gap)
         vl = np.where(use_stop, 0.0, vl)
@@ -200,7 +205,7 @@ class Traffic:
         self.update_pose()
         return ev
 
-    def _permissions(self, on_lane, has_same_lane_leader, colors, agent_int, ev):
+    def _permissions(self, on_lane, has_same_lane_leader, colors, agent_int, ev, agent_approach=None):
         city = self.city
         n = self.n
         inter = city.path_int[self.path]
@@ -228,15 +233,24 @@ class Traffic:
         can_stop = d_stop > self.v ** 2 / (2.0 * self.b) - 0.5
         go = sig & ((col == 0) | ((col == 1) & ~can_stop)) & (perp == 0)
         left = go & (self.turn == LEFT)
-        if left.any():
+        # a left-turner granted further out keeps yielding until it reaches its stop line: the grant
+        # is withdrawn while oncoming traffic comes and it can still stop comfortably
+        waiting_left = (approaching & self.granted & ~self.violate & (ctl == 2) & (self.turn == LEFT)
+                        & (d_stop > 0.5) & can_stop)
+        if left.any() or waiting_left.any():
             opp = (d + 2) % 4
-            busy = occ[inter, opp] > 0
-            # oncoming cars close to their stop line and moving
-            onc = approaching & (d_stop < 35.0) & (self.v > 1.0)
+            # oncoming cars close to their stop line and moving (an oncoming left-turner passes in
+            # front, so it does not count)
+            onc = approaching & (d_stop < 35.0) & (self.v > 1.0) & (self.turn != LEFT)
             busy_tab = np.zeros((len(city.int_names), 4), dtype=bool)
             busy_tab[inter[onc], d[onc]] = True
-            busy |= busy_tab[inter, opp]
-            go &= ~(left & busy)
+            # the agent's car is oncoming traffic too -- even standing at the line, as when its light
+            # has just turned green: a left-turner that went then would turn across it
+            if agent_approach is not None:
+                busy_tab[agent_approach] = True
+            oncoming = busy_tab[inter, opp]
+            go &= ~(left & (oncoming | (occ[inter, opp] > 0)))
+            self.granted &= ~(waiting_left & oncoming)
         self.granted |= go
         # stop signs and uncontrolled: one grant per intersection per tick, when clear
         stop_ready = front & ~self.violate & (ctl == 1) & self.stopped_ok
@@ -258,10 +272,12 @@ class Traffic:
             ctl = city.control[it]
             if ctl == 2 and colors[it, city.path_dir[self.path[i]] % 2] == 2:
                 self.stats["red_runs"] += 1
+                self.broke_rule[i] = True
                 ev.append({"kind": "car-ran-red-light", "car": f"car{i + 1}", "intersection": city.int_names[it],
                            "text": f"car{i + 1} ran the red light at {city.int_names[it]}"})
             elif ctl == 1 and not self.stopped_ok[i]:
                 self.stats["stop_rolls"] += 1
+                self.broke_rule[i] = True
                 ev.append({"kind": "car-rolled-stop-sign", "car": f"car{i + 1}", "intersection": city.int_names[it],
                            "text": f"car{i + 1} rolled the stop sign at {city.int_names[it]}"})
 
@@ -282,6 +298,7 @@ class Traffic:
             for j in np.nonzero(~city.path_legal[conn])[0]:
                 i = lane_end[j]
                 self.stats["illegal_turns"] += 1
+                self.broke_rule[i] = True
                 ev.append({"kind": "car-illegal-turn", "car": f"car{i + 1}",
                            "intersection": city.int_names[city.path_int[conn[j]]],
                            "text": f"car{i + 1} turned from the wrong lane at {city.int_names[city.path_int[conn[j]]]}"})

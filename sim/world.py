@@ -72,6 +72,8 @@ class World:
         self._events: list = []
         self.m_distance = 0.0
         self.m_collisions = self.m_ped_hits = self.m_red = self.m_stop = 0
+        self.m_caused = 0                      # collisions the agent is at fault for (see _agent_at_fault)
+        self._lane_entered = 0.0               # time the agent last entered its current lane
         self._in_building = False
         self._bld_near = None
         self._min_v_approach = math.inf
@@ -135,9 +137,14 @@ class World:
         self.ctx = ctx = perception.localise(self)
         old_colors = self.colors
         self._agent_rules(prev, ctx, ev)
+        if ctx.kind == "seg" and (prev is None or prev.kind != "seg" or prev.where != ctx.where or prev.lane != ctx.lane):
+            self._lane_entered = self.t
         ob = self._obstacles(ctx)
         agent_int = ctx.where if ctx.kind == "int" else -1
-        ev += self.traffic.step(self.t, dt, self.colors, ob, agent_int)
+        approach = None
+        if ctx.kind == "seg" and ctx.next_int is not None and ctx.stop_dist < max(35.0, 4.0 * self.agent.v) and not self.agent.crashed:
+            approach = (ctx.next_int, ctx.d)
+        ev += self.traffic.step(self.t, dt, self.colors, ob, agent_int, approach)
         t = self.t
         ev += self.peds.step(t, dt, lambda i, axis: self.signals.red_left(i, axis, t))
         self._collisions(ev)
@@ -232,9 +239,14 @@ class World:
                             new = True
                     if q == n and new:
                         self.m_collisions += 1
+                        at_fault = self._agent_at_fault(p)
+                        self.m_caused += at_fault
                         car.v = 0.0
+                        why = "" if at_fault else (" (car{} ran a red light, rolled a stop sign or turned illegally)".format(p + 1)
+                                                    if tr.broke_rule[p] else f" (car{p + 1} ran into it from behind)")
                         ev.append({"kind": "crash", "objects": [f"car{p + 1}", "me"],
-                                   "text": f"the agent collided with car{p + 1}"})
+                                   "fault": "me" if at_fault else f"car{p + 1}",
+                                   "text": f"the agent collided with car{p + 1}{why}"})
                     elif new:
                         ev.append({"kind": "crash", "objects": [f"car{p + 1}", f"car{q + 1}"],
                                    "text": f"car{p + 1} and car{q + 1} crashed"})
@@ -264,12 +276,32 @@ class World:
                 inside = True
                 if not self._in_building:
                     self.m_collisions += 1
-                    ev.append({"kind": "crash", "objects": ["me", f"b-{self.city.bld_address[b]}"],
+                    self.m_caused += 1
+                    ev.append({"kind": "crash", "objects": ["me", f"b-{self.city.bld_address[b]}"], "fault": "me",
                                "text": f"the agent hit the building at {self.city.bld_address[b]}"})
                 break
         if inside:
             car.v = 0.0
         self._in_building = inside
+
+    def _agent_at_fault(self, p: int) -> bool:
+        """Whether the agent caused its crash with drone p (docs/sim.md, "Collisions"): not when the
+        drone broke a rule on its current movement (ran a red light, rolled a stop sign, turned from
+        the wrong lane), nor when the drone ran into the agent from behind -- both heading the same
+        way (within 30 degrees), the agent more than 2 m ahead along the drone's heading and
+        overlapping its width -- in a lane the agent had been in for at least 3 s (so not a cut-in,
+        nor a turn or crossing into the drone's lane).  Every other crash is the agent's."""
+        tr, car = self.traffic, self.agent
+        if tr.broke_rule[p]:
+            return False
+        h = float(tr.hdg[p])
+        dh = abs((car.theta - h + math.pi) % (2 * math.pi) - math.pi)
+        dx, dy = car.cx - float(tr.x[p]), car.cy - float(tr.y[p])
+        ahead = dx * math.cos(h) + dy * math.sin(h)
+        side = -dx * math.sin(h) + dy * math.cos(h)
+        settled = self.ctx.kind == "seg" and self.t - self._lane_entered >= 3.0
+        rear_end = dh < math.radians(30) and ahead > 2.0 and abs(side) < CAR_W and settled
+        return not rear_end
 
     def _near_buildings(self, x, y):
         """Buildings whose centre is within 80 m of a reference point less than 20 m from (x, y), by
@@ -357,7 +389,8 @@ class World:
         t = self.t
         return {"ticks": self.tick, "time": t, "distance": self.m_distance,
                 "average-speed": self.m_distance / t if t > 0 else 0.0,
-                "collisions": self.m_collisions, "pedestrians-hit": self.m_ped_hits,
+                "collisions": self.m_collisions, "collisions-involved": self.m_collisions,
+                "collisions-caused": self.m_caused, "pedestrians-hit": self.m_ped_hits,
                 "red-lights-run": self.m_red, "stop-signs-run": self.m_stop}
 
     def snapshot(self) -> dict:

@@ -259,3 +259,66 @@ def test_empty_roads_no_cars_no_pedestrians_step_through_an_intersection():
         seen_inside |= w.percepts()[0][2]["in-intersection"]
     assert seen_inside
     assert w.metrics()["distance"] > 100 and w.metrics()["collisions"] == 0
+
+
+# -- who caused a crash (World._agent_at_fault, docs/sim.md "Collisions") --------------------------
+
+def _one_drone(seed=1):
+    return sim.load_scenario("default", overrides={"traffic.cars": 1, "pedestrians.count": 0, "seed": seed})
+
+
+def _put_drone_behind_agent(w, gap):
+    """Drone 0 in the agent's own lane, its centre `gap` m behind the agent's, closing at 10 m/s."""
+    ctx, tr = w.ctx, w.traffic
+    tr.path[0] = w.city.lane_id[ctx.where, ctx.d, ctx.lane]
+    tr.s[0] = ctx.along - gap
+    tr.v[0] = 10.0
+    tr.lat[0] = 0.0
+
+
+def _crash_fault(w):
+    w.advance()
+    crashes = [e for e in w.events() if e["kind"] == "crash" and "me" in e["objects"]]
+    assert len(crashes) == 1
+    return crashes[0]["fault"], w.metrics()
+
+
+def test_rear_end_into_the_settled_agent_is_the_drones_fault():
+    w = _one_drone()
+    w.step(40)                                      # 4 s standing in its lane
+    _put_drone_behind_agent(w, 4.0)                 # bodies 4.5 m long: they overlap at once
+    fault, m = _crash_fault(w)
+    assert fault == "car1"
+    assert m["collisions-involved"] == m["collisions"] == 1 and m["collisions-caused"] == 0
+
+
+def test_rear_end_right_after_the_agent_entered_the_lane_is_the_agents():
+    w = _one_drone()
+    w.step(5)                                       # placed 0.5 s ago: as good as cutting in
+    _put_drone_behind_agent(w, 4.0)
+    fault, m = _crash_fault(w)
+    assert fault == "me" and m["collisions-caused"] == 1 and m["collisions-involved"] == 1
+
+
+def _put_drone_across_agent(w, broke_rule):
+    """Drone 0 crossing the agent's path right at its front, at right angles, as in an intersection."""
+    tr, car = w.traffic, w.agent
+    w.step(40)
+    # a lane of the cross direction that passes near the agent is not needed: the collision test
+    # uses the drone's pose, which update_pose derives from (path, s, lat); put it on a north-south
+    # lane and move it with lat so that its centre sits 2 m ahead of the agent's centre
+    cross = int(np.flatnonzero((w.city.path_kind == 0) & (w.city.path_dir % 2 == 1))[0])
+    tr.path[0], tr.s[0], tr.v[0] = cross, 10.0, 0.0
+    tr.update_pose()
+    tr.x[0], tr.y[0] = car.cx + 2.0 * math.cos(car.theta), car.cy + 2.0 * math.sin(car.theta)
+    tr.hdg[0] = car.theta + math.pi / 2
+    tr.broke_rule[0] = broke_rule
+    w.traffic.step = lambda *a, **k: []             # hold the drone where it was put for this tick
+    return w
+
+
+def test_side_impact_with_a_rule_breaker_is_not_the_agents_fault_otherwise_it_is():
+    fault, m = _crash_fault(_put_drone_across_agent(_one_drone(), broke_rule=True))
+    assert fault == "car1" and m["collisions-caused"] == 0
+    fault, m = _crash_fault(_put_drone_across_agent(_one_drone(), broke_rule=False))
+    assert fault == "me" and m["collisions-caused"] == 1
