@@ -137,6 +137,8 @@ def summary(drive: Drive) -> dict[str, Any]:
         "distance": m["distance"],
         "average-speed": m["average-speed"],
         "collisions": m["collisions"],
+        "collisions-caused": m["collisions-caused"],
+        "collisions-involved": m["collisions-involved"],
         "pedestrians-hit": m["pedestrians-hit"],
         "red-lights-run": m["red-lights-run"],
         "stop-signs-run": m["stop-signs-run"],

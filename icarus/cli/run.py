@@ -2,8 +2,8 @@
 
 Output: a readable account on stdout in the spirit of the paper's narratives -- goals as they are
 nominated (``+``) and retracted (``-``) with their priorities, the actions executed and the goal
-each served, notable world events -- then a summary (cycles, distance, collisions, pedestrians
-hit, red lights run, cycles per second). ``--quiet`` prints only the summary (with a progress bar
+each served, notable world events -- then a summary (cycles, distance, collisions the agent caused
+and all it was involved in, pedestrians hit, red lights run, cycles per second). ``--quiet`` prints only the summary (with a progress bar
 on stderr when it is a terminal); ``-v`` prints every cycle's goals and actions.
 
 ``--trace-json FILE`` writes the JSON-lines trace (header, one line per cycle with the world
@@ -207,7 +207,8 @@ class _Narrator:
             "summary:",
             f"  cycles             {figures['cycles']}  ({figures['simulated-seconds']:.1f} s simulated)",
             f"  distance           {figures['distance']:.0f} m  (average speed {figures['average-speed']:.1f} m/s)",
-            f"  collisions         {figures['collisions']}",
+            f"  collisions         {figures['collisions-caused']} caused by the agent, "
+            f"{figures['collisions-involved']} involving it",
             f"  pedestrians hit    {figures['pedestrians-hit']}",
             f"  red lights run     {figures['red-lights-run']}",
             f"  stop signs rolled  {figures['stop-signs-run']}",
