@@ -322,3 +322,36 @@ def test_side_impact_with_a_rule_breaker_is_not_the_agents_fault_otherwise_it_is
     assert fault == "car1" and m["collisions-caused"] == 0
     fault, m = _crash_fault(_put_drone_across_agent(_one_drone(), broke_rule=False))
     assert fault == "me" and m["collisions-caused"] == 1
+
+
+def _left_turner_towards_signal(granted):
+    """Drone 0 on an approach lane to a signalled intersection, 8 m/s, ~18 m before its stop line,
+    planning a left turn; every light green; returns (world, intersection, its direction)."""
+    from sim.citymap import LEFT
+    w = sim.load_scenario("default", overrides={"traffic.cars": 1, "pedestrians.count": 0, "city.signal": "signal",
+                                                "traffic.illegal": 0.0})
+    city, tr = w.city, w.traffic
+    lane = next(p for p in range(city.n_paths) if city.path_kind[p] == 0 and city.path_lane[p] == city.n
+                and city.lane_conn[p, LEFT] >= 0)
+    tr.path[0], tr.s[0], tr.v[0], tr.turn[0], tr.granted[0] = lane, city.stop_s - 20.0, 8.0, LEFT, granted
+    tr.violate[0] = False
+    return w, int(city.path_int[lane]), int(city.path_dir[lane])
+
+
+def _step_drones(w, agent_approach):
+    tr = w.traffic
+    green = np.zeros_like(w.colors)
+    nothing = (np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0, dtype=bool))
+    tr.step(0.0, 0.1, green, nothing, -1, agent_approach)
+    return bool(tr.granted[0])
+
+
+def test_left_turner_yields_to_the_agent_as_oncoming_traffic():
+    w, it, d = _left_turner_towards_signal(granted=False)
+    assert _step_drones(w, None) is True                     # nobody oncoming: it may go
+    w, it, d = _left_turner_towards_signal(granted=False)
+    assert _step_drones(w, (it, (d + 2) % 4)) is False       # the agent oncoming: it waits
+    w, it, d = _left_turner_towards_signal(granted=True)
+    assert _step_drones(w, (it, (d + 2) % 4)) is False       # granted further out: gives it back
+    w, it, d = _left_turner_towards_signal(granted=False)
+    assert _step_drones(w, (it, (d + 1) % 4)) is True        # the agent on a cross street is not oncoming
