@@ -141,8 +141,8 @@ class World:
             self._lane_entered = self.t
         ob = self._obstacles(ctx)
         agent_int = ctx.where if ctx.kind == "int" else -1
-        if ctx.kind == "seg" and ctx.next_int is not None and ctx.stop_dist < 0.0:
-            agent_int = ctx.next_int         # over its stop line, in the crosswalk: it is crossing already
+        if ctx.kind == "seg" and ctx.next_int is not None and ctx.stop_dist < 0.0 and car.v > 1.0:
+            agent_int = ctx.next_int         # moving over its stop line, in the crosswalk: crossing already
         approach = None
         if ctx.kind == "seg" and ctx.next_int is not None and ctx.stop_dist < max(35.0, 4.0 * self.agent.v) and not self.agent.crashed:
             approach = (ctx.next_int, ctx.d)
