@@ -3,7 +3,9 @@
 Contract: `near_pairs(x, y, cell)` returns index pairs (i < j) of points whose grid cells (of side
 `cell`) are equal or adjacent, found by sorting cell keys rather than comparing all pairs; every
 pair of points closer than `cell` is included. `boxes_overlap(...)` is the separating-axis test
-for oriented rectangles; `point_in_box(...)` tests a disc against an oriented rectangle.
+for oriented rectangles; `point_in_box(...)` tests a disc against an oriented rectangle. Both take
+the trigonometry from numpy and, for a few pairs (the usual case), do the rest in plain Python with
+the same operations in the same order, so the results are bit-identical to the all-numpy path.
 """
 
 from __future__ import annotations
@@ -47,10 +49,34 @@ def near_pairs(x: np.ndarray, y: np.ndarray, cell: float):
     return pairs // n, pairs % n
 
 
+FEW = 24                  # pairs up to which plain Python beats a few dozen numpy calls
+
+
+def _lists(n, *arrays):
+    return [a.tolist() if isinstance(a, np.ndarray) else [a] * n for a in arrays]
+
+
 def boxes_overlap(xa, ya, ha, la, wa, xb, yb, hb, lb, wb) -> np.ndarray:
     """Separating-axis test for pairs of oriented rectangles (centre, heading, length, width)."""
-    dx, dy = xb - xa, yb - ya
     ca, sa, cb, sb = np.cos(ha), np.sin(ha), np.cos(hb), np.sin(hb)
+    n = len(ca)
+    if n <= FEW:
+        out = []
+        for xa, ya, ca, sa, la, wa, xb, yb, cb, sb, lb, wb in zip(
+                *_lists(n, xa, ya, ca, sa, la, wa, xb, yb, cb, sb, lb, wb)):
+            dx, dy = xb - xa, yb - ya
+            nsa, nsb = -sa, -sb
+            p = abs(ca * cb + sa * sb)
+            q = abs(nsa * cb + ca * sb)
+            naa = ca * ca + sa * sa
+            nbb = cb * cb + sb * sb
+            hla, hwa, hlb, hwb = 0.5 * la, 0.5 * wa, 0.5 * lb, 0.5 * wb
+            out.append(abs(dx * ca + dy * sa) <= hla * naa + (hlb * p + hwb * q)
+                       and abs(dx * nsa + dy * ca) <= hwa * naa + (hlb * q + hwb * p)
+                       and abs(dx * cb + dy * sb) <= (hla * p + hwa * q) + hlb * nbb
+                       and abs(dx * nsb + dy * cb) <= (hla * q + hwa * p) + hwb * nbb)
+        return np.array(out, dtype=bool)
+    dx, dy = xb - xa, yb - ya
     nsa, nsb = -sa, -sb
     # dot products of the unit axes fa = (ca, sa), ga = (-sa, ca), fb, gb; fa.ga = fb.gb = 0
     # exactly, |fa.gb| = |ga.fb| = |q| and ga.gb = fa.fb = p, so each is computed once
@@ -67,8 +93,15 @@ def boxes_overlap(xa, ya, ha, la, wa, xb, yb, hb, lb, wb) -> np.ndarray:
 
 
 def point_in_box(px, py, r, bx, by, bh, bl, bw) -> np.ndarray:
-    dx, dy = px - bx, py - by
     c, s = np.cos(bh), np.sin(bh)
+    n = len(c)
+    if n <= FEW:
+        out = []
+        for px, py, r, bx, by, c, s, bl, bw in zip(*_lists(n, px, py, r, bx, by, c, s, bl, bw)):
+            dx, dy = px - bx, py - by
+            out.append(abs(dx * c + dy * s) <= bl / 2 + r and abs(-dx * s + dy * c) <= bw / 2 + r)
+        return np.array(out, dtype=bool)
+    dx, dy = px - bx, py - by
     f = dx * c + dy * s
     lat = -dx * s + dy * c
     return (np.abs(f) <= bl / 2 + r) & (np.abs(lat) <= bw / 2 + r)
