@@ -2,10 +2,13 @@
 
 Contract: `near_pairs(x, y, cell)` returns index pairs (i < j) of points whose grid cells (of side
 `cell`) are equal or adjacent, found by sorting cell keys rather than comparing all pairs; every
-pair of points closer than `cell` is included. `boxes_overlap(...)` is the separating-axis test
-for oriented rectangles; `point_in_box(...)` tests a disc against an oriented rectangle. Both take
-the trigonometry from numpy and, for a few pairs (the usual case), do the rest in plain Python with
-the same operations in the same order, so the results are bit-identical to the all-numpy path.
+pair of points closer than `cell` is included. `car_pairs(x, y, m, cell)` keeps only pairs with
+i < m (the first m points are cars), in (i, j) order: a dense all-pairs test for small sets, else
+`near_pairs`; either way every such pair closer than `cell` on both axes is included.
+`boxes_overlap(...)` is the separating-axis test for oriented rectangles; `point_in_box(...)` tests
+a disc against an oriented rectangle. Both take the trigonometry from numpy and, for a few pairs
+(the usual case), do the rest in plain Python with the same operations in the same order, so the
+results are bit-identical to the all-numpy path.
 """
 
 from __future__ import annotations
@@ -47,6 +50,20 @@ def near_pairs(x: np.ndarray, y: np.ndarray, cell: float):
     pairs = np.sort(np.minimum(i, j) * n + np.maximum(i, j))
     pairs = pairs[np.concatenate(((True,), pairs[1:] != pairs[:-1]))]
     return pairs // n, pairs % n
+
+
+DENSE_MAX = 20000         # m * len(x) up to which the all-pairs test beats sorting cell keys
+
+
+def car_pairs(x: np.ndarray, y: np.ndarray, m: int, cell: float):
+    n = len(x)
+    if m * n > DENSE_MAX:
+        i, j = near_pairs(x, y, cell)
+        keep = i < m
+        return i[keep], j[keep]
+    near = (np.abs(x[:m, None] - x) < cell) & (np.abs(y[:m, None] - y) < cell)
+    near &= np.arange(n) > np.arange(m)[:, None]
+    return np.nonzero(near)
 
 
 FEW = 24                  # pairs up to which plain Python beats a few dozen numpy calls

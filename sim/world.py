@@ -20,7 +20,7 @@ import numpy as np
 from . import perception
 from .agentcar import LENGTH as A_LEN, WIDTH as A_WID, AgentCar
 from .citymap import DIR_NAMES, DX, DY, CityMap
-from .collisions import boxes_overlap, near_pairs, point_in_box
+from .collisions import boxes_overlap, car_pairs, point_in_box
 from .config import ScenarioError, dumps_toml, load_config
 from .pedestrians import CROSS, DEAD, HIDDEN, RADIUS, Pedestrians
 from .signals import COLOR_NAMES, RED, Signals
@@ -221,7 +221,7 @@ class World:
         alive = np.flatnonzero(pd.mode < DEAD)                 # not DEAD, not HIDDEN
         xs = np.concatenate((tr.x, (car.cx,), pd.x[alive]))
         ys = np.concatenate((tr.y, (car.cy,), pd.y[alive]))
-        i, j = near_pairs(xs, ys, 5.0)
+        i, j = car_pairs(xs, ys, n + 1, 5.0)       # no pedestrian pairs; hits lie well within 5 m
         if len(i):
             hs = np.concatenate((tr.hdg, (car.theta,)))
             # car-car (agent is index n); bodies can only touch within a diagonal (4.85 m)
