@@ -239,6 +239,9 @@ class CityMap:
         inset = hw + sw / 2
         self.ring_inset = inset
         self.ring_side = B - 2 * inset           # side length of each block's sidewalk ring
+        Ls = self.ring_side
+        self._ring_ax, self._ring_bx = np.array([0.0, Ls, Ls, 0.0]), np.array([1.0, 0.0, -1.0, 0.0])
+        self._ring_ay, self._ring_by = np.array([0.0, 0.0, Ls, Ls]), np.array([0.0, 1.0, 0.0, -1.0])
         self.block_x0 = np.array([k * B for k, m in self.blocks], dtype=float)
         self.block_y0 = np.array([m * B for k, m in self.blocks], dtype=float)
         # building lots: inner area of each block
@@ -290,8 +293,10 @@ class CityMap:
         t = p - side * Ls
         x0 = self.block_x0[block] + self.ring_inset
         y0 = self.block_y0[block] + self.ring_inset
-        x = np.choose(side, [x0 + t, x0 + Ls, x0 + Ls - t, x0])
-        y = np.choose(side, [y0, y0 + t, y0 + Ls, y0 + Ls - t])
+        # per side x is x0 + t, x0 + Ls, x0 + Ls - t, x0 (y likewise), written as (x0 + a) + b * t
+        # with a in {0, Ls}, b in {-1, 0, 1}: bit-identical, without building four arrays per axis
+        x = (x0 + self._ring_ax[side]) + self._ring_bx[side] * t
+        y = (y0 + self._ring_ay[side]) + self._ring_by[side] * t
         return x, y
 
     # ---------------------------------------------------------------- localisation
