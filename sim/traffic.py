@@ -17,6 +17,8 @@ the target lane has room. Crashed cars stand still; `respawn` moves them elsewhe
 
 from __future__ import annotations
 
+from bisect import bisect_left
+
 import numpy as np
 
 from .citymap import LEFT, RIGHT, STRAIGHT
@@ -218,47 +220,56 @@ class Traffic:
         occ = np.bincount(inter[inside] * 4 + d[inside], minlength=4 * ni).reshape(ni, 4).astype(float)
         if agent_int >= 0:
             occ[agent_int] += 1.0
-        total = occ.sum(1)
-        ctl = city.control[inter]
-        axis = d % 2
-        col = colors[inter, axis]
-        front = approaching & ~has_same_lane_leader & ~self.granted & (d_stop < 40.0)
-        others = total[inter] - occ[inter, d]
-        perp = occ[inter, (d + 1) % 4] + occ[inter, (d + 3) % 4]
-        # violators: go regardless of the control
-        viol = front & self.violate & (d_stop < 30.0)
-        self.granted |= viol
-        # signals
-        sig = front & ~self.violate & (ctl == 2)
-        can_stop = d_stop > self.v ** 2 / (2.0 * self.b) - 0.5
-        go = sig & ((col == 0) | ((col == 1) & ~can_stop)) & (perp == 0)
-        left = go & (self.turn == LEFT)
-        # a left-turner granted further out keeps yielding until it reaches its stop line: the grant
-        # is withdrawn while oncoming traffic comes and it can still stop comfortably
-        waiting_left = (approaching & self.granted & ~self.violate & (ctl == 2) & (self.turn == LEFT)
-                        & (d_stop > 0.5) & can_stop)
-        if left.any() or waiting_left.any():
-            opp = (d + 2) % 4
+        front = np.flatnonzero(approaching & ~has_same_lane_leader & ~self.granted & (d_stop < 40.0)).tolist()
+        # Left-turners granted further out keep yielding until they reach their stop line: the
+        # grant is withdrawn while oncoming traffic comes and they can still stop comfortably.
+        granted_left = np.flatnonzero(approaching & self.granted & ~self.violate & (self.turn == LEFT)).tolist()
+        if not front and not granted_left:
+            return np.where(approaching & ~self.granted & (d_stop < 60.0), np.maximum(d_stop, 0.0), np.inf)
+        # The decisions for these few cars run in plain Python: at small fleets that is cheaper than
+        # ~40 numpy calls on whole arrays, and it does the same comparisons and IEEE +, -, *, / as
+        # the array code it replaced (v * v is what numpy computes for v ** 2), so it is bit-identical.
+        inter_l, d_l, ds_l, v_l = inter.tolist(), d.tolist(), d_stop.tolist(), self.v.tolist()
+        control, occ_l, b = city.control, occ.tolist(), self.b
+        grant, left_go, waiting_left, stop_ints = [], [], [], set()
+        for i in front:
+            it, di, ds, vi = inter_l[i], d_l[i], ds_l[i], v_l[i]
+            ctl = control[it]
+            if self.violate[i]:               # violators go regardless of the control
+                if ds < 30.0:
+                    grant.append(i)
+            elif ctl == 2:                    # signals
+                col = colors[it, di % 2]
+                o = occ_l[it]
+                if (col == 0 or (col == 1 and not ds > vi * vi / (2.0 * b) - 0.5)) and o[(di + 1) % 4] + o[(di + 3) % 4] == 0:
+                    (left_go if self.turn[i] == LEFT else grant).append(i)
+            elif (ctl == 1 and self.stopped_ok[i]) or (ctl == 0 and ds < max(8.0, vi * vi / (2 * b) + 4.0)):
+                # stop signs and uncontrolled: one grant per intersection per tick, when clear
+                if it not in stop_ints and sum(occ_l[it]) - occ_l[it][di] == 0:
+                    stop_ints.add(it)
+                    grant.append(i)
+        for i in granted_left:
+            ds, vi = ds_l[i], v_l[i]
+            if control[inter_l[i]] == 2 and ds > 0.5 and ds > vi * vi / (2.0 * b) - 0.5:
+                waiting_left.append(i)
+        if left_go or waiting_left:
             # oncoming cars close to their stop line and moving (an oncoming left-turner passes in
             # front, so it does not count)
             onc = approaching & (d_stop < 35.0) & (self.v > 1.0) & (self.turn != LEFT)
-            busy_tab = np.zeros((len(city.int_names), 4), dtype=bool)
-            busy_tab[inter[onc], d[onc]] = True
+            busy = np.zeros((len(city.int_names), 4), dtype=bool)
+            busy[inter[onc], d[onc]] = True
             # the agent's car is oncoming traffic too -- even standing at the line, as when its light
             # has just turned green: a left-turner that went then would turn across it
             if agent_approach is not None:
-                busy_tab[agent_approach] = True
-            oncoming = busy_tab[inter, opp]
-            go &= ~(left & (oncoming | (occ[inter, opp] > 0)))
-            self.granted &= ~(waiting_left & oncoming)
-        self.granted |= go
-        # stop signs and uncontrolled: one grant per intersection per tick, when clear
-        stop_ready = front & ~self.violate & (ctl == 1) & self.stopped_ok
-        yield_ready = front & ~self.violate & (ctl == 0) & (d_stop < np.maximum(8.0, self.v ** 2 / (2 * self.b) + 4.0))
-        cand = np.nonzero((stop_ready | yield_ready) & (others == 0))[0]
-        if len(cand):
-            _u, first = np.unique(inter[cand], return_index=True)
-            self.granted[cand[first]] = True
+                busy[agent_approach] = True
+            for i in left_go:
+                opp = (d_l[i] + 2) % 4
+                if not (busy[inter_l[i], opp] or occ_l[inter_l[i]][opp] > 0):
+                    grant.append(i)
+            for i in waiting_left:
+                if busy[inter_l[i], (d_l[i] + 2) % 4]:
+                    self.granted[i] = False
+        self.granted[grant] = True
         must_stop = approaching & ~self.granted & (d_stop < 60.0)
         return np.where(must_stop, np.maximum(d_stop, 0.0), np.inf)
 
@@ -320,48 +331,45 @@ class Traffic:
               & (self.lat == 0.0) & (self.s < city.stop_s - 20.0) & (self.s > 3.0))
         if not ok.any():
             return
-        want = np.zeros(n, dtype=np.int64)            # +1 left, -1 right
-        need_r = ok & (self.turn == RIGHT) & (lane > 1) & ~self.violate
-        need_l = ok & (self.turn == LEFT) & (lane < city.n) & ~self.violate
-        want[need_r] = -1
-        want[need_l] = 1
-        lcrashed = np.zeros(n, dtype=bool)
-        lc = (leader >= 0) & (leader < n)
-        lcrashed[lc] = self.crashed[leader[lc]]
-        slow = ok & (self.turn == STRAIGHT) & (gap < 40.0) & lead_is_car & (
-            lcrashed | ((vl > 0.5) & (vl < 0.7 * self.v0) & (self.v0 > vl + 1.0)))
-        slow &= leader >= 0
-        has_left = city.lane_left[self.path] >= 0
-        want[slow & has_left] = 1
-        want[slow & ~has_left & (city.lane_right[self.path] >= 0)] = -1
-        cand = np.nonzero(want != 0)[0]
-        if len(cand) == 0:
-            return
-        target = np.where(want[cand] > 0, city.lane_left[self.path[cand]], city.lane_right[self.path[cand]])
-        good = target >= 0
-        cand, target = cand[good], target[good]
-        if len(cand) == 0:
-            return
-        k = target * BIG + self.s[cand]
-        pos = np.searchsorted(skeys, k)
-        m = len(skeys)
-        ahead = order[np.minimum(pos, m - 1)]
-        behind = order[np.maximum(pos - 1, 0)]
-        a_ok = (pos >= m) | (skeys[np.minimum(pos, m - 1)] // BIG != target) | (
-            all_s[ahead] - self.s[cand] > 2 * HALF_LEN + 3.0 + 0.5 * self.v[cand])
-        b_ok = (pos == 0) | (skeys[np.maximum(pos - 1, 0)] // BIG != target) | (
-            self.s[cand] - all_s[behind] > 2 * HALF_LEN + 3.0 + 1.0 * all_v[behind])
-        go = a_ok & b_ok
-        # at most one car per target lane per tick (two could otherwise merge into one gap)
-        cand, target = cand[go], target[go]
-        if len(cand) == 0:
-            return
-        _u, first = np.unique(target, return_index=True)
-        cand, target = cand[first], target[first]
-        moved_left = city.path_lane[target] > city.path_lane[self.path[cand]]
-        self.path[cand] = target
-        self.lat[cand] = np.where(moved_left, -city.lw, city.lw)
-        self.lc_cool[cand] = 4.0
+        # The rest runs in plain Python over the few eligible cars: at small fleets the ~45 numpy
+        # calls this took on whole arrays cost more than the loop (comparisons and the same IEEE
+        # +, * as before, so the decisions are bit-identical).
+        turn, lanes, violate, v0, v, s = (a.tolist() for a in (self.turn, lane, self.violate, self.v0, self.v, self.s))
+        path, crashed = self.path.tolist(), self.crashed.tolist()
+        gap, vl, lead_is_car, leader = gap.tolist(), vl.tolist(), lead_is_car.tolist(), leader.tolist()
+        lane_left, lane_right, path_lane, n_lanes = city.lane_left, city.lane_right, city.path_lane, city.n
+        sk = skeys.tolist()
+        m = len(sk)
+        taken = set()          # at most one car per target lane per tick (two could otherwise merge into one gap)
+        for i in np.flatnonzero(ok).tolist():
+            t = turn[i]
+            if t == RIGHT:
+                target = lane_right[path[i]] if lanes[i] > 1 and not violate[i] else -1
+            elif t == LEFT:
+                target = lane_left[path[i]] if lanes[i] < n_lanes and not violate[i] else -1
+            else:
+                li, vli = leader[i], vl[i]
+                slow = (li >= 0 and gap[i] < 40.0 and lead_is_car[i] and (
+                    (li < n and crashed[li]) or (vli > 0.5 and vli < 0.7 * v0[i] and v0[i] > vli + 1.0)))
+                if not slow:
+                    continue
+                target = lane_left[path[i]]
+                if target < 0:
+                    target = lane_right[path[i]]
+            if target < 0 or target in taken:
+                continue
+            target = int(target)
+            si = s[i]
+            pos = bisect_left(sk, target * BIG + si)
+            if pos < m and sk[pos] // BIG == target and not all_s[order[pos]] - si > 2 * HALF_LEN + 3.0 + 0.5 * v[i]:
+                continue
+            if pos > 0 and sk[pos - 1] // BIG == target and not (
+                    si - all_s[order[pos - 1]] > 2 * HALF_LEN + 3.0 + 1.0 * all_v[order[pos - 1]]):
+                continue
+            taken.add(target)
+            self.lat[i] = -city.lw if path_lane[target] > path_lane[path[i]] else city.lw
+            self.path[i] = target
+            self.lc_cool[i] = 4.0
 
     def respawn(self, t, agent_xy, sight, occupied_keys) -> list:
         """Move cars crashed for `respawn` s elsewhere; occupied_keys: array, or a function giving it."""
