@@ -61,9 +61,24 @@ def car_pairs(x: np.ndarray, y: np.ndarray, m: int, cell: float):
         i, j = near_pairs(x, y, cell)
         keep = i < m
         return i[keep], j[keep]
-    near = (np.abs(x[:m, None] - x) < cell) & (np.abs(y[:m, None] - y) < cell)
-    near &= np.arange(n) > np.arange(m)[:, None]
-    return np.nonzero(near)
+    near = np.abs(x[:m, None] - x) < cell
+    near &= _upper(m, n)
+    i, j = np.nonzero(near)
+    keep = np.abs(y[i] - y[j]) < cell      # the y test on the few pairs near in x only
+    return i[keep], j[keep]
+
+
+_UPPER = {}
+
+
+def _upper(m, n):
+    """The (m, n) mask j > i, cached: m is fixed and n takes few values."""
+    u = _UPPER.get((m, n))
+    if u is None:
+        if len(_UPPER) > 64:
+            _UPPER.clear()
+        u = _UPPER[(m, n)] = np.arange(n) > np.arange(m)[:, None]
+    return u
 
 
 FEW = 24                  # pairs up to which plain Python beats a few dozen numpy calls
