@@ -158,29 +158,27 @@ class Traffic:
         key = all_path * BIG + all_s
         order = np.argsort(key, kind="stable")
         sp = all_path[order]
-        same = np.concatenate((sp[1:] == sp[:-1], (False,)))
+        same = sp[1:] == sp[:-1]
         leader = np.full(len(key), -1, dtype=np.int64)
-        leader[order[:-1][same[:-1]]] = order[1:][same[:-1]]
+        leader[order[:-1][same]] = order[1:][same]
         leader = leader[:n]
         # first entity on each path, for cars whose leader is on the next path
         first = np.full(city.n_paths, -1, dtype=np.int64)
         starts = np.ones(len(sp), dtype=bool)   # not concatenate((True,), ...): with nothing on the roads sp is empty
-        starts[1:] = sp[1:] != sp[:-1]
+        starts[1:] = ~same
         first[sp[starts]] = order[starts]
         conn = city.lane_conn[np.where(on_lane, self.path, 0), self.turn]
         nxt = np.where(on_lane, conn, city.path_out[self.path])
-        nl = np.where((leader < 0) & (nxt >= 0), first[np.maximum(nxt, 0)], -1)
-        nl = np.where(nxt >= 0, nl, -1)
-        gap = np.full(n, np.inf)
-        vl = self.v.copy()
         has = leader >= 0
-        gap[has] = all_s[leader[has]] - self.s[has] - HALF_LEN - all_hl[leader[has]]
-        vl[has] = all_v[leader[has]]
-        hn = (~has) & (nl >= 0)
-        gap[hn] = (city.path_len[self.path[hn]] - self.s[hn]) + all_s[nl[hn]] - HALF_LEN - all_hl[nl[hn]]
-        vl[hn] = all_v[nl[hn]]
-        all_like = np.concatenate([self._true, ob_like])
-        lead_is_car = np.where(has, all_like[np.maximum(leader, 0)], False)
+        lead = np.where(has, leader, np.where(nxt >= 0, first[np.maximum(nxt, 0)], -1))
+        found = lead >= 0
+        lead = np.maximum(lead, 0)
+        # gaps to a leader on the same path and to one on the next path, each as it always was computed
+        ls = all_s[lead]
+        gap = np.where(has, ls - self.s, (city.path_len[self.path] - self.s) + ls) - HALF_LEN - all_hl[lead]
+        gap = np.where(found, gap, np.inf)
+        vl = np.where(found, all_v[lead], self.v)
+        lead_is_car = has & np.concatenate([self._true, ob_like])[lead]
 
         # ---------------------------------------------------- intersection permissions
         stop_gap = self._permissions(on_lane, has, colors, agent_int, ev, agent_approach)
