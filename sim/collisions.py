@@ -31,7 +31,7 @@ def near_pairs(x: np.ndarray, y: np.ndarray, cell: float):
     kx = np.concatenate((x0, x1, x0, x1))
     ky = np.concatenate((y0, y0, y1, y1))
     ex, ey = x1 != x0, y1 != y0
-    keep = np.flatnonzero(np.concatenate((np.ones(n, dtype=bool), ex, ey, ex & ey)))
+    keep = np.concatenate((np.ones(n, dtype=bool), ex, ey, ex & ey)).nonzero()[0]
     keys = ((kx + M) * (2 * M) + (ky + M))[keep]
     ids = keep % n
     order = np.argsort(keys, kind="stable")
@@ -63,7 +63,7 @@ def car_pairs(x: np.ndarray, y: np.ndarray, m: int, cell: float):
         return i[keep], j[keep]
     near = np.abs(x[:m, None] - x) < cell
     near &= _upper(m, n)
-    i, j = np.nonzero(near)
+    i, j = near.nonzero()
     keep = np.abs(y[i] - y[j]) < cell      # the y test on the few pairs near in x only
     return i[keep], j[keep]
 

@@ -8,11 +8,13 @@ equilibrium (dv = 0, accel 0) the gap is (s0 + v T) / sqrt(1 - (v/v0)^delta).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 
 def idm_accel(v, v0, gap, dv, a, b, T, s0, delta):
-    s_star = s0 + np.maximum(0.0, v * T + v * dv / (2.0 * np.sqrt(a * b)))
+    s_star = s0 + np.maximum(0.0, v * T + v * dv / (2.0 * math.sqrt(a * b)))
     g = np.maximum(gap, 0.05)
     return a * (1.0 - (v / v0) ** delta - (s_star / g) ** 2)
 

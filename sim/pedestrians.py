@@ -88,13 +88,15 @@ class Pedestrians:
             self._new_side(i)
 
     # ------------------------------------------------------------------ geometry helpers
-    def _ring_pose(self, idx):
+    def _ring_pose(self, idx, p=None, dirs=None):
+        """Pose of pedestrians idx on their rings; p, dirs: self.p[idx], self.dir[idx] if at hand."""
         if len(idx) == 0:
             return
-        x, y = self.city.ring_point(self.block[idx], self.p[idx])
-        side = (np.mod(self.p[idx], 4 * self.Ls) // self.Ls).astype(np.int64) % 4
+        p = self.p[idx] if p is None else p
+        x, y = self.city.ring_point(self.block[idx], p)
+        side = (np.mod(p, 4 * self.Ls) // self.Ls).astype(np.int64) % 4
         base = side * (math.pi / 2)
-        self.hdg[idx] = np.where(self.dir[idx] > 0, base, base + math.pi)
+        self.hdg[idx] = np.where((self.dir[idx] if dirs is None else dirs) > 0, base, base + math.pi)
         self.x[idx], self.y[idx] = x, y
 
     def _neighbour(self, b: int, dk: int, dm: int) -> int:
@@ -133,38 +135,38 @@ class Pedestrians:
         if callable(red_remaining):
             red_remaining = _Indexable(red_remaining)
         city, Ls = self.city, self.Ls
-        walk = np.nonzero(self.mode == WALK)[0]
+        walk = (self.mode == WALK).nonzero()[0]
         if len(walk):
             old = self.p[walk]
             dw = self.dir[walk]
             new = old + dw * self.speed[walk] * dt
             # corners passed (a corner is a multiple of Ls)
-            oc = np.floor(old / Ls)
-            nc = np.floor(new / Ls)
-            hit_corner = np.where(dw > 0, nc > oc, np.ceil(new / Ls) < np.ceil(old / Ls))
+            qo, qn = old / Ls, new / Ls
+            nc = np.floor(qn)
+            hit_corner = np.where(dw > 0, nc > np.floor(qo), np.ceil(qn) < np.ceil(qo))
             jp = self.jay_p[walk]
-            hit_jay = ~np.isnan(jp) & (np.minimum(old, new) <= jp) & (jp <= np.maximum(old, new))
-            self.p[walk] = np.mod(new, 4 * Ls)
-            self._ring_pose(walk)
-            for j in np.nonzero(hit_jay)[0]:
+            hit_jay = (np.minimum(old, new) <= jp) & (jp <= np.maximum(old, new))   # False where jp is nan
+            self.p[walk] = pw = np.mod(new, 4 * Ls)
+            self._ring_pose(walk, pw, dw)
+            for j in hit_jay.nonzero()[0]:
                 self._jaywalk(walk[j], jp[j], t, ev)
-            for j in np.nonzero(hit_corner & ~hit_jay)[0]:
+            for j in (hit_corner & ~hit_jay).nonzero()[0]:
                 i = walk[j]
                 corner = nc[j] if self.dir[i] > 0 else np.ceil(new[j] / Ls)
                 self.p[i] = np.mod(corner * Ls, 4 * Ls)
                 self._ring_pose(np.array([i]))
                 self._corner(i, int(corner) % 4, red_remaining, ev, t)
-        wait = np.nonzero(self.mode == WAIT)[0]
+        wait = (self.mode == WAIT).nonzero()[0]
         for i in wait:
             if red_remaining[self.wait_int[i], self.wait_axis[i]] * self.speed[i] >= self.cross_len_pending(i):
                 self._go(i, ev, t)
-        cross = np.nonzero(self.mode == CROSS)[0]
+        cross = (self.mode == CROSS).nonzero()[0]
         if len(cross):
             self.prog[cross] += self.speed[cross] * dt
             f = np.minimum(self.prog[cross] / self.cross_len[cross], 1.0)
             self.x[cross] = self.lx0[cross] + (self.lx1[cross] - self.lx0[cross]) * f
             self.y[cross] = self.ly0[cross] + (self.ly1[cross] - self.ly0[cross]) * f
-            for j in np.nonzero(f >= 1.0)[0]:
+            for j in (f >= 1.0).nonzero()[0]:
                 i = cross[j]
                 b = self.cross_to_block[i]
                 if b < 0:
@@ -268,7 +270,7 @@ class Pedestrians:
         self.dead_t[i] = t
 
     def respawn(self, t, agent_xy, sight) -> list:
-        due = np.nonzero((self.mode == DEAD) & (t - self.dead_t >= self.respawn_after))[0]
+        due = ((self.mode == DEAD) & (t - self.dead_t >= self.respawn_after)).nonzero()[0]
         ev = []
         for i in due:
             for _ in range(50):
@@ -290,7 +292,7 @@ class Pedestrians:
 
     def obstacle_lists(self):
         """`obstacles()` as two Python lists (plain Python: few pedestrians cross at a time)."""
-        idx = np.flatnonzero(self.mode == CROSS)
+        idx = (self.mode == CROSS).nonzero()[0]
         if len(idx) == 0:
             return [], []
         city = self.city

@@ -89,7 +89,7 @@ def _near_buildings(world, st, ax, ay, reach):
     c = st.bld_near
     if c is None or math.hypot(ax - c[0], ay - c[1]) > 20.0 or c[3] != reach:
         city = world.city
-        c = st.bld_near = (ax, ay, np.flatnonzero(np.hypot(city.bld_cx - ax, city.bld_cy - ay) <= reach + 20.0), reach)
+        c = st.bld_near = (ax, ay, (np.hypot(city.bld_cx - ax, city.bld_cy - ay) <= reach + 20.0).nonzero()[0], reach)
     return c[2]
 
 
@@ -134,7 +134,7 @@ def percepts(world, ctx: Context) -> list:
     fwd = dx * cos_t + dy * sin_t
     lat = dy * cos_t - dx * sin_t
     dist = np.hypot(fwd, lat)
-    vi = np.flatnonzero(dist <= vis)
+    vi = (dist <= vis).nonzero()[0]
     fwd_l, lat_l, dist_l = fwd[vi].tolist(), lat[vi].tolist(), dist[vi].tolist()
     vi = vi.tolist()
     n_vc = bisect_left(vi, nc)
@@ -247,7 +247,7 @@ def percepts(world, ctx: Context) -> list:
             di = np.hypot(f, la)
             o = np.argsort(di, axis=1)[:, :2]
             d2 = np.take_along_axis(di, o, 1)
-            ok = np.flatnonzero(d2[:, 0] <= vis)
+            ok = (d2[:, 0] <= vis).nonzero()[0]
             if len(ok):
                 o = o[ok]
                 d2 = d2[ok].tolist()

@@ -53,7 +53,7 @@ class Signals:
         col = self.table[ph]
         held = (self.hold_end > t) & (self.hold_start <= t)
         if held.any():
-            for i in np.nonzero(held)[0]:
+            for i in held.nonzero()[0]:
                 col[i] = self._held_color(i, t)
         col[~self.is_signal] = GREEN
         col.flags.writeable = False
@@ -116,7 +116,7 @@ class Signals:
         rem1 = np.where(tc < g + y + r, g + y + r - tc, np.where(tc >= 2 * g + 2 * y + r, cyc - tc + g + y + r, 0.0))
         out = np.stack([rem0, rem1], 1)
         held = (self.hold_end > t) & (self.hold_start <= t)
-        for i in np.nonzero(held)[0]:
+        for i in held.nonzero()[0]:
             a = self.hold_axis[i]
             out[i, a] = self.hold_end[i] - t
             out[i, 1 - a] = 0.0

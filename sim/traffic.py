@@ -218,10 +218,10 @@ class Traffic:
         occ = np.bincount(inter[inside] * 4 + d[inside], minlength=4 * ni).reshape(ni, 4).astype(float)
         if agent_int >= 0:
             occ[agent_int] += 1.0
-        front = np.flatnonzero(approaching & ~has_same_lane_leader & ~self.granted & (d_stop < 40.0)).tolist()
+        front = (approaching & ~has_same_lane_leader & ~self.granted & (d_stop < 40.0)).nonzero()[0].tolist()
         # Left-turners granted further out keep yielding until they reach their stop line: the
         # grant is withdrawn while oncoming traffic comes and they can still stop comfortably.
-        granted_left = np.flatnonzero(approaching & self.granted & ~self.violate & (self.turn == LEFT)).tolist()
+        granted_left = (approaching & self.granted & ~self.violate & (self.turn == LEFT)).nonzero()[0].tolist()
         if not front and not granted_left:
             return np.where(approaching & ~self.granted & (d_stop < 60.0), np.maximum(d_stop, 0.0), np.inf)
         # The decisions for these few cars run in plain Python: at small fleets that is cheaper than
@@ -276,7 +276,7 @@ class Traffic:
         crossed = on_lane & (old_s < city.stop_s) & (self.s >= city.stop_s) & ~self.crashed
         if not crossed.any():
             return
-        for i in np.nonzero(crossed & self.violate)[0]:
+        for i in (crossed & self.violate).nonzero()[0]:
             it = city.path_int[self.path[i]]
             ctl = city.control[it]
             if ctl == 2 and colors[it, city.path_dir[self.path[i]] % 2] == 2:
@@ -295,7 +295,7 @@ class Traffic:
         over = self.s >= city.path_len[self.path]
         if not over.any():
             return
-        lane_end = np.nonzero(over & on_lane)[0]
+        lane_end = (over & on_lane).nonzero()[0]
         if len(lane_end):
             lanes = self.path[lane_end]
             conn = city.lane_conn[lanes, self.turn[lane_end]]
@@ -304,7 +304,7 @@ class Traffic:
             straight = city.lane_conn[lanes, STRAIGHT]
             conn = np.where(fix & (straight >= 0), straight, conn)
             conn = np.where(conn < 0, city.lane_conn[lanes].max(1), conn)
-            for j in np.nonzero(~city.path_legal[conn])[0]:
+            for j in (~city.path_legal[conn]).nonzero()[0]:
                 i = lane_end[j]
                 self.stats["illegal_turns"] += 1
                 self.broke_rule[i] = True
@@ -314,7 +314,7 @@ class Traffic:
             self.s[lane_end] -= city.path_len[lanes]
             self.path[lane_end] = conn
             self.lat[lane_end] = 0.0
-        conn_end = np.nonzero(over & ~on_lane)[0]
+        conn_end = (over & ~on_lane).nonzero()[0]
         if len(conn_end):
             c = self.path[conn_end]
             self.s[conn_end] -= city.path_len[c]
@@ -339,7 +339,7 @@ class Traffic:
         sk = skeys.tolist()
         m = len(sk)
         taken = set()          # at most one car per target lane per tick (two could otherwise merge into one gap)
-        for i in np.flatnonzero(ok).tolist():
+        for i in ok.nonzero()[0].tolist():
             t = turn[i]
             if t == RIGHT:
                 target = lane_right[path[i]] if lanes[i] > 1 and not violate[i] else -1
@@ -373,7 +373,7 @@ class Traffic:
         """Move cars crashed for `respawn` s elsewhere; occupied_keys: array, or a function giving it."""
         if not self.crashed.any():
             return []
-        due = np.nonzero(self.crashed & (t - self.crash_t >= self.respawn_after))[0]
+        due = (self.crashed & (t - self.crash_t >= self.respawn_after)).nonzero()[0]
         if len(due) == 0:
             return []
         if callable(occupied_keys):

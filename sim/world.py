@@ -218,7 +218,7 @@ class World:
     def _collisions(self, ev):
         tr, pd, car = self.traffic, self.peds, self.agent
         n = tr.n
-        alive = np.flatnonzero(pd.mode < DEAD)                 # not DEAD, not HIDDEN
+        alive = (pd.mode < DEAD).nonzero()[0]                 # not DEAD, not HIDDEN
         xs = np.concatenate((tr.x, (car.cx,), pd.x[alive]))
         ys = np.concatenate((tr.y, (car.cy,), pd.y[alive]))
         i, j = car_pairs(xs, ys, n + 1, 5.0)       # no pedestrian pairs; hits lie well within 5 m
@@ -311,13 +311,13 @@ class World:
         c = self._bld_near
         if c is None or math.hypot(x - c[0], y - c[1]) > 20.0:
             city = self.city
-            idx = np.flatnonzero(np.hypot(city.bld_cx - x, city.bld_cy - y) < 80.0)
+            idx = (np.hypot(city.bld_cx - x, city.bld_cy - y) < 80.0).nonzero()[0]
             rows = zip(idx.tolist(), city.bld_cx[idx].tolist(), city.bld_cy[idx].tolist(), *city.bld[idx].T.tolist())
             c = self._bld_near = (x, y, list(rows))
         return c[2]
 
     def _light_events(self, old, ev):
-        changed = np.nonzero((old != self.colors).any(1))[0]
+        changed = (old != self.colors).any(1).nonzero()[0]
         if not len(changed):
             return
         d = np.hypot(self.city.int_x[changed] - self.agent.cx, self.city.int_y[changed] - self.agent.cy)
@@ -397,7 +397,7 @@ class World:
 
     def snapshot(self) -> dict:
         car, tr, pd = self.agent, self.traffic, self.peds
-        sig = np.nonzero(self.signals.is_signal)[0]
+        sig = self.signals.is_signal.nonzero()[0]
         return {
             "tick": self.tick, "time": self.t,
             "agent": {"x": car.cx, "y": car.cy, "heading": (90.0 - math.degrees(car.theta)) % 360.0,
