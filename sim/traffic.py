@@ -82,6 +82,7 @@ class Traffic:
         self.t = 0.0
         self._half_len = np.full(n, HALF_LEN)
         self._true = np.ones(n, dtype=bool)
+        self._control = city.control.tolist()
 
     # ------------------------------------------------------------------ spawning
     def place_random(self, idx: np.ndarray, avoid_xy, avoid_r: float, occupied_keys: np.ndarray) -> None:
@@ -156,7 +157,7 @@ class Traffic:
         all_v = np.concatenate([np.where(self.crashed, 0.0, self.v), ob_v])
         all_hl = np.concatenate([self._half_len, ob_hl])
         key = all_path * BIG + all_s
-        order = np.argsort(key, kind="stable")
+        order = key.argsort(kind="stable")
         sp = all_path[order]
         same = sp[1:] == sp[:-1]
         leader = np.full(len(key), -1, dtype=np.int64)
@@ -228,20 +229,21 @@ class Traffic:
         # ~40 numpy calls on whole arrays, and it does the same comparisons and IEEE +, -, *, / as
         # the array code it replaced (v * v is what numpy computes for v ** 2), so it is bit-identical.
         inter_l, d_l, ds_l, v_l = inter.tolist(), d.tolist(), d_stop.tolist(), self.v.tolist()
-        control, occ_l, b = city.control, occ.tolist(), self.b
+        violate, turn, stopped_ok = self.violate.tolist(), self.turn.tolist(), self.stopped_ok.tolist()
+        control, colors, occ_l, b = self._control, colors.tolist(), occ.tolist(), self.b
         grant, left_go, waiting_left, stop_ints = [], [], [], set()
         for i in front:
             it, di, ds, vi = inter_l[i], d_l[i], ds_l[i], v_l[i]
             ctl = control[it]
-            if self.violate[i]:               # violators go regardless of the control
+            if violate[i]:                    # violators go regardless of the control
                 if ds < 30.0:
                     grant.append(i)
             elif ctl == 2:                    # signals
-                col = colors[it, di % 2]
+                col = colors[it][di % 2]
                 o = occ_l[it]
                 if (col == 0 or (col == 1 and not ds > vi * vi / (2.0 * b) - 0.5)) and o[(di + 1) % 4] + o[(di + 3) % 4] == 0:
-                    (left_go if self.turn[i] == LEFT else grant).append(i)
-            elif (ctl == 1 and self.stopped_ok[i]) or (ctl == 0 and ds < max(8.0, vi * vi / (2 * b) + 4.0)):
+                    (left_go if turn[i] == LEFT else grant).append(i)
+            elif (ctl == 1 and stopped_ok[i]) or (ctl == 0 and ds < max(8.0, vi * vi / (2 * b) + 4.0)):
                 # stop signs and uncontrolled: one grant per intersection per tick, when clear
                 if it not in stop_ints and sum(occ_l[it]) - occ_l[it][di] == 0:
                     stop_ints.add(it)
