@@ -198,6 +198,8 @@ class CityMap:
         self.path_len = np.sqrt((seg ** 2).sum(-1)).sum(-1)
         self.path_hdg = np.arctan2(seg[..., 1], seg[..., 0])
         self._pts_x, self._pts_y = self.pts[..., 0].ravel(), self.pts[..., 1].ravel()
+        # point j to point j + 1 (path_pose never steps from a path's last point into the next path)
+        self._pts_dx, self._pts_dy = np.diff(self._pts_x, append=0.0), np.diff(self._pts_y, append=0.0)
         self._hdg_flat = self.path_hdg.ravel()
         self.path_kind = np.array(kind, dtype=np.int8)
         self.path_seg = np.array(p_seg)
@@ -226,9 +228,8 @@ class CityMap:
         i = np.minimum(f.astype(np.int64), K - 2)
         w = f - i
         j = path * K + i                       # flat index into the (path, point) tables
-        ax, ay = self._pts_x[j], self._pts_y[j]
-        x = ax + (self._pts_x[j + 1] - ax) * w
-        y = ay + (self._pts_y[j + 1] - ay) * w
+        x = self._pts_x[j] + self._pts_dx[j] * w
+        y = self._pts_y[j] + self._pts_dy[j] * w
         return x, y, self._hdg_flat[path * (K - 1) + i]
 
     # ---------------------------------------------------------------- blocks, sidewalks, buildings
@@ -284,12 +285,14 @@ class CityMap:
         self.bld_cx = (x0 + x1) / 2
         self.bld_cy = (y0 + y1) / 2
 
-    def ring_point(self, block: np.ndarray, p: np.ndarray):
+    def ring_point(self, block: np.ndarray, p: np.ndarray, with_side: bool = False):
         """Position on a block's sidewalk ring at perimeter parameter p (counter-clockwise from
-        the south-west corner)."""
+        the south-west corner); with_side: also (p mod 4 Ls) // Ls, the side before clamping to 3
+        (4 when the mod rounds up to 4 Ls)."""
         Ls = self.ring_side
         p = np.mod(p, 4 * Ls)
-        side = np.minimum((p // Ls).astype(np.int64), 3)
+        q = (p // Ls).astype(np.int64)
+        side = np.minimum(q, 3)
         t = p - side * Ls
         x0 = self.block_x0[block] + self.ring_inset
         y0 = self.block_y0[block] + self.ring_inset
@@ -297,7 +300,7 @@ class CityMap:
         # with a in {0, Ls}, b in {-1, 0, 1}: bit-identical, without building four arrays per axis
         x = (x0 + self._ring_ax[side]) + self._ring_bx[side] * t
         y = (y0 + self._ring_ay[side]) + self._ring_by[side] * t
-        return x, y
+        return (x, y, q) if with_side else (x, y)
 
     # ---------------------------------------------------------------- localisation
     def locate(self, x: float, y: float):

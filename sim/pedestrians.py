@@ -93,9 +93,8 @@ class Pedestrians:
         if len(idx) == 0:
             return
         p = self.p[idx] if p is None else p
-        x, y = self.city.ring_point(self.block[idx], p)
-        side = (np.mod(p, 4 * self.Ls) // self.Ls).astype(np.int64) % 4
-        base = side * (math.pi / 2)
+        x, y, side = self.city.ring_point(self.block[idx], p, with_side=True)
+        base = (side % 4) * (math.pi / 2)
         self.hdg[idx] = np.where((self.dir[idx] if dirs is None else dirs) > 0, base, base + math.pi)
         self.x[idx], self.y[idx] = x, y
 
