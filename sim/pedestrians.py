@@ -269,7 +269,10 @@ class Pedestrians:
         self.dead_t[i] = t
 
     def respawn(self, t, agent_xy, sight) -> list:
-        due = ((self.mode == DEAD) & (t - self.dead_t >= self.respawn_after)).nonzero()[0]
+        dead = self.mode == DEAD
+        if not dead.any():
+            return []
+        due = (dead & (t - self.dead_t >= self.respawn_after)).nonzero()[0]
         ev = []
         for i in due:
             for _ in range(50):

@@ -58,7 +58,9 @@ def localise(world) -> Context:
 class _Static:
     """Per-city constants for percepts, as Python lists where they are read per object."""
 
-    def __init__(self, city):
+    def __init__(self, city, n_cars: int, n_peds: int):
+        self.car_names = [f"car{i + 1}" for i in range(n_cars)]
+        self.ped_names = [f"ped{i + 1}" for i in range(n_peds)]
         self.seg_xlo = np.minimum(city.seg_x0, city.seg_x1)
         self.seg_xhi = np.maximum(city.seg_x0, city.seg_x1)
         self.seg_ylo = np.minimum(city.seg_y0, city.seg_y1)
@@ -79,7 +81,7 @@ class _Static:
 def _static(world) -> _Static:
     st = world.__dict__.get("_percept_static")
     if st is None:
-        st = world._percept_static = _Static(world.city)
+        st = world._percept_static = _Static(world.city, world.traffic.n, world.peds.n)
     return st
 
 
@@ -126,6 +128,7 @@ def percepts(world, ctx: Context) -> list:
         ux, uy = float(DX[d]), float(DY[d])
     # every point-like object in one pass: cars, pedestrians, closest points of segments, intersections
     nc, npd = tr.n, pd.n
+    car_names, ped_names = st.car_names, st.ped_names
     qx = np.minimum(np.maximum(ax, st.seg_xlo), st.seg_xhi)
     qy = np.minimum(np.maximum(ay, st.seg_ylo), st.seg_yhi)
     px = np.concatenate((tr.x, pd.x, qx, st.int_x))
@@ -155,7 +158,7 @@ def percepts(world, ctx: Context) -> list:
                 if path_seg[p] == where and path_kind[p] == 0:
                     ro = (x_l[j] - cxl) * uy - (y_l[j] - cyl) * ux
                     ln = int(n - math.floor(ro / lw)) - lane0
-            out.append(("car", f"car{i + 1}", {"distance": dist_l[j], "angle": degrees(atan2(la, f)),
+            out.append(("car", car_names[i], {"distance": dist_l[j], "angle": degrees(atan2(la, f)),
                                               "heading": (degrees(hd_l[j]) - th_deg + 180.0) % 360.0 - 180.0,
                                               "speed": v_l[j], "forward": f, "lateral": la, "lane": ln,
                                               "crashed": cr_l[j]}))
@@ -182,7 +185,7 @@ def percepts(world, ctx: Context) -> list:
             if on_seg and in_road and f > 0:
                 ro = (x - cxl) * uy - (y - cyl) * ux
                 in_path = abs(ro - centre) <= near
-            out.append(("pedestrian", f"ped{i + 1}", {
+            out.append(("pedestrian", ped_names[i], {
                 "distance": dist_l[k], "angle": degrees(atan2(la, f)),
                 "heading": (degrees(hd_l[j]) - th_deg + 180.0) % 360.0 - 180.0,
                 "speed": 0.0 if m == DEAD or m == WAIT else sp_l[j], "alive": m != DEAD, "forward": f,
@@ -245,8 +248,8 @@ def percepts(world, ctx: Context) -> list:
             f = cdx * cos_t + cdy * sin_t
             la = cdy * cos_t - cdx * sin_t
             di = np.hypot(f, la)
-            o = np.argsort(di, axis=1)[:, :2]
-            d2 = np.take_along_axis(di, o, 1)
+            o = di.argsort(axis=1)[:, :2]
+            d2 = di[np.arange(len(o))[:, None], o]
             ok = (d2[:, 0] <= vis).nonzero()[0]
             if len(ok):
                 o = o[ok]

@@ -317,6 +317,8 @@ class World:
         return c[2]
 
     def _light_events(self, old, ev):
+        if old is self.colors:               # Signals.colors returned its cached (read-only) array: no change
+            return
         changed = (old != self.colors).any(1).nonzero()[0]
         if not len(changed):
             return
