@@ -63,7 +63,8 @@ def car_pairs(x: np.ndarray, y: np.ndarray, m: int, cell: float):
         return i[keep], j[keep]
     near = np.abs(x[:m, None] - x) < cell
     near &= _upper(m, n)
-    i, j = near.nonzero()
+    k = near.ravel().nonzero()[0]          # 1-d nonzero is several times faster than 2-d
+    i, j = k // n, k % n
     keep = np.abs(y[i] - y[j]) < cell      # the y test on the few pairs near in x only
     return i[keep], j[keep]
 

@@ -271,8 +271,12 @@ class World:
         cx, cy = car.cx, car.cy
         corners = car.corners()
         inside = False
+        kx, ky = [px for px, _ in corners], [py for _, py in corners]
+        xlo, xhi, ylo, yhi = min(kx), max(kx), min(ky), max(ky)
         for b, bx, by, x0, y0, x1, y1 in self._near_buildings(cx, cy):
             if math.hypot(bx - cx, by - cy) >= 60.0:
+                continue
+            if xhi < x0 or xlo > x1 or yhi < y0 or ylo > y1:     # no corner can be inside
                 continue
             if any(x0 <= px <= x1 and y0 <= py <= y1 for px, py in corners):
                 inside = True
