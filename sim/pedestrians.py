@@ -159,24 +159,25 @@ class Pedestrians:
         for i in wait:
             if red_remaining[self.wait_int[i], self.wait_axis[i]] * self.speed[i] >= self.cross_len_pending(i):
                 self._go(i, ev, t)
-        cross = (self.mode == CROSS).nonzero()[0]
-        if len(cross):
-            self.prog[cross] += self.speed[cross] * dt
-            f = np.minimum(self.prog[cross] / self.cross_len[cross], 1.0)
-            self.x[cross] = self.lx0[cross] + (self.lx1[cross] - self.lx0[cross]) * f
-            self.y[cross] = self.ly0[cross] + (self.ly1[cross] - self.ly0[cross]) * f
-            for j in (f >= 1.0).nonzero()[0]:
-                i = cross[j]
-                b = self.cross_to_block[i]
-                if b < 0:
-                    self.mode[i] = HIDDEN
-                    continue
-                self.mode[i] = WALK
-                self.block[i] = b
-                self.p[i] = self.cross_to_p[i]
-                self.dir[i] = 1.0 if self.rng.random() < 0.5 else -1.0
-                self._ring_pose(np.array([i]))
-                self._new_side(i)
+        # crossings, one pedestrian at a time: only a few cross at once, and the same arithmetic on
+        # scalars beats ~25 numpy calls on short arrays
+        for i in (self.mode == CROSS).nonzero()[0].tolist():
+            self.prog[i] = prog = self.prog[i] + self.speed[i] * dt
+            f = min(prog / self.cross_len[i], 1.0)
+            self.x[i] = self.lx0[i] + (self.lx1[i] - self.lx0[i]) * f
+            self.y[i] = self.ly0[i] + (self.ly1[i] - self.ly0[i]) * f
+            if not f >= 1.0:
+                continue
+            b = self.cross_to_block[i]
+            if b < 0:
+                self.mode[i] = HIDDEN
+                continue
+            self.mode[i] = WALK
+            self.block[i] = b
+            self.p[i] = self.cross_to_p[i]
+            self.dir[i] = 1.0 if self.rng.random() < 0.5 else -1.0
+            self._ring_pose(np.array([i]))
+            self._new_side(i)
         return ev
 
     def cross_len_pending(self, i) -> float:
