@@ -355,3 +355,19 @@ def test_left_turner_yields_to_the_agent_as_oncoming_traffic():
     assert _step_drones(w, (it, (d + 2) % 4)) is False       # granted further out: gives it back
     w, it, d = _left_turner_towards_signal(granted=False)
     assert _step_drones(w, (it, (d + 1) % 4)) is True        # the agent on a cross street is not oncoming
+
+
+def test_trajectory_pinned_to_the_tuned_simulator():
+    # the driving agent's safety results were tuned against these exact trajectories: speed work must
+    # keep them bit-identical (hash and counters recorded with the code of commit d0f1526)
+    w = sim.load_scenario("default", overrides={
+        "city.h_streets": 3, "city.v_streets": 3, "traffic.cars": 60, "pedestrians.count": 80,
+        "traffic.illegal": 0.3, "pedestrians.jaywalk": 0.9, "city.lanes": 3, "seed": 5})
+    for t in range(600):
+        w.execute("*gas", (15,) if t % 200 < 120 else (0,))
+        w.advance()
+        w.percepts()
+    assert w.traffic.stats == {"approaches": 89, "violating_approaches": 21, "red_runs": 7, "stop_rolls": 8,
+                               "illegal_turns": 17}
+    assert w.peds.stats == {"jaywalk_decisions": 90, "jaywalks": 80, "crossings": 23}
+    assert w.state_hash() == "7b0d60d98f1eedaf3a5a89b2330d22a94bf23b357d3d88770faab65e62d6cb43"
