@@ -213,18 +213,18 @@ class Traffic:
         d = city.path_dir[self.path]
         d_stop = city.stop_s - self.s - HALF_LEN
         approaching = on_lane & ~self.crashed
-        # occupancy: per intersection and approach direction
-        ni = len(city.int_names)
-        inside = (~on_lane) | self.granted
-        occ = np.bincount(inter[inside] * 4 + d[inside], minlength=4 * ni).reshape(ni, 4).astype(float)
-        if agent_int >= 0:
-            occ[agent_int] += 1.0
         front = (approaching & ~has_same_lane_leader & ~self.granted & (d_stop < 40.0)).nonzero()[0].tolist()
         # Left-turners granted further out keep yielding until they reach their stop line: the
         # grant is withdrawn while oncoming traffic comes and they can still stop comfortably.
         granted_left = (approaching & self.granted & ~self.violate & (self.turn == LEFT)).nonzero()[0].tolist()
         if not front and not granted_left:
             return np.where(approaching & ~self.granted & (d_stop < 60.0), np.maximum(d_stop, 0.0), np.inf)
+        # occupancy (cars inside or granted) per intersection and approach direction
+        ni = len(city.int_names)
+        inside = (~on_lane) | self.granted
+        occ = np.bincount((inter * 4 + d)[inside], minlength=4 * ni).reshape(ni, 4)
+        if agent_int >= 0:
+            occ[agent_int] += 1
         # The decisions for these few cars run in plain Python: at small fleets that is cheaper than
         # ~40 numpy calls on whole arrays, and it does the same comparisons and IEEE +, -, *, / as
         # the array code it replaced (v * v is what numpy computes for v ** 2), so it is bit-identical.
