@@ -13,14 +13,14 @@ from __future__ import annotations
 
 from typing import Any, Callable, Iterable
 
-from ..lang.ir import Literal, Negation, Program, Var
+from ..lang.ir import Literal, Negation, Program
 from .errors import RuntimeProblem
 from .goals import Goal, GoalMemory, GoalRecord, Nominator
 from .inference import Belief, Inference, beliefs_of
 from .record import CycleRecord
 from .skills import Path, SkillRunner
 from .store import Relation
-from .values import const_value, format_literal, observe, sort_key
+from .values import bind_terms, format_literal, observe, sort_key
 
 REQUIRED = ("percepts", "actions", "execute", "advance")
 
@@ -169,7 +169,7 @@ class Agent:
         found = []
         if relation is not None:
             for args in sorted(relation.facts, key=sort_key):
-                bindings = _unify(inner, args)
+                bindings = bind_terms(inner.args, args)
                 if bindings is not None:
                     found.append((bindings, relation.facts[args]))
         if negated:
@@ -185,19 +185,6 @@ class Agent:
         """Which condition failed first for a literal that is not believed (see :mod:`icarus.runtime.explain`)."""
         from .explain import why_not
         return why_not(self, text)
-
-
-def _unify(literal: Literal, args: tuple) -> dict[str, Any] | None:
-    if len(literal.args) != len(args):
-        return None
-    bindings: dict[str, Any] = {}
-    for term, value in zip(literal.args, args):
-        if isinstance(term, Var):
-            if bindings.setdefault(term.name, value) != value:
-                return None
-        elif const_value(term) != value:
-            return None
-    return bindings
 
 
 __all__ = ["Agent", "infer"]

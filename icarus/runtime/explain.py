@@ -22,21 +22,12 @@ from .functions import UNBOUND, EvalFailure, compile_expr
 from .inference import body_of
 from .plan import Body, compile_plan
 from .query import parse_literal
-from .values import const_value, format_literal, format_term
+from .values import ANY, bind_terms, const_value, format_literal, format_term
 
 
 def _head_inputs(clause: ConceptClause, literal: Literal) -> dict[str, Any] | None:
-    bindings: dict[str, Any] = {}
-    for term, arg in zip(clause.head.args, literal.args):
-        if isinstance(arg, Var):
-            continue
-        value = const_value(arg)
-        if isinstance(term, Var):
-            if bindings.setdefault(term.name, value) != value:
-                return None
-        elif const_value(term) != value:
-            return None
-    return bindings
+    """The bindings a literal's constants give a clause head (its variables bind nothing)."""
+    return bind_terms(clause.head.args, tuple(ANY if isinstance(a, Var) else const_value(a) for a in literal.args))
 
 
 def _derivations(agent, clause: ConceptClause, inputs: dict[str, Any], probe: bool = False):

@@ -20,7 +20,7 @@ from .errors import RuntimeProblem, location
 from .functions import UNBOUND, EvalFailure, compile_expr
 from .goals import is_satisfied, is_var
 from .plan import Body, Context, compile_plan
-from .values import const_value, format_literal, sort_key
+from .values import ANY, bind_terms, const_value, format_literal, sort_key
 
 
 @dataclass
@@ -101,20 +101,8 @@ class SkillRunner:
         return plan
 
     def _unify_head(self, clause: SkillClause, goal: tuple) -> dict[str, Any] | None:
-        literal = _lit(clause.head)
-        args = goal[1][1:]
-        if len(args) != len(literal.args):
-            return None
-        bindings: dict[str, Any] = {}
-        for term, value in zip(literal.args, args):
-            if isinstance(term, Var):
-                if is_var(value):
-                    continue
-                if bindings.setdefault(term.name, value) != value:
-                    return None
-            elif not is_var(value) and const_value(term) != value:
-                return None
-        return bindings
+        """Bindings the goal gives the clause head; the goal's own variables (``"?x"``) bind nothing."""
+        return bind_terms(_lit(clause.head).args, tuple(ANY if is_var(v) else v for v in goal[1][1:]))
 
     def _match(self, index: int, bindings: dict[str, Any], entering: bool) -> list[dict[str, Any]]:
         names = tuple(sorted(bindings))

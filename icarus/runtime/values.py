@@ -131,3 +131,27 @@ def sort_key(value: Any) -> tuple:
     if isinstance(value, tuple):
         return (4, tuple(sort_key(v) for v in value))
     return (_TYPE_RANK.get(type(value), 5), value if value is not None else 0)
+
+
+ANY = object()
+"""A value that matches any term without binding it (a query's own variable)."""
+
+
+def bind_terms(terms, values) -> dict[str, Any] | None:
+    """Bindings that make IR ``terms`` (variables and constants) match ``values``, or None.
+
+    A variable binds its value (a repeated variable must see equal values); a constant must
+    equal its value; a value that is :data:`ANY` matches either without binding.
+    """
+    if len(terms) != len(values):
+        return None
+    bindings: dict[str, Any] = {}
+    for term, value in zip(terms, values):
+        if value is ANY:
+            continue
+        if isinstance(term, Const):
+            if const_value(term) != value:
+                return None
+        elif bindings.setdefault(term.name, value) != value:
+            return None
+    return bindings
