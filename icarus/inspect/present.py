@@ -192,6 +192,10 @@ def _derivation_lines(d: Mapping) -> list[str]:
     axes = d.get("axes") or []
     for axis in axes:
         lines.append(f"    axis     {axis['axis']}  degree {number(axis['degree'])}")
+        parts = axis.get("parts") or []
+        if parts:
+            lines.append(f"      one axis for the pivot {axis.get('pivot', '?')}: min("
+                         + ", ".join(f"{p['axis']} {number(p['degree'])}" for p in parts) + ")")
     if axes:
         values = ", ".join(number(a["degree"]) for a in axes)
         lines.append(f"    combined {d.get('combiner', '?')}({values}) = {number(d.get('degree'))}")
@@ -233,6 +237,8 @@ def why_not_text(answer: Any) -> str:
             lines.append(f"  clause at {where}: {failed}")
             for axis in clause.get("axes") or []:
                 lines.append("    " + _axis_text(axis))
+                for part in axis.get("parts") or []:
+                    lines.append("      " + _axis_text(part))
     return "\n".join(lines)
 
 

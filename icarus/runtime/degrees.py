@@ -2,7 +2,9 @@
 
 Contract: ``curve(op, x, c, w)`` is the degree of the graded test ``(op x c)`` with the pivot value
 ``x``, the other side ``c`` and tolerance ``w``; ``COMBINERS[name](axes)`` combines a list of axis
-degrees (1.0 for no axes).
+degrees (1.0 for no axes). ``axis_merger(groups)`` turns the degrees a plan pushes (one per graded
+test, continuous relation or negation) into the clause's axes: the graded tests on one pivot
+variable are one axis, their ``min`` (the trapezoid of the paper's Fig. 5 for a range).
 """
 
 from __future__ import annotations
@@ -48,6 +50,18 @@ def product(axes: Sequence[float]) -> float:
     for d in axes:
         result *= d
     return result
+
+
+def axis_merger(groups: Sequence[Sequence[int]]) -> Callable[[Sequence[float]], list[float]] | None:
+    """A function from a plan's pushed degrees to its axes, each axis the ``min`` of the degrees at
+    the indices of its group; None when every group is a single degree (the axes are the degrees)."""
+    if all(len(g) == 1 for g in groups):
+        return None
+    shape = [tuple(g) for g in groups]
+
+    def merge(pushed: Sequence[float]) -> list[float]:
+        return [pushed[g[0]] if len(g) == 1 else min([pushed[i] for i in g]) for g in shape]
+    return merge
 
 
 COMBINERS: dict[str, Callable[[Sequence[float]], float]] = {"l2": l2, "mean": mean, "min": minimum, "product": product}

@@ -3,7 +3,8 @@
 Contract: ``explain(agent, text)`` and ``why_not(agent, text)`` return plain dicts (JSON-able)
 computed on demand, off the hot path, by re-running one clause's plan for the given binding
 against the agent's last cycle. ``explain`` of a belief lists each deriving clause with its
-bindings, matched percepts, sub-beliefs, axes (label and degree), the combiner, the combined
+bindings, matched percepts, sub-beliefs, axes (label and degree; the graded tests on one pivot
+variable are one axis, their ``min``, with the tests as ``parts``), the combiner, the combined
 degree and the threshold; of a goal, the long-term goal that nominated it and its priority as
 ``priority x degree``; a goal is found up to renaming its variables. ``why_not`` names, per
 clause, the first condition that no candidate passed, with the values its variables had in the
@@ -76,7 +77,7 @@ def explain(agent, text: str) -> dict:
         for d in found:
             env = d["env"]
             slots = plan.slots
-            degree = inference.combine(d["axes"]) if graded else 1.0
+            degree = inference.combine(plan.axis_values(d["axes"])) if graded else 1.0
             derivations.append({
                 "clause": index,
                 "where": location(program.path, clause.span),
@@ -85,13 +86,32 @@ def explain(agent, text: str) -> dict:
                 "percepts": [_percept(env[s]) for s in plan.percept_slots],
                 "patterns": _patterns(plan),
                 "relations": [_relation(agent, r, env, slots) for r in clause.relations],
-                "axes": [{"axis": label, "degree": value} for label, value in zip(plan.axis_labels, d["axes"])],
+                "axes": _axes(plan, d["axes"], clause),
                 "combiner": inference.combiner_name,
                 "degree": degree,
                 "threshold": threshold,
                 "kept": degree > threshold,
             })
     return {"literal": str(literal), "believed": bool(agent.query(literal)), "derivations": derivations, "goal": goal}
+
+
+def _axes(plan, pushed, clause: ConceptClause, detail=None) -> list[dict]:
+    """The clause's axes under one derivation: one per group of ``plan.axis_groups``. The graded
+    tests on one pivot variable are one axis, the ``min`` of its ``parts`` (each test's degree);
+    ``detail(label, degree)`` gives the dict shown for one test or relation."""
+    detail = detail or (lambda label, degree: {"axis": label, "degree": degree})
+    pivots = [v.name for v in clause.pivot]
+    out = []
+    for group in plan.axis_groups:
+        if len(group) == 1:
+            out.append(detail(plan.axis_labels[group[0]], pushed[group[0]]))
+            continue
+        parts = [detail(plan.axis_labels[i], pushed[i]) for i in group]
+        first = plan.axis_labels[group[0]]
+        pivot = next((p for p in pivots if p in first.replace("(", " ").replace(")", " ").split()), "?")
+        out.append({"axis": f"{pivot}: " + " ".join(p["axis"] for p in parts), "pivot": pivot,
+                    "degree": min(p["degree"] for p in parts), "parts": parts, "combined": "min"})
+    return out
 
 
 def _patterns(plan) -> list[dict]:
@@ -177,7 +197,7 @@ def why_not(agent, text: str) -> dict:
         if found:
             threshold = clause.threshold if clause.threshold is not None else program.options.threshold
             graded = agent.inference.is_continuous(clause.name)
-            degrees = [agent.inference.combine(d["axes"]) if graded else 1.0 for d in found]
+            degrees = [agent.inference.combine(plan.axis_values(d["axes"])) if graded else 1.0 for d in found]
             best = max(degrees)
             entry = {"clause": index, "where": where, "failed": None if best > threshold else
                      f"degree {best:.6g} is not above the threshold {threshold}", "degree": best}
@@ -239,8 +259,8 @@ def _graded_axes(plan, derivation: dict, clause: ConceptClause, tolerance: float
     for op in plan.ops:
         if op.kind == "graded":
             graded.setdefault(str(op.node), op)
-    axes = []
-    for label, degree in zip(plan.axis_labels, derivation["axes"]):
+
+    def detail(label: str, degree: float) -> dict:
         axis: dict[str, Any] = {"axis": label, "degree": degree}
         op = graded.get(label)
         if op is not None and len(op.node.args) == 2:
@@ -256,8 +276,8 @@ def _graded_axes(plan, derivation: dict, clause: ConceptClause, tolerance: float
                 off = abs(value - bound) if use == "=" else max(0.0, (bound - value) if use in (">", ">=") else
                                                                (value - bound))
                 axis.update({"value": value, "bound": bound, "op": use, "off_by": off, "tolerance": width})
-        axes.append(axis)
-    return axes
+        return axis
+    return _axes(plan, derivation["axes"], clause, detail)
 
 
 __all__ = ["explain", "why_not"]

@@ -123,6 +123,7 @@ class Nominator:
         def finish(plan):
             getters = [(plan.slots[t.name], t.name) if isinstance(t, Var) else (None, const_value(t)) for t in literal.args]
             axes = plan.axes
+            merge = plan.merge
             found = self._found
 
             def emit(env):
@@ -133,7 +134,7 @@ class Nominator:
                     else:
                         value = env[slot]
                         args.append(x if value is UNBOUND else value)
-                degree = combine(axes) if graded else 1.0
+                degree = (combine(axes) if merge is None else combine(merge(axes))) if graded else 1.0
                 if degree > 0.0:
                     found.append((index, tuple(args), degree))
             return emit

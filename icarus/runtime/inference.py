@@ -119,6 +119,7 @@ class Inference:
                 else:
                     getters.append((False, const_value(term)))
             axes = plan.axes
+            merge = plan.merge
             slots_only = all(is_slot for is_slot, _ in getters)
             indexes = tuple(x for _, x in getters)
 
@@ -130,7 +131,7 @@ class Inference:
                 if UNBOUND in args:
                     raise RuntimeProblem(f"concept `{clause.head}` has a head variable that no percept or "
                                          "positive relation binds", where)
-                degree = combine(axes) if graded else 1.0
+                degree = (combine(axes) if merge is None else combine(merge(axes))) if graded else 1.0
                 if degree > threshold:
                     if self._sink is not None:
                         self._sink.append((pred, args, degree))

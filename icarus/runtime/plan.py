@@ -13,8 +13,10 @@ other side is bound), otherwise the first in source order. In a semi-naive varia
 that reads last round's new facts goes first.
 
 Degrees (semantics.md §3): graded tests, positive relations to continuous concepts and negations
-of continuous concepts push one axis each onto ``plan.axes``; ``plan.axis_labels`` names them in
-the same order. Program values only ever reach closures as constants; no source is generated.
+of continuous concepts push one degree each onto ``plan.axes``; ``plan.axis_labels`` names them in
+the same order. ``plan.axis_groups`` says which pushed degrees form one axis (the graded tests on
+one pivot variable: one axis, their ``min``; everything else its own axis), in order of first
+appearance, and ``plan.merge`` maps the pushed degrees to those axes (None when they are the axes). Program values only ever reach closures as constants; no source is generated.
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ from dataclasses import dataclass
 from typing import Any, Callable
 
 from ..lang.ir import Call, Condition, Const, Expr, Literal, Negation, PerceptPattern, Var, expr_vars
-from .degrees import MIRROR, curve
+from .degrees import MIRROR, axis_merger, curve
 from .functions import UNBOUND, EvalFailure, compile_expr
 from .store import NAME, Relation
 from .values import const_value
@@ -82,6 +84,12 @@ class Plan:
     percept_slots: list[int]
     entry: Callable[[list], None] = None
     counts: list[int] | None = None
+    axis_groups: list[tuple[int, ...]] | None = None
+    merge: Callable[[list], list] | None = None
+
+    def axis_values(self, pushed) -> list:
+        """The clause's axes from the degrees its steps pushed (see the module docstring)."""
+        return self.merge(pushed) if self.merge is not None else list(pushed)
 
     def run(self, inputs=()) -> None:
         env = [UNBOUND] * len(self.slots)
@@ -245,12 +253,20 @@ def compile_plan(body: Body, inputs: tuple[str, ...], ctx: Context, finish: Call
             bound |= _term_vars(op.node.args)
 
     labels: list[str] = []
+    groups: dict[Any, list[int]] = {}
     for op in ops:
         if op.kind == "graded":
-            labels.append(str(op.node))
+            pivots = {v.name for v in expr_vars(op.node)} & body.pivot
+            key = ("pivot", pivots.pop()) if len(pivots) == 1 else len(labels)
         elif op.kind in ("relation", "delta", "negation") and continuous(_lit(op.node).pred):
-            labels.append(str(op.node))
+            key = len(labels)
+        else:
+            continue
+        groups.setdefault(key, []).append(len(labels))
+        labels.append(str(op.node))
     plan.axis_labels = labels
+    plan.axis_groups = [tuple(g) for g in groups.values()]
+    plan.merge = axis_merger(plan.axis_groups)
 
     step = finish(plan)
     if probe:

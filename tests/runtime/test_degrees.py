@@ -179,3 +179,54 @@ def test_ambulance_numbers_from_the_paper(level, emergency, calm, priority, orde
     assert goals["(okay-to-go me s1)"].priority == pytest.approx(priority)
     assert goals["(okay-to-go me s1)"].degree == pytest.approx(calm)
     assert [g.text for g in agent.goals] == order
+
+
+TURNING = """(create-concepts
+  ((at-turning-speed ?s) :percepts ((self ?s speed ?v)) :tests ((>= ?v 3) (<= ?v 5)) :pivot (?v) :tolerance 2))"""
+
+
+@pytest.mark.parametrize("speed,expected", [
+    (4, 1.0),      # inside [3, 5]: both tests 1, one axis min(1, 1) = 1
+    (6, 0.5),      # (<= ?v 5): 1 - (6 - 5)/2 = 0.5; (>= ?v 3): 1; one axis min = 0.5, l2 of one axis = 0.5
+    (2.5, 0.75),   # (>= ?v 3): 1 - 0.5/2 = 0.75; (<= ?v 5): 1; min = 0.75
+    (11.5, None),  # (<= ?v 5): 1 - 6.5/2 < 0 -> 0; min = 0: not believed (two axes would give sqrt(1/2) = 0.707)
+])
+def test_a_range_on_one_pivot_variable_is_one_axis(speed, expected):
+    got = degree_of(TURNING, [("self", "me", {"speed": speed})], ("at-turning-speed", "me"))
+    assert got == (pytest.approx(expected) if expected is not None else None)
+
+
+@pytest.mark.parametrize("name", ["l2", "mean", "min", "product"])
+def test_one_pivot_variable_is_one_axis_under_every_combiner(name):
+    # speed 6: the one axis is min(1, 0.5) = 0.5, and every combiner of the single axis 0.5 is 0.5
+    got = degree_of(TURNING, [("self", "me", {"speed": 6})], ("at-turning-speed", "me"), combiner=name)
+    assert got == pytest.approx(0.5)
+
+
+def test_two_pivot_variables_stay_two_axes():
+    # (= ?x 0) at x = 5, w = 10: 0.5; (= ?y 0) at y = 0: 1; l2 = sqrt((0.25 + 1)/2) = sqrt(0.625) = 0.7906
+    text = """(create-concepts ((origin ?o) :percepts ((p ?o x ?x y ?y)) :tests ((= ?x 0) (= ?y 0))
+                                :pivot (?x ?y) :tolerance 10))"""
+    got = degree_of(text, [("p", "o", {"x": 5, "y": 0})], ("origin", "o"))
+    assert got == pytest.approx(math.sqrt(0.625))
+    assert got == pytest.approx(0.790569, abs=1e-6)
+
+
+def test_a_range_and_a_second_pivot_variable_make_two_axes():
+    # ?x in [0, 10] at x = 12, w = 4: min(1, 1 - 2/4) = 0.5 (one axis); (= ?y 0) at y = 1: 1 - 1/4 = 0.75;
+    # l2 = sqrt((0.25 + 0.5625)/2) = sqrt(0.40625) = 0.6374; with per-test axes it would be
+    # sqrt((1 + 0.25 + 0.5625)/3) = 0.777
+    text = """(create-concepts ((box ?o) :percepts ((p ?o x ?x y ?y)) :tests ((>= ?x 0) (= ?y 0) (<= ?x 10))
+                                :pivot (?x ?y) :tolerance 4))"""
+    got = degree_of(text, [("p", "o", {"x": 12, "y": 1})], ("box", "o"))
+    assert got == pytest.approx(math.sqrt(0.40625))
+
+
+def test_a_test_on_two_pivot_variables_is_its_own_axis():
+    # (<= (+ ?x ?y) 10) mentions both pivots: its own axis, 1 - (12 - 10)/4 = 0.5; (>= ?x 0) at x = 5: 1;
+    # (<= ?x 4) at x = 5: 1 - 1/4 = 0.75; the ?x axis is min(1, 0.75) = 0.75;
+    # l2(0.75, 0.5) = sqrt((0.5625 + 0.25)/2) = sqrt(0.40625)
+    text = """(create-concepts ((g ?o) :percepts ((p ?o x ?x y ?y)) :tests ((>= ?x 0) (<= (+ ?x ?y) 10) (<= ?x 4))
+                                :pivot (?x ?y) :tolerance 4))"""
+    got = degree_of(text, [("p", "o", {"x": 5, "y": 7})], ("g", "o"))
+    assert got == pytest.approx(math.sqrt(0.40625))

@@ -52,3 +52,26 @@ def test_why_not_of_a_graded_belief_gives_degree_value_bound_and_distance(agent)
     assert clause["degree"] == pytest.approx(0.25)
     assert clause["axes"] == [{"axis": "(<= ?s 10)", "degree": pytest.approx(0.25), "value": 13, "bound": 10,
                                "op": "<=", "off_by": 3, "tolerance": 4}]
+
+
+def test_explain_and_why_not_show_a_range_as_one_axis_of_its_pivot():
+    text = """(create-concepts
+      ((at-turning-speed ?s) :percepts ((self ?s speed ?v)) :tests ((>= ?v 3) (<= ?v 5)) :pivot (?v) :tolerance 2))"""
+    fast = icarus.Agent(icarus.loads(text), ScriptedEnv(lambda c: [("self", "me", {"speed": 6})], {}))
+    fast.step()
+    d = fast.explain("(at-turning-speed me)")["derivations"][0]
+    # speed 6: (>= ?v 3) 1, (<= ?v 5) 1 - 1/2 = 0.5; one axis, min = 0.5, and l2 of it 0.5
+    assert len(d["axes"]) == 1
+    axis = d["axes"][0]
+    assert axis["pivot"] == "?v" and axis["degree"] == pytest.approx(0.5) and axis["combined"] == "min"
+    assert [(p["axis"], p["degree"]) for p in axis["parts"]] == [("(>= ?v 3)", 1.0), ("(<= ?v 5)", 0.5)]
+    assert d["degree"] == pytest.approx(0.5)
+    cruising = icarus.Agent(icarus.loads(text), ScriptedEnv(lambda c: [("self", "me", {"speed": 11.5})], {}))
+    cruising.step()
+    clause = cruising.why_not("(at-turning-speed me)")["clauses"][0]
+    # speed 11.5: (<= ?v 5) 1 - 6.5/2 -> 0, so the axis and the degree are 0, not above 0
+    assert clause["degree"] == 0.0 and len(clause["axes"]) == 1
+    parts = clause["axes"][0]["parts"]
+    assert parts[1]["value"] == 11.5 and parts[1]["bound"] == 5 and parts[1]["off_by"] == pytest.approx(6.5)
+    from icarus.inspect.present import why_not_text
+    assert "off by 6.5" in why_not_text(cruising.why_not("(at-turning-speed me)"))
