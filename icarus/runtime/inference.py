@@ -5,7 +5,10 @@ into join plans once; ``run(observed)`` recomputes all beliefs from one cycle's 
 of :class:`~icarus.runtime.values.Observed`) and returns ``{pred: Relation}``. Strata come from
 :func:`icarus.lang.deps.strata` (dependencies first); a recursive component is evaluated
 semi-naively: after a first round over full relations, each round joins one recursive relation
-against only the facts that were new (or rose in degree) in the previous round.
+against only the facts that were new in the previous round. No belief supports itself: inside a
+recursive component a belief keeps the degree of the round in which it is first derived (the
+highest among that round's derivations); later rounds add beliefs but never raise one, so a
+combiner that is not a t-norm cannot lift a degree round a cycle in the data (semantics.md §3).
 """
 
 from __future__ import annotations
@@ -179,7 +182,11 @@ class Inference:
             self._sink = None
 
     def _absorb(self) -> dict[str, Relation]:
-        """Move the waiting facts into the relations; return the facts that were new or rose."""
+        """Move one round's waiting facts into the relations; return the facts new in this round.
+
+        A fact first derived in this round takes the highest degree among the round's
+        derivations of it; a fact from an earlier round keeps its degree.
+        """
         pending, self._sink = self._sink, []
         delta: dict[str, Relation] = {}
         relations = self.ctx.relations
@@ -187,11 +194,15 @@ class Inference:
             relation = relations.get(pred)
             if relation is None:
                 relation = relations[pred] = Relation()
-            if relation.add(args, degree):
-                d = delta.get(pred)
+            d = delta.get(pred)
+            if args not in relation.facts:
+                relation.add(args, degree)
                 if d is None:
                     d = delta[pred] = Relation()
-                d.add(args, relation.facts[args])
+                d.add(args, degree)
+            elif d is not None and args in d.facts and degree > d.facts[args]:
+                relation.facts[args] = degree  # a second derivation in the same round
+                d.facts[args] = degree
         return delta
 
 
