@@ -19,7 +19,7 @@ from ..lang.diagnostics import Diagnostic, did_you_mean
 from ..lang.loader import CheckResult, check_file, check_text
 from ..lang.render import render_all_concise, render_all_text, render_json, render_text
 from . import cli
-from .programs import ENVIRONMENT_NAMES, ENVIRONMENTS
+from .programs import ENVIRONMENT_NAMES, ENVIRONMENTS, program_path
 
 # Where the diagnostic pages are: the checkout's docs/ (editable installs), else where the wheel put them.
 PAGE_DIRS = (Path(__file__).resolve().parents[2] / "docs" / "diagnostics",
@@ -35,7 +35,8 @@ PAGE_DIRS = (Path(__file__).resolve().parents[2] / "docs" / "diagnostics",
               help="Check percept types, attributes and actions against this environment's vocabulary "
                    "(default: the one the program's (options :environment ...) names, if any).")
 def check(files: tuple[str, ...], output_format: str, strict: bool, env: str | None) -> None:
-    """Check ICARUS programs and report every problem found (use `-` for standard input)."""
+    """Check ICARUS programs and report every problem found (use `-` for standard input; a shipped
+    program's name, such as `driving`, is checked from where icarus is installed)."""
     environments = ENVIRONMENTS
     vocabulary = environments[env] if env else None
     results: list[CheckResult] = []
@@ -70,7 +71,7 @@ def _check_one(name: str, vocabulary: Vocabulary | None, environments: Mapping[s
                                     f"0x{data[error.start]:02x})", "<stdin>", None, ("save the file as UTF-8",))
             return CheckResult(None, None, (diagnostic,))
         return check_text(text, "<stdin>", vocabulary, environments)
-    return check_file(name, vocabulary, environments)
+    return check_file(program_path(name), vocabulary, environments)
 
 
 @cli.command()

@@ -4,7 +4,8 @@
 (or ``icarus check --env NAME``) to their vocabularies, each loaded only when asked for, so that
 every command checks a program the same way. ``load_or_exit`` is how ``run`` gets a program:
 it prints the full diagnostics (source line and caret) and exits 1 when there are errors, 2
-when the file cannot be read.
+when the file cannot be read. Every command that takes a PROGRAM accepts a shipped program's
+name as well as a path (:func:`program_path`; ``icarus programs`` lists the names).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from ..lang.analyze import Vocabulary
 from ..lang.ir import Program
 from ..lang.loader import CheckResult, check_file
 from ..lang.render import render_all_text
+from ..shipped import program_names, resolve
 
 ENVIRONMENT_NAMES = ("city",)
 IO_CODES = ("E0001",)
@@ -47,9 +49,22 @@ class _Environments(Mapping):
 ENVIRONMENTS: Mapping[str, Vocabulary] = _Environments()
 
 
+def program_path(argument: str) -> str:
+    """The file a PROGRAM argument names: the path itself if it exists, else the shipped program of
+    that name (``driving``, ``examples/blocks``), else the argument unchanged (reading it fails)."""
+    found = resolve(argument)
+    return str(found) if found is not None else argument
+
+
+def not_found_hint(argument: str) -> str:
+    """What to add to "no such file" for an argument that is neither a file nor a shipped name."""
+    return f" (nor a shipped program: {', '.join(program_names())}; `icarus programs` lists them)"
+
+
 def check_program(path: str, vocabulary: Vocabulary | None = None) -> CheckResult:
-    """Check one program file against the environment it names (or ``vocabulary``)."""
-    return check_file(path, vocabulary, ENVIRONMENTS)
+    """Check one program (a file, or a shipped program's name) against the environment it names
+    (or ``vocabulary``)."""
+    return check_file(program_path(path), vocabulary, ENVIRONMENTS)
 
 
 def echo_diagnostics(result: CheckResult) -> None:
@@ -63,7 +78,8 @@ def load_or_exit(command: str, path: str) -> Program:
     result = check_program(path)
     io_errors = [d for d in result.diagnostics if d.code in IO_CODES]
     if io_errors:
-        click.echo(f"icarus {command}: {path}: {io_errors[0].message}", err=True)
+        hint = not_found_hint(path) if resolve(path) is None else ""
+        click.echo(f"icarus {command}: {path}: {io_errors[0].message}{hint}", err=True)
         sys.exit(2)
     if not result.ok:
         echo_diagnostics(result)

@@ -62,8 +62,9 @@ def _factories(program: str, scenario: str, seed: int, world: str | None = None)
 @click.option("--seed", type=int, default=0, show_default=True, help="The scenario's random seed.")
 def repl(program: str, scenario: str | None, world: str | None, seed: int) -> None:
     """Explore a program interactively: query beliefs, step cycles, ask why (and why not)."""
-    if not Path(program).is_file():
-        click.echo(f"icarus repl: cannot read {program}: no such file", err=True)
+    from .programs import not_found_hint, program_path
+    if not Path(program_path(program)).is_file():
+        click.echo(f"icarus repl: cannot read {program}: no such file{not_found_hint(program)}", err=True)
         sys.exit(2)
     if world is not None:
         from ..inspect.worlds import WorldError, open_world

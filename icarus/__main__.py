@@ -1,0 +1,6 @@
+"""``python -m icarus ...`` is the ``icarus`` command."""
+
+from .cli import main
+
+if __name__ == "__main__":
+    main()
