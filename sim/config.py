@@ -258,6 +258,25 @@ def _set_dotted(raw: dict, key: str, value: Any) -> None:
     node[parts[-1]] = value
 
 
+def parse_assignment(text: str) -> tuple[str, Any]:
+    """One ``KEY=VALUE`` override as written on a command line (``traffic.jaywalk=0.1``).
+
+    VALUE is read as a TOML value (numbers, booleans, quoted strings, arrays); anything TOML cannot
+    read is taken as a bare string (``agent.street=oak-street``). The key is checked later, by
+    `resolve`, with the same messages as a scenario file.
+    """
+    key, sep, value = text.partition("=")
+    key = key.strip()
+    if not sep or not key:
+        raise ScenarioError(f"override {text!r} must be KEY=VALUE with a dotted scenario key, "
+                            f"e.g. traffic.jaywalk=0.1")
+    value = value.strip()
+    try:
+        return key, tomllib.loads(f"v = {value}")["v"]
+    except (tomllib.TOMLDecodeError, RecursionError):
+        return key, value
+
+
 def scenario_names() -> list[str]:
     """Names of the scenarios shipped in sim/scenarios/."""
     d = resources.files("sim") / "scenarios"
