@@ -57,6 +57,9 @@ class _Analyzer:
         for head in (*(c.head for c in program.concepts), *program.malformed_concepts):
             self.definition.setdefault(head.pred, head)
         self.arity = {name: head.arity for name, head in self.definition.items()}
+        self.operator: dict[str, Literal] = {}  # each operator's first head: its own namespace
+        for head in (*(s.head for s in program.skills if s.is_operator), *program.malformed_operators):
+            self.operator.setdefault(head.pred, head)
         self.percept_types = {p.type for p in _all_patterns(program)}
         if vocabulary is not None:
             self.percept_types |= set(vocabulary.percepts)
@@ -74,7 +77,7 @@ class _Analyzer:
     # ---------------------------------------------------------------- definitions
 
     def check_definitions(self) -> None:
-        """E0303: every clause of a concept has the arity of its first clause."""
+        """E0303: every clause of a concept (or of an operator) has the arity of its first clause."""
         first: dict[str, ConceptClause] = {}
         for clause in self.program.concepts:
             original = first.setdefault(clause.name, clause)
@@ -83,6 +86,13 @@ class _Analyzer:
                                 f"but its first clause has {_args(original.head.arity)}", clause.head.span,
                                 "clauses with one name are alternatives of one concept and must take the same arguments",
                                 notes=[f"the first clause is at line {original.head.span.line}: `{original.head}`"])
+        for skill in self.program.operators:
+            original = self.operator[skill.name]
+            if skill.head.arity != original.arity:
+                self.sink.error("E0303", f"operator `{skill.name}` is defined here with {_args(skill.head.arity)}, "
+                                f"but its first clause has {_args(original.arity)}", skill.head.span,
+                                "clauses with one name are alternatives of one operator and must take the same arguments",
+                                notes=[f"the first clause is at line {original.span.line}: `{original}`"])
 
     # ---------------------------------------------------------------- references
 
@@ -92,6 +102,13 @@ class _Analyzer:
             for rel in clause.relations:
                 self.reference(rel, "relation")
         for skill in self.program.skills:
+            if skill.is_operator:
+                for field_name, conditions in (("condition", skill.start), ("effect", skill.effects)):
+                    for condition in conditions:
+                        self.reference(condition, field_name)
+                for call in skill.subskills:
+                    self.operator_call(call)
+                continue
             self.skill_head(skill.head)
             for field_name, conditions in (("start condition", skill.start), ("requirement", skill.requires),
                                            ("subgoal", skill.subgoals), ("effect", skill.effects)):
@@ -101,11 +118,36 @@ class _Analyzer:
             self.reference(goal.head, "goal")
             for condition in goal.nominate:
                 self.reference(condition, "nomination condition")
+        for problem in self.program.problems:
+            for condition in problem.goals:
+                self.reference(condition, "problem")
+        for constraint in self.program.constraints:
+            for field_name, conditions in (("goal condition", constraint.goal_conditions),
+                                           ("belief condition", constraint.belief_conditions),
+                                           ("constraint's `:delete`", constraint.delete),
+                                           ("constraint's `:add`", constraint.add)):
+                for condition in conditions:
+                    self.reference(condition, field_name)
+
+    def operator_call(self, call: Literal) -> None:
+        """E0314/E0302: a subskill calls a defined operator with its number of arguments."""
+        head = self.operator.get(call.pred)
+        if head is None:
+            helps = [did_you_mean(call.pred, self.operator, "an operator")]
+            if call.pred in self.arity:
+                helps.append(f"`{call.pred}` is a concept, not an operator: `:subskills` calls operators by name; "
+                             "to achieve a concept, call an operator whose `:effects` include it")
+            self.sink.error("E0314", f"undefined operator `{call.pred}` in a subskill", call.span, *helps,
+                            "the operators are the heads of the program's `:conditions`/`:action`/`:subskills` clauses")
+            return
+        if call.arity != head.arity:
+            self.sink.error("E0302", f"operator `{call.pred}` takes {_args(head.arity)}, but is given {call.arity}",
+                            call.span, notes=[f"`{head}` is defined at line {head.span.line}"])
 
     def reference(self, condition: Condition, role: str) -> None:
         literal = _literal(condition)
         if literal.pred not in self.arity:
-            self.sink.error("E0301", f"undefined concept `{literal.pred}` in a {role}", literal.span,
+            self.sink.error("E0301", f"undefined concept `{literal.pred}` in {_a(role)}", literal.span,
                             *self.name_helps(literal.pred))
             return
         self.check_arity(literal)
@@ -128,6 +170,8 @@ class _Analyzer:
 
     def name_helps(self, name: str) -> list[str]:
         helps = [did_you_mean(name, self.arity, "a concept")]
+        if name in self.operator:
+            helps.append(f"`{name}` is an operator, not a concept: conditions, effects and goals name concepts")
         if name in self.percept_types:
             helps.append(f"`{name}` is a percept type; did you mean to put `({name} ?x)` in :percepts?")
         return helps
@@ -202,6 +246,10 @@ class _Analyzer:
 
 def _literal(condition: Condition) -> Literal:
     return condition.literal if isinstance(condition, Negation) else condition
+
+
+def _a(noun: str) -> str:
+    return ("an " if noun[:1] in "aeiou" else "a ") + noun
 
 
 def _args(n: int) -> str:

@@ -6,6 +6,9 @@ The binding rules (docs/language.md, "Variables"):
   use. A head variable bound by nothing is an error too: the head could never be instantiated.
 - skill clause: the head, ``:percepts`` and positive ``:start``/``:requires`` literals bind; tests
   and actions use. Subgoals and effects may keep unbound variables (existential subgoals).
+- operator: the head, ``:percepts`` and positive ``:conditions`` bind; tests and the action use.
+  Effects and ``:subskills`` calls may keep unbound variables (a called operator binds them,
+  and they are passed back to the caller when it finishes).
 - goal: nothing is an error. Head variables the nominations leave unbound stay variables (an
   existential goal, semantics §4).
 - a variable occurring only inside ``(not ...)`` is existential, never unbound.
@@ -30,7 +33,10 @@ def check(program, sink: DiagnosticSink) -> None:
     for clause in program.concepts:
         _concept(clause, sink)
     for skill in program.skills:
-        _skill(skill, sink)
+        if skill.is_operator:
+            _operator(skill, sink)
+        else:
+            _skill(skill, sink)
     for goal in program.goals:
         _goal(goal, sink)
 
@@ -58,6 +64,21 @@ def _skill(skill: SkillClause, sink: DiagnosticSink) -> None:
     occurrences = [*_head_vars(skill.head), *(v for p in skill.percepts for v in pattern_vars(p)),
                    *_positive_occurrences(conditions), *(v for t in skill.tests for v in expr_vars(t)),
                    *(v for a in skill.actions for arg in a.args for v in expr_vars(arg))]
+    _report_singletons(occurrences, _negated_names(conditions), unbound, sink)
+
+
+def _operator(skill: SkillClause, sink: DiagnosticSink) -> None:
+    bound = (_names(_head_vars(skill.head)) | _names(v for p in skill.percepts for v in pattern_vars(p))
+             | _positive_vars(skill.start))
+    where = "bind it in the head, in :percepts, or in a positive :conditions literal"
+    unbound = _report_unbound((v for t in skill.tests for v in expr_vars(t)), bound, sink, "variable", where, "test")
+    unbound |= _report_unbound((v for a in skill.actions for arg in a.args for v in expr_vars(arg)), bound, sink,
+                               "variable", where, "action")
+    conditions = (*skill.start, *skill.effects)
+    occurrences = [*_head_vars(skill.head), *(v for p in skill.percepts for v in pattern_vars(p)),
+                   *_positive_occurrences(conditions), *(v for t in skill.tests for v in expr_vars(t)),
+                   *(v for a in skill.actions for arg in a.args for v in expr_vars(arg)),
+                   *_positive_occurrences(skill.subskills)]
     _report_singletons(occurrences, _negated_names(conditions), unbound, sink)
 
 

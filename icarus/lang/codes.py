@@ -32,10 +32,12 @@ CODES: dict[str, tuple[str, str]] = {
     "E0209": ("error", "bad program option"),
     "E0210": ("error", "expected a number"),
     "E0211": ("error", "unknown environment"),
+    "E0212": ("error", "operator with both or neither of :subskills and :action"),
+    "E0213": ("error", "skill clause mixing the two dialects"),
     # meaning
     "E0301": ("error", "undefined concept"),
     "E0302": ("error", "wrong number of arguments"),
-    "E0303": ("error", "clauses of one concept with different arities"),
+    "E0303": ("error", "clauses of one concept or operator with different arities"),
     "E0304": ("error", "recursion through negation"),
     "E0305": ("error", "skill head is not a concept"),
     "E0306": ("error", "variable bound by nothing"),
@@ -46,9 +48,12 @@ CODES: dict[str, tuple[str, str]] = {
     "E0311": ("error", "unknown percept attribute"),
     "E0312": ("error", "unknown action"),
     "E0313": ("error", "wrong number of arguments to an action"),
+    "E0314": ("error", "undefined operator"),
     # warnings
     "W0401": ("warning", "concept never used"),
     "W0402": ("warning", "skill no goal can reach"),
     "W0403": ("warning", "variable used only once"),
     "W0404": ("warning", "priority is not a positive number"),
+    "W0405": ("warning", "operator no problem or goal can reach"),
+    "W0406": ("warning", "goal constraint has no effect"),
 }

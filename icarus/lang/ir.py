@@ -138,9 +138,26 @@ class Action:
         return "(" + " ".join([self.name, *map(str, self.args)]) + ")"
 
 
+TELEOREACTIVE = "teleoreactive"
+OPERATOR = "operator"
+DIALECTS = (TELEOREACTIVE, OPERATOR)
+
+
 @dataclass(frozen=True, slots=True)
 class SkillClause:
-    """A skill: how to achieve the concept in its head, by subgoals or by primitive actions."""
+    """A skill clause of either dialect (docs/language.md, "Skills" and "Operators").
+
+    A *teleoreactive* clause (``dialect == "teleoreactive"``) achieves the concept in its head,
+    by ordered ``subgoals`` (re-examined every cycle) or by primitive ``actions``.
+
+    An *operator* (``dialect == "operator"``, the Lisp ICARUS v3.1 form) has a head that is its
+    call ``(name ?a ...)`` in the operator namespace, not a concept. Its ``:conditions`` lower
+    into ``start``, ``:effects`` into ``effects``, its single ``:action`` into ``actions`` (one
+    :class:`Action`; none for a macro), ``:subskills`` into ``subskills`` (the ordered script of
+    operator calls; ``()`` for a primitive, or for a macro whose script is empty), and
+    ``:percepts``/``:tests`` as for teleoreactive clauses. ``requires`` and ``subgoals`` are
+    always empty.
+    """
 
     head: Condition
     percepts: tuple[PerceptPattern, ...] = ()
@@ -151,6 +168,8 @@ class SkillClause:
     actions: tuple[Action, ...] = ()
     effects: tuple[Condition, ...] = ()
     span: Span = field(default=UNKNOWN_SPAN, compare=False)
+    dialect: str = TELEOREACTIVE
+    subskills: tuple[Literal, ...] = ()
 
     @property
     def name(self) -> str:
@@ -159,6 +178,20 @@ class SkillClause:
     @property
     def is_primitive(self) -> bool:
         return bool(self.actions)
+
+    @property
+    def is_operator(self) -> bool:
+        return self.dialect == OPERATOR
+
+    @property
+    def is_macro(self) -> bool:
+        """An operator that runs a script of subskills (possibly empty) instead of an action."""
+        return self.dialect == OPERATOR and not self.actions
+
+    @property
+    def conditions(self) -> tuple[Condition, ...]:
+        """An operator's ``:conditions`` (the same tuple as ``start``)."""
+        return self.start
 
 
 @dataclass(frozen=True, slots=True)
@@ -178,6 +211,46 @@ class GoalDef:
     @property
     def name(self) -> str:
         return self.head.pred
+
+
+@dataclass(frozen=True, slots=True)
+class Problem:
+    """One problem from ``(create-problems ...)``: a conjunction of goals that may share variables.
+
+    It is satisfied when one consistent binding satisfies every positive goal and no belief
+    matches any negated one (under that binding); ``((not (on ?any a)))`` asks that nothing be on
+    ``a``.
+    """
+
+    goals: tuple[Condition, ...]
+    span: Span = field(default=UNKNOWN_SPAN, compare=False)
+
+    def __str__(self) -> str:
+        return "(" + " ".join(map(str, self.goals)) + ")"
+
+
+BINDINGS_CONSTRAINT = "bindings-constraint"
+GOAL_CONSTRAINT = "goal-constraint"
+CONSTRAINT_TYPES = (BINDINGS_CONSTRAINT, GOAL_CONSTRAINT)
+
+
+@dataclass(frozen=True, slots=True)
+class Constraint:
+    """One clause of ``(create-constraints ...)``.
+
+    A ``bindings-constraint`` rejects a binding of a problem when ``goal_conditions`` match its
+    instantiated goals and ``belief_conditions`` match beliefs (under one consistent binding).
+    A ``goal-constraint`` (parsed by v3.1 but never used) keeps its ``:delete`` and ``:add``
+    lists; nothing acts on it (the analyzer warns, W0406).
+    """
+
+    name: str
+    type: str
+    goal_conditions: tuple[Condition, ...] = ()
+    belief_conditions: tuple[Condition, ...] = ()
+    delete: tuple[Condition, ...] = ()
+    add: tuple[Condition, ...] = ()
+    span: Span = field(default=UNKNOWN_SPAN, compare=False)
 
 
 COMBINERS = ("l2", "mean", "min", "product")
@@ -206,10 +279,23 @@ class Program:
     malformed_concepts: tuple[Literal, ...] = ()
     """Heads of concept clauses that could not be lowered (already reported): the analyzer
     counts them as definitions, so one malformed clause does not make its name undefined."""
+    problems: tuple[Problem, ...] = ()
+    constraints: tuple[Constraint, ...] = ()
+    malformed_operators: tuple[Literal, ...] = ()
+    """Heads of operator clauses that could not be lowered (already reported), for the same reason."""
 
     def concept_names(self) -> list[str]:
         """Defined concept names in first-definition order."""
         return list(dict.fromkeys(c.name for c in self.concepts))
+
+    @property
+    def operators(self) -> tuple[SkillClause, ...]:
+        """The operator-dialect clauses, in source order."""
+        return tuple(s for s in self.skills if s.is_operator)
+
+    def operator_names(self) -> list[str]:
+        """Defined operator names in first-definition order (their own namespace)."""
+        return list(dict.fromkeys(s.name for s in self.skills if s.is_operator))
 
 
 def format_value(value, is_string: bool = False) -> str:

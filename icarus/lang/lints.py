@@ -1,8 +1,10 @@
-"""Warnings about definitions: unused concepts (W0401), unreachable skills (W0402), priorities (W0404).
+"""Warnings about definitions: unused concepts (W0401), unreachable skills (W0402) and operators
+(W0405), priorities (W0404).
 
-W0401 and W0402 only apply to programs with goals: a program without goals is a concept library
-(or an inference-only program), whose top concepts are its output and whose skills await goals
-given at run time.
+W0401, W0402 and W0405 only apply to programs with goals or problems: a program without them is a
+knowledge library (or an inference-only program), whose top concepts are its output and whose
+skills await goals and problems given at run time (the classic domains pose their problems from
+the environment's file).
 """
 
 from __future__ import annotations
@@ -13,9 +15,10 @@ from .ir import Condition, Negation, Program
 
 def check(program: Program, sink: DiagnosticSink) -> None:
     """Report the definition warnings of ``program``."""
-    if program.goals:
+    if program.goals or program.problems:
         _unused_concepts(program, sink)
         _unreachable_skills(program, sink)
+        _unreachable_operators(program, sink)
     for goal in program.goals:
         if not goal.priority > 0:
             sink.warning("W0404", f"goal priority {goal.priority} is not a positive number", goal.priority_span or goal.span,
@@ -33,9 +36,14 @@ def _unused_concepts(program: Program, sink: DiagnosticSink) -> None:
     for clause in program.concepts:
         used |= {_pred(r) for r in clause.relations if _pred(r) != clause.name}
     for skill in program.skills:
-        used |= {_pred(c) for c in (skill.head, *skill.start, *skill.requires, *skill.subgoals, *skill.effects)}
+        head = () if skill.is_operator else (skill.head,)
+        used |= {_pred(c) for c in (*head, *skill.start, *skill.requires, *skill.subgoals, *skill.effects)}
     for goal in program.goals:
         used |= {_pred(c) for c in (goal.head, *goal.nominate)}
+    for problem in program.problems:
+        used |= {_pred(c) for c in problem.goals}
+    for constraint in program.constraints:
+        used |= {_pred(c) for c in (*constraint.goal_conditions, *constraint.belief_conditions)}
     seen: set[str] = set()
     for clause in program.concepts:
         if clause.name in used or clause.name in seen:
@@ -47,11 +55,12 @@ def _unused_concepts(program: Program, sink: DiagnosticSink) -> None:
 
 def _unreachable_skills(program: Program, sink: DiagnosticSink) -> None:
     """Skills whose head no goal reaches, directly or through the subgoals or start conditions of reachable skills."""
-    reachable = {_pred(g.head) for g in program.goals}
+    reachable = {_pred(g.head) for g in program.goals} | {_pred(c) for p in program.problems for c in p.goals}
     frontier = list(reachable)
     by_head: dict[str, list] = {}
     for skill in program.skills:
-        by_head.setdefault(skill.name, []).append(skill)
+        if not skill.is_operator:
+            by_head.setdefault(skill.name, []).append(skill)
     while frontier:
         name = frontier.pop()
         for skill in by_head.get(name, ()):
@@ -60,7 +69,53 @@ def _unreachable_skills(program: Program, sink: DiagnosticSink) -> None:
                     reachable.add(_pred(sub))
                     frontier.append(_pred(sub))
     for skill in program.skills:
-        if skill.name not in reachable:
+        if not skill.is_operator and skill.name not in reachable:
             sink.warning("W0402", f"no goal can reach the skill for `{skill.name}`", skill.head.span,
                          "no goal, and no subgoal of a reachable skill, names this concept; the skill can never run",
                          f"add a goal for `{skill.name}`, use it as a subgoal, or remove the skill")
+
+
+def _unreachable_operators(program: Program, sink: DiagnosticSink) -> None:
+    """Operators no goal or problem can reach, as the problem solver chains (problem-solving.md §2).
+
+    A concept is *wanted* when a goal or problem names it, when a reachable skill or operator has
+    it in its conditions (skill chaining), or when it is a relation of a wanted concept (concept
+    chaining). An operator is reachable when one of its effects names a wanted concept, or when a
+    reachable operator calls it in its ``:subskills``.
+    """
+    operators = program.operators
+    if not operators:
+        return
+    wanted = {_pred(g.head) for g in program.goals} | {_pred(c) for p in program.problems for c in p.goals}
+    relations: dict[str, set[str]] = {}
+    for clause in program.concepts:
+        relations.setdefault(clause.name, set()).update(_pred(r) for r in clause.relations)
+    called: set[str] = set()
+    reached: set[int] = set()
+    changed = True
+    while changed:
+        changed = False
+        for name in list(wanted):
+            for sub in relations.get(name, ()):
+                if sub not in wanted:
+                    wanted.add(sub)
+                    changed = True
+        for i, skill in enumerate(program.skills):
+            if i in reached:
+                continue
+            if skill.is_operator:
+                hit = skill.name in called or any(_pred(e) in wanted for e in skill.effects)
+            else:
+                hit = skill.name in wanted or any(_pred(e) in wanted for e in skill.effects)
+            if not hit:
+                continue
+            reached.add(i)
+            changed = True
+            wanted.update(_pred(c) for c in (*skill.start, *skill.requires, *skill.subgoals))
+            called.update(call.pred for call in skill.subskills)
+    for i, skill in enumerate(program.skills):
+        if skill.is_operator and i not in reached:
+            sink.warning("W0405", f"no goal or problem can reach the operator `{skill.name}`", skill.head.span,
+                         "none of its effects names a concept that a goal, a problem, or a condition of a reachable "
+                         "skill needs, and no reachable operator calls it",
+                         "give it an effect the problems need, call it from a macro's `:subskills`, or remove it")

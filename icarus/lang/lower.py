@@ -8,12 +8,18 @@ is the analyzer's job (:mod:`icarus.lang.analyze`).
 from __future__ import annotations
 
 from .diagnostics import DiagnosticSink, did_you_mean
-from .ir import (COMBINERS, Action, Call, Condition, ConceptClause, Const, Expr, GoalDef, Literal, Negation,
-                 Options, PerceptPattern, Program, SkillClause, Term, Var)
+from .ir import (BINDINGS_CONSTRAINT, COMBINERS, CONSTRAINT_TYPES, GOAL_CONSTRAINT, OPERATOR, Action, Call, Condition,
+                 ConceptClause, Const, Constraint, Expr, GoalDef, Literal, Negation, Options, PerceptPattern, Problem,
+                 Program, SkillClause, Term, Var)
 from .sexpr import Number, Quote, SExpr, SList, String, Symbol, Variable, to_text
 
 CONCEPT_FIELDS = (":percepts", ":relations", ":tests", ":pivot", ":tolerance", ":threshold")
 SKILL_FIELDS = (":percepts", ":start", ":requires", ":tests", ":subgoals", ":actions", ":effects")
+OPERATOR_FIELDS = (":percepts", ":conditions", ":tests", ":effects", ":subskills", ":action")
+TELEOREACTIVE_ONLY = (":start", ":requires", ":subgoals", ":actions")
+OPERATOR_ONLY = (":conditions", ":subskills", ":action")
+OPERATOR_SPELLING = {":start": ":conditions", ":requires": ":conditions", ":subgoals": ":subskills", ":actions": ":action"}
+CONSTRAINT_FIELDS = (":type", ":goal-conditions", ":belief-conditions", ":delete", ":add")
 GOAL_FIELDS = (":nominate", ":priority")
 OPTION_FIELDS = (":tolerance", ":combiner", ":threshold", ":environment")
 
@@ -21,7 +27,9 @@ CONCEPT_BLOCKS = ("create-concepts", "concepts")
 SKILL_BLOCKS = ("create-skills", "skills")
 GOAL_BLOCKS = ("create-goals", "goals")
 OPTION_BLOCKS = ("options",)
-TOP_LEVEL = CONCEPT_BLOCKS + SKILL_BLOCKS + GOAL_BLOCKS + OPTION_BLOCKS
+PROBLEM_BLOCKS = ("create-problems", "problems")
+CONSTRAINT_BLOCKS = ("create-constraints", "constraints")
+TOP_LEVEL = CONCEPT_BLOCKS + SKILL_BLOCKS + GOAL_BLOCKS + OPTION_BLOCKS + PROBLEM_BLOCKS + CONSTRAINT_BLOCKS
 
 
 class _Skip(Exception):
@@ -47,6 +55,10 @@ def describe(expr: SExpr) -> str:
     return text if len(text) <= 40 else text[:37] + "..."
 
 
+def _is_literal(expr: SExpr) -> bool:
+    return isinstance(expr, SList) and bool(expr.items) and isinstance(expr.items[0], Symbol)
+
+
 def is_nil(expr: SExpr) -> bool:
     return isinstance(expr, Symbol) and expr.name == "nil"
 
@@ -58,6 +70,9 @@ class _Lowerer:
         self.malformed_concepts: list[Literal] = []
         self.skills: list[SkillClause] = []
         self.goals: list[GoalDef] = []
+        self.problems: list[Problem] = []
+        self.constraints: list[Constraint] = []
+        self.malformed_operators: list[Literal] = []
         self.options = Options()
 
     # ----------------------------------------------------------------- top level
@@ -66,7 +81,8 @@ class _Lowerer:
         for form in forms:
             self.top_level(form)
         return Program(tuple(self.concepts), tuple(self.skills), tuple(self.goals), self.options, self.sink.path,
-                       tuple(self.malformed_concepts))
+                       tuple(self.malformed_concepts), tuple(self.problems), tuple(self.constraints),
+                       tuple(self.malformed_operators))
 
     def top_level(self, form: SExpr) -> None:
         if not (isinstance(form, SList) and form.items and isinstance(form.items[0], Symbol)):
@@ -83,6 +99,10 @@ class _Lowerer:
             self.each(body, self.goal, self.goals)
         elif name in OPTION_BLOCKS:
             self.program_options(form)
+        elif name in PROBLEM_BLOCKS:
+            self.each(body, self.problem, self.problems)
+        elif name in CONSTRAINT_BLOCKS:
+            self.each(body, self.constraint, self.constraints)
         else:
             self.sink.error("E0201", f"unknown top-level form `{name}`", form.items[0].span,
                             did_you_mean(name, TOP_LEVEL, "a form"),
@@ -95,8 +115,8 @@ class _Lowerer:
             except _Skip:
                 pass
 
-    def fail(self, code: str, message: str, expr: SExpr, *helps: str):
-        self.sink.error(code, message, expr.span, *helps)
+    def fail(self, code: str, message: str, expr: SExpr, *helps: str, notes=()):
+        self.sink.error(code, message, expr.span, *helps, notes=notes)
         raise _Skip
 
     # ----------------------------------------------------------------- clauses
@@ -163,6 +183,9 @@ class _Lowerer:
 
     def skill(self, item: SExpr) -> SkillClause:
         clause = self.clause_parts(item, "skill")
+        keywords = [k for k in clause.items[1:] if isinstance(k, Symbol) and k.is_keyword]
+        if any(k.name in OPERATOR_ONLY for k in keywords):
+            return self.operator(clause, keywords)
         head = self.condition(clause.items[0])
         f = self.fields(clause, SKILL_FIELDS, "skill")
         has_sub, has_act = ":subgoals" in f, ":actions" in f
@@ -181,6 +204,103 @@ class _Lowerer:
             effects=self.list_of(f.get(":effects"), self.condition, "concept references"),
             span=clause.span,
         )
+
+    def operator(self, clause: SList, keywords: list[Symbol]) -> SkillClause:
+        """A v3.1 operator: its head is its call in the operator namespace (docs/language.md, "Operators")."""
+        head = self.head(clause.items[0], "an operator head", "(unstack ?block ?from)")
+        self.malformed_operators.append(head)  # until the whole clause has lowered
+        marker = next(k for k in keywords if k.name in OPERATOR_ONLY)
+        for key in keywords:
+            if key.name in TELEOREACTIVE_ONLY:
+                self.fail("E0213", f"`{key.name}` is a teleoreactive field, but this clause is an operator "
+                          f"(it has `{marker.name}`)", key,
+                          f"an operator writes `{OPERATOR_SPELLING[key.name]}` where a teleoreactive skill writes `{key.name}`",
+                          "write each clause in one dialect: `:start :requires :subgoals :actions` (teleoreactive) or "
+                          "`:conditions :subskills :action` (operator)")
+        f = self.fields(clause, OPERATOR_FIELDS, "operator")
+        has_sub, has_act = ":subskills" in f, ":action" in f
+        if has_sub == has_act:
+            self.fail("E0212", "an operator needs exactly one of `:subskills` and `:action`" if has_sub else
+                      "this operator has neither `:subskills` nor `:action`", clause.items[0],
+                      "a primitive operator has one `:action`; a macro lists its `:subskills` (`()` for none)")
+        action = ()
+        if has_act:
+            value = f[":action"]
+            if isinstance(value, SList) and value.items and isinstance(value.items[0], SList):
+                self.fail("E0208", "an operator's `:action` is one action form, found a list of them", value,
+                          "write a single action such as `(*grasp ?block)`; to run several in order, "
+                          "make a macro whose `:subskills` call one primitive operator each")
+            action = (self.action(value),)
+        lowered = SkillClause(
+            head=head,
+            percepts=self.list_of(f.get(":percepts"), self.percept, "percept patterns"),
+            start=self.list_of(f.get(":conditions"), self.condition, "concept references"),
+            tests=self.list_of(f.get(":tests"), self.test, "tests"),
+            actions=action,
+            effects=self.list_of(f.get(":effects"), self.condition, "concept references"),
+            span=clause.span,
+            dialect=OPERATOR,
+            subskills=self.list_of(f.get(":subskills"), self.call, "operator calls"),
+        )
+        self.malformed_operators.pop()
+        return lowered
+
+    def call(self, expr: SExpr) -> Literal:
+        """One operator call in a `:subskills` script, ``(name arg ...)``."""
+        if isinstance(expr, SList) and expr.items and isinstance(expr.items[0], Symbol) and expr.items[0].name == "not":
+            self.fail("E0204", "a subskill is an operator call such as `(unstack ?block ?from)`, not a negation", expr,
+                      "`:subskills` runs operators in order; what they achieve belongs in `:effects`")
+        if not (isinstance(expr, SList) and expr.items and isinstance(expr.items[0], Symbol)):
+            self.fail("E0204", f"expected an operator call such as `(unstack ?block ?from)`, found `{describe(expr)}`", expr)
+        return self.literal(expr, "an operator")
+
+    def problem(self, item: SExpr) -> Problem:
+        """One argument of `(create-problems ...)`: a list of literals, one conjunctive problem."""
+        if isinstance(item, SList) and item.items and isinstance(item.items[0], Symbol):
+            self.fail("E0204", f"a problem is a list of literals, found the single literal `{describe(item)}`", item,
+                      f"wrap it in parentheses: `({describe(item)})`; each argument of (create-problems ...) is one problem")
+        if not isinstance(item, SList) or not item.items:
+            self.fail("E0204", f"a problem is a non-empty list of literals such as `((on a b) (on b c))`, found `{describe(item)}`",
+                      item)
+        return Problem(tuple(self.condition(goal) for goal in item.items), item.span)
+
+    def constraint(self, item: SExpr) -> Constraint:
+        """One `(create-constraints ...)` clause: `((name) :type T :goal-conditions G :belief-conditions B)`."""
+        if not (isinstance(item, SList) and item.items):
+            self.fail("E0202", f"expected a constraint clause `((name) :type bindings-constraint ...)`, found `{describe(item)}`", item)
+        head = item.items[0]
+        if isinstance(head, SList) and len(head.items) == 1 and isinstance(head.items[0], Symbol):
+            head = head.items[0]
+        if not isinstance(head, Symbol) or head.is_keyword:
+            self.fail("E0202", f"a constraint's head is its name in parentheses, such as `(city-reachable)`, found "
+                      f"`{describe(item.items[0])}`", item.items[0])
+        f = self.fields(item, CONSTRAINT_FIELDS, "constraint")
+        value = f.get(":type")
+        if value is None:
+            self.fail("E0204", f"constraint `{head.name}` has no `:type`", head,
+                      "give `:type bindings-constraint` (v3.1 also parses `goal-constraint`, which nothing uses)")
+        if isinstance(value, Quote):
+            value = value.datum
+        kind = value.name if isinstance(value, Symbol) and not value.is_keyword else None
+        if kind not in CONSTRAINT_TYPES:
+            self.fail("E0204", f"`:type` must be `bindings-constraint` or `goal-constraint`, found `{describe(value)}`", value,
+                      did_you_mean(str(kind), CONSTRAINT_TYPES, "a constraint type") if kind else "")
+        if kind == BINDINGS_CONSTRAINT:
+            for key in (":delete", ":add"):
+                if key in f:
+                    self.fail("E0204", f"`{key}` belongs to a goal constraint, not a bindings constraint", f[key],
+                              "a bindings constraint has `:goal-conditions` and `:belief-conditions`")
+        if ":goal-conditions" not in f:
+            self.fail("E0204", f"constraint `{head.name}` has no `:goal-conditions`", head,
+                      "a constraint applies to the goals its `:goal-conditions` match")
+        conditions = lambda key: self.list_of(f.get(key), self.condition, "concept references")
+        constraint = Constraint(head.name, kind, conditions(":goal-conditions"), conditions(":belief-conditions"),
+                                conditions(":delete"), conditions(":add"), item.span)
+        if kind == GOAL_CONSTRAINT:
+            self.sink.warning("W0406", f"goal constraint `{head.name}` is accepted but has no effect", value.span,
+                              "Lisp ICARUS v3.1 parsed goal constraints but never used them; neither does this ICARUS",
+                              "only `bindings-constraint` constraints reject bindings of a problem")
+        return constraint
 
     def goal(self, item: SExpr) -> GoalDef:
         if isinstance(item, SList) and item.items and isinstance(item.items[0], Symbol):
@@ -233,15 +353,15 @@ class _Lowerer:
                       f"write the field's value in parentheses, e.g. `(...)`")
         return tuple(lower_one(item) for item in value.items)
 
-    def head(self, expr: SExpr) -> Literal:
+    def head(self, expr: SExpr, what: str = "a clause head", example: str = "(on ?x ?y)") -> Literal:
         if not isinstance(expr, SList) or not expr.items or not isinstance(expr.items[0], Symbol) or expr.items[0].name == "not":
-            self.fail("E0202", f"a clause head must be a literal such as `(on ?x ?y)`, found `{describe(expr)}`", expr)
-        return self.literal(expr)
+            self.fail("E0202", f"{what} must be a literal such as `{example}`, found `{describe(expr)}`", expr)
+        return self.literal(expr, "an operator" if what == "an operator head" else "a concept")
 
-    def literal(self, expr: SList) -> Literal:
+    def literal(self, expr: SList, names: str = "a concept") -> Literal:
         pred = expr.items[0]
         if pred.is_keyword or pred.name in ("nil", "t"):
-            self.fail("E0204", f"`{pred.name}` cannot name a concept", pred)
+            self.fail("E0204", f"`{pred.name}` cannot name {names}", pred)
         return Literal(pred.name, tuple(self.term(arg, "an argument") for arg in expr.items[1:]), expr.span)
 
     def condition(self, expr: SExpr) -> Condition:
@@ -249,8 +369,14 @@ class _Lowerer:
             self.fail("E0204", f"expected a literal such as `(on ?x ?y)` or `(not (on ?x ?y))`, found `{describe(expr)}`", expr)
         if expr.items[0].name == "not":
             inner = expr.items[1:]
-            if len(inner) != 1 or not isinstance(inner[0], SList) or not inner[0].items or not isinstance(inner[0].items[0], Symbol) \
-                    or inner[0].items[0].name == "not":
+            if len(inner) > 1 and all(_is_literal(i) for i in inner):
+                # `(not (on a b) (not (on c d)))`: a `)` closed too late; point at what follows the literal
+                fixed = " ".join([f"(not {to_text(inner[0])})", *map(to_text, inner[1:])])
+                self.fail("E0204", f"`not` takes exactly one literal, but is given {len(inner)}: is a `)` misplaced?",
+                          inner[1], f"did you mean `{fixed}`?" if len(fixed) <= 120 else
+                          "close the `(not ...)` right after its literal",
+                          notes=[f"this `not` starts at line {expr.span.line}, column {expr.span.col}"])
+            if len(inner) != 1 or not _is_literal(inner[0]) or inner[0].items[0].name == "not":
                 self.fail("E0204", "`not` takes exactly one literal, as in `(not (on ?x ?y))`", expr)
             return Negation(self.literal(inner[0]), expr.span)
         return self.literal(expr)

@@ -57,6 +57,8 @@ class SkillRunner:
         self.is_continuous = is_continuous
         self.by_head: dict[tuple[bool, str], list[int]] = {}
         for i, clause in enumerate(program.skills):
+            if clause.is_operator:
+                continue  # operators live in their own namespace and run as intentions (intentions.py)
             self.by_head.setdefault((isinstance(clause.head, Negation), clause.name), []).append(i)
         self._plans: dict[tuple, Any] = {}
         self._solutions: list = []
