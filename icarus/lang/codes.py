@@ -20,6 +20,8 @@ CODES: dict[str, tuple[str, str]] = {
     "E0104": ("error", "unterminated block comment"),
     "E0105": ("error", "unexpected character"),
     "E0106": ("error", "a quote with nothing to quote"),
+    "E0107": ("error", "nesting too deep"),
+    "E0108": ("error", "number out of range"),
     # shapes
     "E0201": ("error", "unknown top-level form"),
     "E0202": ("error", "malformed clause head"),

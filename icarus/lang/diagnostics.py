@@ -15,6 +15,8 @@ from .source import Span
 
 ERROR = "error"
 WARNING = "warning"
+MAX_REPEATS = 50     # diagnostics of one code per file; the last one shown counts the rest
+MAX_TEXT = 400       # characters of a message, help or note (program text quoted in one is cut)
 
 
 @dataclass(frozen=True, slots=True)
@@ -34,18 +36,46 @@ class Diagnostic:
         return self.severity == ERROR
 
 
+def shorten(text: str, limit: int = MAX_TEXT) -> str:
+    """``text`` cut in the middle to at most about ``limit`` characters."""
+    if len(text) <= limit:
+        return text
+    keep = (limit - 5) // 2
+    return f"{text[:keep]} ... {text[-keep:]}"
+
+
 @dataclass
 class DiagnosticSink:
-    """Collects diagnostics for one source file in the order they are found."""
+    """Collects diagnostics for one source file in the order they are found.
+
+    Guards against hostile input: texts are cut to ``MAX_TEXT`` characters, and after
+    ``MAX_REPEATS`` diagnostics of one code the rest are only counted, in a note on the last one
+    shown (30,000 stray ``)`` give 50 diagnostics, not 30,000).
+    """
 
     path: str
     items: list[Diagnostic] = field(default_factory=list)
+    _counts: dict = field(default_factory=dict, repr=False)  # code -> [shown, hidden, index of the last shown]
 
     def error(self, code: str, message: str, span: Span | None, *helps: str, notes: Iterable[str] = ()) -> None:
-        self.items.append(Diagnostic(code, ERROR, message, self.path, span, tuple(h for h in helps if h), tuple(notes)))
+        self._add(code, ERROR, message, span, helps, notes)
 
     def warning(self, code: str, message: str, span: Span | None, *helps: str, notes: Iterable[str] = ()) -> None:
-        self.items.append(Diagnostic(code, WARNING, message, self.path, span, tuple(h for h in helps if h), tuple(notes)))
+        self._add(code, WARNING, message, span, helps, notes)
+
+    def _add(self, code: str, severity: str, message: str, span: Span | None, helps, notes) -> None:
+        count = self._counts.setdefault(code, [0, 0, -1])
+        if count[0] >= MAX_REPEATS and 0 <= count[2] < len(self.items) and self.items[count[2]].code == code:
+            count[1] += 1
+            last = self.items[count[2]]
+            base = last.notes[:-1] if count[1] > 1 else last.notes
+            self.items[count[2]] = Diagnostic(last.code, last.severity, last.message, last.path, last.span,
+                                              last.helps, base + (f"{count[1]:,} more {code} in this file not shown",))
+            return
+        count[0] += 1
+        count[2] = len(self.items)
+        self.items.append(Diagnostic(code, severity, shorten(message), self.path, span,
+                                     tuple(shorten(h) for h in helps if h), tuple(shorten(n) for n in notes)))
 
     @property
     def has_errors(self) -> bool:

@@ -450,6 +450,9 @@ class _Lowerer:
         if not isinstance(expr, Number):
             self.fail("E0210", f"expected a number, found `{describe(expr)}`", expr)
         value = expr.value
+        if isinstance(value, int) and abs(value) > 1e308:
+            self.fail("E0210", f"expected a number within the range of floats (about 1.8e308), "
+                      f"found an integer of {len(str(abs(value))):,} digits", expr)
         if positive and value <= 0:
             self.fail("E0210", f"expected a positive number, found {value}", expr)
         if unit and not 0 <= value < 1:

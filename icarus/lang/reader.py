@@ -3,22 +3,29 @@
 ``read(source, sink)`` returns the top-level forms, or ``None`` when the text cannot be read; in
 either case every syntax problem found is in ``sink``. An unclosed ``(`` is reported at the
 opening parenthesis, a stray ``)`` where it stands.
+
+Limits (docs/reliability.md): lists and quotes nest at most ``MAX_DEPTH`` deep (E0107; the deepest
+shipped or classic program nests 13), so that every later pass may walk the forms recursively; an
+integer literal has at most ``MAX_DIGITS`` digits and a float literal must be finite (E0108).
 """
 
 from __future__ import annotations
 
+import math
 import re
 from functools import lru_cache
 from importlib import resources
 
 from lark import Lark, Token, Transformer
-from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken, VisitError
 
 from .diagnostics import DiagnosticSink
 from .sexpr import Number, Quote, SExpr, SList, String, Symbol, Variable
 from .source import Source, Span
 
 MAX_SOURCE_CHARS = 5_000_000
+MAX_DEPTH = 100
+MAX_DIGITS = 4300  # Python's own limit for converting between integers and text
 
 _NUMBER = re.compile(r"[+-]?(\d+\.?\d*([eE][+-]?\d+)?|\.\d+([eE][+-]?\d+)?)\Z")
 _ESCAPE = re.compile(r"\\(.)", re.DOTALL)
@@ -28,12 +35,28 @@ def _token_span(token: Token) -> Span:
     return Span(token.line, token.column, token.end_line, token.end_column, token.start_pos, token.end_pos)
 
 
+class Unreadable(Exception):
+    """A form the reader refuses (too deep, a number out of range): code, message, span and help."""
+
+    def __init__(self, code: str, message: str, span: Span, help_: str = "") -> None:
+        super().__init__(message)
+        self.code, self.message, self.span, self.help = code, message, span, help_
+
+
 def atom_value(text: str, span: Span) -> SExpr:
-    """Classify an atom as a number, a variable or a (lower-cased) symbol."""
+    """Classify an atom as a number, a variable or a (lower-cased) symbol; raise :class:`Unreadable`
+    for a number out of range (more than ``MAX_DIGITS`` digits, or a float beyond the largest)."""
     if _NUMBER.match(text):
         if re.fullmatch(r"[+-]?\d+", text):
+            digits = len(text.lstrip("+-"))
+            if digits > MAX_DIGITS:
+                raise Unreadable("E0108", f"integer literal with {digits:,} digits (the limit is {MAX_DIGITS:,})",
+                                 span, "no test or action needs such a number; write a float such as 1e300")
             return Number(int(text), span)
-        return Number(float(text), span)
+        value = float(text)
+        if math.isinf(value):
+            raise Unreadable("E0108", f"number `{text[:40]}` is beyond the largest float (about 1.8e308)", span)
+        return Number(value, span)
     lowered = text.lower()
     if lowered.startswith("?") and len(lowered) > 1:
         return Variable(lowered, span)
@@ -81,35 +104,66 @@ def read(source: Source, sink: DiagnosticSink) -> list[SExpr] | None:
     if len(source.text) > MAX_SOURCE_CHARS:
         sink.error("E0003", f"file is too large to be a program ({len(source.text):,} characters; the limit is {MAX_SOURCE_CHARS:,})", None)
         return None
-    forms = _read_fast(source.text)
-    if forms is not None:
-        return forms
-    try:  # the text has a problem (or is unusual): the LALR parser finds and classifies it
-        forms = _parser().parse(source.text)
-    except UnexpectedInput as error:
-        _report(source, sink, error)
+    try:
+        forms = _read_fast(source.text)
+        if forms is not None:
+            return forms
+        try:  # the text has a problem (or is unusual): the LALR parser finds and classifies it
+            forms = _parser().parse(source.text)
+        except UnexpectedInput as error:
+            _report(source, sink, error)
+            return None
+        except VisitError as error:  # the parser's transformer refused an atom
+            if isinstance(error.orig_exc, Unreadable):
+                raise error.orig_exc from None
+            raise
+        _check_depth(forms)
+    except Unreadable as problem:
+        sink.error(problem.code, problem.message, problem.span, problem.help)
         return None
     return forms
+
+
+def _too_deep(span: Span) -> Unreadable:
+    return Unreadable("E0107", f"lists (or quotes) nested more than {MAX_DEPTH} deep", span,
+                      "no program needs this much nesting; name the inner parts as concepts instead")
+
+
+def _check_depth(forms: list[SExpr]) -> None:
+    """Raise :class:`Unreadable` at the first form nested deeper than ``MAX_DEPTH`` (no recursion)."""
+    stack = [(form, 1) for form in forms]
+    while stack:
+        form, depth = stack.pop()
+        if isinstance(form, (SList, Quote)):
+            if depth > MAX_DEPTH:
+                raise _too_deep(form.span)
+            inner = form.items if isinstance(form, SList) else (form.datum,)
+            stack.extend((item, depth + 1) for item in inner)
 
 
 def _read_fast(text: str) -> list[SExpr] | None:
     """Build the forms from Lark's token stream with a stack; None on any irregularity.
 
     The same structure the LALR parser builds, several times faster on well-formed programs
-    (the parser's tree builder dominated load time). Errors are left to the parser's path.
+    (the parser's tree builder dominated load time). Errors are left to the parser's path, except
+    nesting deeper than ``MAX_DEPTH`` (lists and pending quotes), which raises :class:`Unreadable`.
     """
     convert = _ToSExpr()
     levels: list[list] = [[]]
     opens: list[Token] = []
+    quotes = 0  # quotes waiting for their datum, which nest like lists
     try:
         for token in _lexer().lex(text):
             kind = token.type
-            if kind == "LPAR":
+            if kind == "LPAR" or kind == "QUOTE":
+                if len(opens) + quotes >= MAX_DEPTH:
+                    raise _too_deep(_token_span(token))
+                if kind == "QUOTE":
+                    quotes += 1
+                    levels[-1].append(token)
+                    continue
                 opens.append(token)
                 levels.append([])
-                continue
-            if kind == "QUOTE":
-                levels[-1].append(token)
                 continue
             if kind == "RPAR":
                 if not opens or (levels[-1] and isinstance(levels[-1][-1], Token)):
@@ -122,6 +176,7 @@ def _read_fast(text: str) -> list[SExpr] | None:
                 datum = convert.STRING(token)
             level = levels[-1]
             while level and isinstance(level[-1], Token):
+                quotes -= 1
                 datum = convert.quoted([level.pop(), datum])
             level.append(datum)
     except UnexpectedInput:

@@ -14,6 +14,8 @@ from .source import Source
 
 JSON_VERSION = 1
 TAB_WIDTH = 4
+QUOTE_WIDTH = 160  # a quoted source line is cut to this many columns around the span
+QUOTE_BEFORE = 60  # of which at most this many before the span's start
 
 
 def header(diagnostic: Diagnostic) -> str:
@@ -33,6 +35,7 @@ def render_text(diagnostic: Diagnostic, source: Source | None) -> str:
         start = len(raw[:span.col - 1].expandtabs(TAB_WIDTH))
         end_col = span.end_col if span.end_line == span.line else len(raw) + 1
         end = len(raw[:max(end_col, span.col) - 1].expandtabs(TAB_WIDTH))
+        shown, start, end = _window(shown, start, end)
         width = max(1, end - start)
         lines += [f"{gutter}|", f"{span.line} | {shown}".rstrip(), f"{gutter}| {' ' * start}{'^' * width}"]
     for help_ in diagnostic.helps:
@@ -40,6 +43,19 @@ def render_text(diagnostic: Diagnostic, source: Source | None) -> str:
     for note in diagnostic.notes:
         lines.append(f"{gutter}= note: {note}")
     return "\n".join(lines)
+
+
+def _window(line: str, start: int, end: int) -> tuple[str, int, int]:
+    """At most ``QUOTE_WIDTH`` columns of ``line`` around ``start`` (``...`` marks a cut), with the
+    caret columns moved and clipped to match, so a diagnostic on a huge line stays small."""
+    if len(line) <= QUOTE_WIDTH:
+        return line, start, end
+    low = max(0, min(start - QUOTE_BEFORE, len(line) - QUOTE_WIDTH))
+    high = low + QUOTE_WIDTH
+    head = "..." if low > 0 else ""
+    tail = "..." if high < len(line) else ""
+    shift = len(head) - low
+    return head + line[low:high] + tail, start + shift, min(end, high) + shift
 
 
 def render_concise(diagnostic: Diagnostic) -> str:

@@ -10,6 +10,7 @@ variable are one axis, their ``min`` (the trapezoid of the paper's Fig. 5 for a 
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 from typing import Callable, Sequence
 
 # Mirror of a comparison when the pivot stands on its right-hand side: (op c x) == (MIRROR[op] x c).
@@ -17,14 +18,34 @@ MIRROR = {"<": ">", "<=": ">=", ">": "<", ">=": "<=", "=": "="}
 
 
 def curve(op: str, x: float, c: float, w: float) -> float:
-    """Degree of ``(op x c)``: a ramp of width ``w`` beyond the bound, a bell for ``=``."""
-    if op in ("<", "<="):
-        return 1.0 if x <= c else max(0.0, 1.0 - (x - c) / w)
-    if op in (">", ">="):
-        return 1.0 if x >= c else max(0.0, 1.0 - (c - x) / w)
-    if op == "=":
-        return max(0.0, 1.0 - abs(x - c) / w)
+    """Degree of ``(op x c)``: a ramp of width ``w`` beyond the bound, a bell for ``=``.
+
+    Exact for integers beyond the range of floats: ``(x - c) / w`` is then computed as a fraction.
+    """
+    try:
+        if op in ("<", "<="):
+            return 1.0 if x <= c else max(0.0, 1.0 - (x - c) / w)
+        if op in (">", ">="):
+            return 1.0 if x >= c else max(0.0, 1.0 - (c - x) / w)
+        if op == "=":
+            return max(0.0, 1.0 - abs(x - c) / w)
+    except OverflowError:  # a float met an integer too large for one
+        return _exact_curve(op, x, c, w)
     raise ValueError(f"{op} is not a gradable comparison")
+
+
+def _exact_curve(op: str, x, c, w) -> float:
+    """``curve`` in exact arithmetic (comparisons of ints with floats are exact in Python already)."""
+    if op in (">", ">="):
+        x, c = c, x
+    if (x == c) if op == "=" else (x <= c):
+        return 1.0
+    if not all(isinstance(v, int) or math.isfinite(v) for v in (x, c)):
+        return 0.0  # an infinite distance
+    if isinstance(w, float) and math.isinf(w):
+        return 1.0
+    gap = abs(Fraction(x) - Fraction(c))
+    return float(max(Fraction(0), 1 - gap / Fraction(w)))
 
 
 def l2(axes: Sequence[float]) -> float:

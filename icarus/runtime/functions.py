@@ -5,7 +5,9 @@ list of slot values (``slots`` maps variable names to positions). Values are can
 (:mod:`icarus.runtime.values`); boolean functions return ``"t"`` or ``None``. Any failing
 evaluation (division by zero, a non-number, an unbound variable, a math domain error) raises
 :class:`EvalFailure`, which callers turn into a failed test; it never escapes to the user.
-Trigonometry works in degrees. Nothing here can call anything outside this table.
+Trigonometry works in degrees. Nothing here can call anything outside this table. The fast
+paths fail the same way as the generic call: a float meeting an integer beyond the range of floats
+(``(+ 1.5 ?huge)``) is an :class:`EvalFailure`, never an ``OverflowError``.
 """
 
 from __future__ import annotations
@@ -133,12 +135,16 @@ _NUMBER_TYPES = (int, float)
 
 
 def _operand(expr: Expr, slots: dict[str, int]):
-    """("slot", i) for a bound-slot variable, ("const", v) for a constant, else ("fn", closure)."""
+    """("slot", i) for a bound-slot variable, ("const", v) for a constant, else ("fn", None).
+
+    Nothing is compiled here: compiling a nested call once for this look and again for the
+    generic path doubled the work per level (2**depth for a deeply nested test).
+    """
     if isinstance(expr, Var) and expr.name in slots:
         return "slot", slots[expr.name]
     if isinstance(expr, Const):
         return "const", const_value(expr)
-    return "fn", compile_expr(expr, slots)
+    return "fn", None
 
 
 def _direct(op: str, a: Expr, b: Expr, slots: dict[str, int]):
@@ -156,7 +162,10 @@ def _direct(op: str, a: Expr, b: Expr, slots: dict[str, int]):
             y = env[xb]
             if type(x) not in _NUMBER_TYPES or type(y) not in _NUMBER_TYPES:
                 raise EvalFailure("a non-number (or unbound variable) in arithmetic or a comparison")
-            return compute(x, y)
+            try:
+                return compute(x, y)
+            except ArithmeticError as error:
+                raise EvalFailure(str(error)) from None
         return both
     if ka == "slot":
         if type(xb) not in _NUMBER_TYPES:
@@ -166,7 +175,10 @@ def _direct(op: str, a: Expr, b: Expr, slots: dict[str, int]):
             x = env[xa]
             if type(x) not in _NUMBER_TYPES:
                 raise EvalFailure("a non-number (or unbound variable) in arithmetic or a comparison")
-            return compute(x, xb)
+            try:
+                return compute(x, xb)
+            except ArithmeticError as error:
+                raise EvalFailure(str(error)) from None
         return left
     if type(xa) not in _NUMBER_TYPES:
         return None
@@ -175,7 +187,10 @@ def _direct(op: str, a: Expr, b: Expr, slots: dict[str, int]):
         y = env[xb]
         if type(y) not in _NUMBER_TYPES:
             raise EvalFailure("a non-number (or unbound variable) in arithmetic or a comparison")
-        return compute(xa, y)
+        try:
+            return compute(xa, y)
+        except ArithmeticError as error:
+            raise EvalFailure(str(error)) from None
     return right
 
 
@@ -208,11 +223,14 @@ def _fast_arith(op: str, fa, fb):
         b = fb(env)
         if type(a) not in _NUMBER_TYPES or type(b) not in _NUMBER_TYPES:
             raise EvalFailure("arithmetic on a non-number")
-        if op == "+":
-            return a + b
-        if op == "-":
-            return a - b
-        return a * b
+        try:
+            if op == "+":
+                return a + b
+            if op == "-":
+                return a - b
+            return a * b
+        except ArithmeticError as error:
+            raise EvalFailure(str(error)) from None
     return fast
 
 
