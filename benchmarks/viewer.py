@@ -48,7 +48,7 @@ def main() -> None:
 
         def plot():
             save_png(goal_figure(goal_series(trace.cycles),
-                                 belief=("(emergency me)", belief_series(trace.cycles, "(emergency me)"))), png)
+                                 beliefs=[("(emergency me)", belief_series(trace.cycles, "(emergency me)"))]), png)
 
         def render():
             m = trace.map

@@ -3,6 +3,7 @@
 The public API (see docs/api.md)::
 
     program = icarus.load("path.icr")      # ProgramError(.diagnostics) when it has errors
+    program = icarus.load("path.icr", environment=env)  # also checked against env.vocabulary()
     program = icarus.loads(text, name="<string>")
     beliefs = icarus.infer(program, percepts)   # list of Belief(.literal, .degree)
     agent = icarus.Agent(program, environment)  # .step(), .run(), .beliefs, .goals, .query(), .explain()
@@ -41,14 +42,26 @@ def _program_or_raise(result: CheckResult) -> Program:
     return result.program
 
 
-def load(path: str | Path) -> Program:
-    """Load and check a program file; raise :class:`ProgramError` when it has errors."""
-    return _program_or_raise(check_file(path))
+def _vocabulary(environment):
+    """The analyzer's view of an environment's ``vocabulary()`` (None when it offers none)."""
+    offered = getattr(environment, "vocabulary", None)
+    if environment is None or not callable(offered):
+        return None
+    from .lang.analyze import Vocabulary
+    return Vocabulary.from_mapping(offered(), type(environment).__name__)
 
 
-def loads(text: str, name: str = "<string>") -> Program:
-    """Load and check a program from text; raise :class:`ProgramError` when it has errors."""
-    return _program_or_raise(check_text(text, name))
+def load(path: str | Path, environment=None) -> Program:
+    """Load and check a program file; raise :class:`ProgramError` when it has errors. With an
+    ``environment`` that has ``vocabulary()``, its percept types, attributes and actions are
+    checked too (E0310-E0313), as ``icarus check --env`` does for the city."""
+    return _program_or_raise(check_file(path, _vocabulary(environment)))
+
+
+def loads(text: str, name: str = "<string>", environment=None) -> Program:
+    """Load and check a program from text; raise :class:`ProgramError` when it has errors (and
+    check it against ``environment.vocabulary()`` as :func:`load` does)."""
+    return _program_or_raise(check_text(text, name, _vocabulary(environment)))
 
 
 __all__ = ["Agent", "Belief", "Diagnostic", "Percept", "Program", "ProgramError", "RuntimeProblem", "infer", "load",

@@ -1,7 +1,7 @@
 """``icarus check FILE...`` (report every problem in programs) and ``icarus explain CODE``.
 
-check: stdout carries the diagnostics (pure JSON with ``--format json``); stderr only usage and
-I/O errors. Exit 0 when clean (warnings allowed unless ``--strict``), 1 when problems were found,
+check: stdout carries the diagnostics (pure JSON with ``--format json``), a file that cannot be
+read (E0001) among them; stderr only usage errors. Exit 0 when clean (warnings allowed unless ``--strict``), 1 when problems were found,
 2 for usage or I/O errors (a file that cannot be opened), whatever else was found.
 """
 
@@ -19,7 +19,7 @@ from ..lang.diagnostics import Diagnostic, did_you_mean
 from ..lang.loader import CheckResult, check_file, check_text
 from ..lang.render import render_all_concise, render_all_text, render_json, render_text
 from . import cli
-from .programs import ENVIRONMENT_NAMES, ENVIRONMENTS, program_path
+from .programs import ENVIRONMENT_NAMES, ENVIRONMENTS, IO_CODES, program_path
 
 # Where the diagnostic pages are: the checkout's docs/ (editable installs), else where the wheel put them.
 PAGE_DIRS = (Path(__file__).resolve().parents[2] / "docs" / "diagnostics",
@@ -39,17 +39,10 @@ def check(files: tuple[str, ...], output_format: str, strict: bool, env: str | N
     program's name, such as `driving`, is checked from where icarus is installed)."""
     environments = ENVIRONMENTS
     vocabulary = environments[env] if env else None
-    results: list[CheckResult] = []
-    io_failed = False
-    for name in files:
-        result = _check_one(name, vocabulary, environments)
-        io_errors = [d for d in result.diagnostics if d.code == "E0001"]
-        for diagnostic in io_errors:
-            click.echo(f"icarus check: {diagnostic.path}: {diagnostic.message}", err=True)
-        io_failed |= bool(io_errors)
-        results.append(result)
-
-    diagnostics = [d for r in results for d in r.diagnostics if d.code != "E0001"]
+    results = [_check_one(name, vocabulary, environments) for name in files]
+    diagnostics = [d for r in results for d in r.diagnostics]
+    # a file that cannot be read (E0001) is reported like any other problem, and makes the exit code 2
+    io_failed = any(d.code in IO_CODES for d in diagnostics)
     failed = any(d.is_error for d in diagnostics) or (strict and bool(diagnostics))
     sources = {r.source.name: r.source for r in results if r.source is not None}
     if output_format == "json":

@@ -29,7 +29,7 @@ def history_path() -> Path:
     return Path(base) / "icarus" / "history"
 
 
-def _factories(program: str, scenario: str, seed: int, world: str | None = None) -> Factories:
+def _factories(program: str, scenario: str, seed: int | None, world: str | None = None) -> Factories:
     from .programs import check_program
 
     def load():
@@ -42,7 +42,7 @@ def _factories(program: str, scenario: str, seed: int, world: str | None = None)
         if scenario.lower() == "none":
             return EmptyEnvironment()
         import sim
-        return sim.load_scenario(scenario, seed=seed)
+        return sim.load_scenario(scenario, **({} if seed is None else {"seed": seed}))
 
     def agent(prog, env):
         from .. import Agent
@@ -59,8 +59,9 @@ def _factories(program: str, scenario: str, seed: int, world: str | None = None)
 @click.option("--world", default=None, metavar="NAME[:ARGS]",
               help="Instead of the city, a classic program's world: `blocks[:TOWERS]` (e.g. blocks:b,a/c; "
                    "default a/b/c) or `subtraction[:TOP-BOTTOM]` (default 805-237).")
-@click.option("--seed", type=int, default=0, show_default=True, help="The scenario's random seed.")
-def repl(program: str, scenario: str | None, world: str | None, seed: int) -> None:
+@click.option("--seed", type=click.IntRange(min=0), default=None,
+              help="Random seed (default: the scenario's, as for `icarus run`).")
+def repl(program: str, scenario: str | None, world: str | None, seed: int | None) -> None:
     """Explore a program interactively: query beliefs, step cycles, ask why (and why not)."""
     from .programs import not_found_hint, program_path
     if not Path(program_path(program)).is_file():

@@ -41,7 +41,8 @@ TIMINGS = ("cycles-per-second", "agent-seconds", "sim-seconds")  # kept out of t
               help="Also record every cycle's beliefs with their degrees in the trace (for `icarus plot --belief`).")
 @click.option("--force", is_flag=True, help="Overwrite an existing trace file.")
 @click.option("-q", "--quiet", is_flag=True, help="Only the summary (and a progress bar on a terminal).")
-@click.option("-v", "--verbose", count=True, help="Every cycle's goals and actions (-vv: also the beliefs count).")
+@click.option("-v", "--verbose", count=True,
+              help="Every cycle's goals and actions (-vv: also the number of beliefs and each goal's skill path).")
 def run(program: str, scenario: str, seed: int | None, cycles: int, trace_path: str | None, trace_beliefs: bool,
         force: bool, quiet: bool, verbose: int) -> None:
     """Run PROGRAM in the city simulator and narrate the run."""
@@ -52,6 +53,8 @@ def run(program: str, scenario: str, seed: int | None, cycles: int, trace_path: 
     from .. import drive as driving
     from ..runtime.trace import TraceWriter
 
+    if quiet and verbose:
+        raise click.UsageError("-q/--quiet and -v/--verbose exclude each other")
     loaded = load_or_exit("run", program)
     try:
         world = driving.open_world(scenario, seed)
@@ -74,7 +77,7 @@ def run(program: str, scenario: str, seed: int | None, cycles: int, trace_path: 
                 outcome = session.cycle()
                 if writer is not None:
                     writer.cycle(outcome.record)
-                out.cycle(outcome)
+                out.cycle(outcome, session)
                 bar.update(1)
     except icarus.RuntimeProblem as problem:
         click.echo(f"icarus run: {problem}", err=True)
@@ -166,7 +169,7 @@ class _Narrator:
         if c.get("description"):
             click.echo(f"  {c['description']}")
 
-    def cycle(self, outcome) -> None:
+    def cycle(self, outcome, session=None) -> None:
         if self.quiet:
             return
         record, changes = outcome.record, outcome.changes
@@ -193,6 +196,13 @@ class _Narrator:
             lines.append(f"  actions: {'; '.join(actions) or 'none'}")
         elif names != self._last_actions and actions:
             lines.append(f"  does {'; '.join(actions)}")
+        if self.verbose >= 2:
+            if session is not None:
+                lines.append(f"  beliefs: {len(session.agent.beliefs)}")
+            for path in record.get("paths", []):
+                steps = " > ".join(f"{skill} (line {line})" for skill, line in zip(path.get("skills", []),
+                                                                                  path.get("lines", [])))
+                lines.append(f"  path for {path.get('goal', '?')}: {steps or 'none'}")
         self._last_actions = names
         if lines:
             agent = record.get("world", {}).get("agent", {})

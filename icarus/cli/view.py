@@ -1,12 +1,16 @@
 """``icarus view``, ``icarus plot`` and ``icarus render``: looking at runs without running them.
 
 - ``view TRACE -o replay.html``: the self-contained replay page.
-- ``plot TRACE -o goals.png [--belief LITERAL]``: goal priorities over cycles.
+- ``plot TRACE -o goals.png|.svg|.pdf [--belief LITERAL]...``: goal priorities over cycles (and
+  beliefs' degrees), in the format the output's suffix names.
 - ``render --scenario NAME --seed N --tick T -o frame.png``: the city at a moment (the agent's car
   coasting, no program), or ``render --trace TRACE --cycle C`` for a recorded moment.
 
-None of them overwrites an existing file unless ``--force``. Exit codes: 0 written, 1 the trace or
-scenario is invalid, 2 usage or I/O problems.
+None of them overwrites an existing file unless ``--force``. A trace that is not a city run (its
+header has no map) still gives a replay page, of goals and actions only, and ``view`` says so;
+``render`` has nothing to draw and fails. Exit codes: 0 written, 1 the trace or scenario is
+invalid (or, for render, not a city run; for plot, a ``--belief`` that matches nothing), 2 usage or
+I/O problems.
 """
 
 from __future__ import annotations
@@ -34,6 +38,14 @@ def _output(path: str, force: bool) -> Path:
     return out
 
 
+def _image_output(path: str, force: bool) -> Path:
+    """``_output`` for an image: its suffix must name a format we write (.png, .svg, .pdf)."""
+    from ..inspect.plot import FORMATS, figure_format
+    if figure_format(path) is None:
+        _fail(f"cannot tell the image format of {path}: name it {', '.join('*' + s for s in FORMATS)}", 2)
+    return _output(path, force)
+
+
 def _trace(path: str) -> Trace:
     try:
         return read_trace(path)
@@ -52,10 +64,10 @@ def _size(text: str) -> tuple[int, int]:
     return width, height
 
 
-def _write_png(fig, out: Path) -> None:
-    from ..inspect.plot import save_png
+def _write_figure(fig, out: Path) -> None:
+    from ..inspect.plot import save_figure
     try:
-        save_png(fig, out)
+        save_figure(fig, out)
     except OSError as error:
         _fail(f"cannot write {out}: {error.strerror or error}", 2)
 
@@ -68,7 +80,11 @@ def view(trace: str, output: str, force: bool) -> None:
     """Write a self-contained HTML page that replays a recorded run (--trace-json)."""
     from ..inspect.replay import replay_html
     out = _output(output, force)
-    page = replay_html(_trace(trace))
+    recorded = _trace(trace)
+    if not recorded.is_city:
+        click.echo(f"icarus view: note: {trace} is not a run in the city (its header has no map); the page "
+                   "shows its goals and actions, with no map", err=True)
+    page = replay_html(recorded)
     try:
         out.write_text(page, encoding="utf-8")
     except OSError as error:
@@ -78,34 +94,40 @@ def view(trace: str, output: str, force: bool) -> None:
 
 @cli.command()
 @click.argument("trace", type=click.Path(dir_okay=False))
-@click.option("-o", "--output", required=True, help="The PNG file to write.")
-@click.option("--belief", metavar="LITERAL", help="Also plot this belief's degree, e.g. '(emergency me)'.")
+@click.option("-o", "--output", required=True,
+              help="The image to write: .png, .svg or .pdf (the suffix chooses the format).")
+@click.option("--belief", "beliefs", metavar="LITERAL", multiple=True,
+              help="Also plot this belief's degree, e.g. '(emergency me)' (repeatable: one line each).")
 @click.option("--size", default="1000x500", show_default=True, help="Image size WIDTHxHEIGHT in pixels.")
 @click.option("--title", default="", help="Figure title.")
 @click.option("--force", is_flag=True, help="Overwrite the output file if it exists.")
-def plot(trace: str, output: str, belief: str | None, size: str, title: str, force: bool) -> None:
+def plot(trace: str, output: str, beliefs: tuple[str, ...], size: str, title: str, force: bool) -> None:
     """Plot goal priorities over cycles (one line per goal instance)."""
     from ..inspect.goalseries import belief_series, goal_series, has_beliefs
     from ..inspect.plot import goal_figure
     pixels = _size(size)
-    out = _output(output, force)
+    out = _image_output(output, force)
     recorded = _trace(trace)
-    extra = None
-    if belief:
-        if not has_beliefs(recorded.cycles):
-            _fail(f"{trace} has no beliefs recorded; rerun `icarus run` with beliefs in the trace "
-                  "to plot --belief", 1)
-        extra = (belief, belief_series(recorded.cycles, belief))
+    extra = []
+    if beliefs and not has_beliefs(recorded.cycles):
+        _fail(f"{trace} has no beliefs recorded; rerun `icarus run` with --trace-beliefs to plot --belief", 1)
+    for belief in beliefs:
+        degrees = belief_series(recorded.cycles, belief)
+        if all(d is None for d in degrees):
+            _fail(f"--belief {belief}: no cycle of {trace} holds this belief (beliefs are matched by their "
+                  "text, e.g. '(emergency me)'; `icarus repl` lists what a program believes)", 1)
+        extra.append((belief, degrees))
     header = recorded.header
     title = title or f"{header.get('program', '')}  scenario {header.get('scenario', '')}  seed {header.get('seed', '')}"
-    fig = goal_figure(goal_series(recorded.cycles), title=title, size=pixels, belief=extra)
-    _write_png(fig, out)
+    fig = goal_figure(goal_series(recorded.cycles), title=title, size=pixels, beliefs=extra)
+    _write_figure(fig, out)
     click.echo(f"wrote {out}")
 
 
 @cli.command()
 @click.option("--scenario", default="default", show_default=True, help="Scenario name or .toml file.")
-@click.option("--seed", type=int, default=0, show_default=True)
+@click.option("--seed", type=click.IntRange(min=0), default=None,
+              help="Random seed (default: the scenario's, as for `icarus run`).")
 @click.option("--tick", type=click.IntRange(min=0), default=0, show_default=True,
               help="Ticks to advance (the agent coasting) before drawing.")
 @click.option("--trace", "trace_path", type=click.Path(dir_okay=False),
@@ -113,17 +135,20 @@ def plot(trace: str, output: str, belief: str | None, size: str, title: str, for
 @click.option("--cycle", type=int, help="With --trace: the cycle to draw (default: the first).")
 @click.option("--around", type=click.FloatRange(min=5), help="Zoom: metres around the agent.")
 @click.option("--size", default="900x900", show_default=True, help="Image size WIDTHxHEIGHT in pixels.")
-@click.option("-o", "--output", required=True, help="The PNG file to write.")
+@click.option("-o", "--output", required=True,
+              help="The image to write: .png, .svg or .pdf (the suffix chooses the format).")
 @click.option("--force", is_flag=True, help="Overwrite the output file if it exists.")
-def render(scenario: str, seed: int, tick: int, trace_path: str | None, cycle: int | None,
+def render(scenario: str, seed: int | None, tick: int, trace_path: str | None, cycle: int | None,
            around: float | None, size: str, output: str, force: bool) -> None:
     """Draw the city at one moment as a PNG."""
     from ..inspect.render import frame_figure
     from ..inspect.scene import dynamic_scene, signal_positions, static_scene
     pixels = _size(size)
-    out = _output(output, force)
+    out = _image_output(output, force)
     if trace_path:
         recorded = _trace(trace_path)
+        if not recorded.is_city:
+            _fail(f"{trace_path} is not a run in the city (its header has no map): there is nothing to draw", 1)
         if not recorded.cycles:
             _fail(f"{trace_path} records no cycles", 1)
         chosen = next((c for c in recorded.cycles if cycle is None or c["cycle"] == cycle), None)
@@ -133,7 +158,7 @@ def render(scenario: str, seed: int, tick: int, trace_path: str | None, cycle: i
         map_data, snapshot = recorded.map, chosen.get("world")
         label = f"{recorded.header.get('scenario', '')} seed {recorded.header.get('seed', '')} cycle {chosen['cycle']}"
     else:
-        map_data, snapshot = _simulate(scenario, seed, tick)
+        map_data, snapshot, seed = _simulate(scenario, seed, tick)
         label = f"{scenario} seed {seed} tick {tick}"
     dynamic = dynamic_scene(snapshot)
     zoom = None
@@ -141,22 +166,22 @@ def render(scenario: str, seed: int, tick: int, trace_path: str | None, cycle: i
         zoom = (dynamic["agent"][0], dynamic["agent"][1], around)
     fig = frame_figure(static_scene(map_data), dynamic, signal_positions(map_data), size=pixels,
                        title=label, around=zoom)
-    _write_png(fig, out)
+    _write_figure(fig, out)
     click.echo(f"wrote {out}")
 
 
-def _simulate(scenario: str, seed: int, ticks: int) -> tuple[dict, dict]:
-    """Run the simulator alone for ``ticks`` ticks and return (map_data, snapshot)."""
+def _simulate(scenario: str, seed: int | None, ticks: int) -> tuple[dict, dict, int]:
+    """Run the simulator alone for ``ticks`` ticks and return (map_data, snapshot, the seed used)."""
     import sim
     load = getattr(sim, "load_scenario", None)
     if load is None:
         _fail("the simulator cannot load scenarios yet (sim.load_scenario is missing)", 2)
     try:
-        world = load(scenario, seed=seed)
+        world = load(scenario, **({} if seed is None else {"seed": seed}))
     except ValueError as error:                 # ScenarioError names the bad key
         _fail(f"scenario {scenario}: {error}", 1)
     except OSError as error:
         _fail(f"cannot read scenario {scenario}: {error.strerror or error}", 2)
     for _ in range(ticks):
         world.advance()
-    return world.map_data(), world.snapshot()
+    return world.map_data(), world.snapshot(), world.config["seed"]

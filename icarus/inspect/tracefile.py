@@ -32,6 +32,13 @@ class Trace:
     def map(self) -> dict[str, Any] | None:
         return self.header.get("map")
 
+    @property
+    def is_city(self) -> bool:
+        """Whether this is a run in the city simulator: a header ``map`` with street segments to draw
+        (a trace of another environment, such as a classic program's world, has none)."""
+        m = self.map
+        return isinstance(m, dict) and bool(m.get("segments"))
+
 
 def read_trace(path: str | Path) -> Trace:
     """Read and check a trace file; raise :class:`TraceError` on any problem."""

@@ -14,7 +14,7 @@ from __future__ import annotations
 from typing import Any, Callable, Iterable
 
 from ..lang.ir import Literal, Negation, Program
-from .errors import RuntimeProblem
+from .errors import RuntimeProblem, location
 from .goals import Goal, GoalMemory, GoalRecord, Nominator
 from .inference import Belief, Inference, beliefs_of
 from .record import CycleRecord
@@ -97,7 +97,8 @@ class Agent:
             for name, _args in path.actions:
                 if name not in resources:
                     raise RuntimeProblem(f"the environment offers no action `{name}` (skill path for {goal.text}); "
-                                         f"it offers {', '.join(sorted(resources)) or 'none'}")
+                                         f"it offers {', '.join(sorted(resources)) or 'none'}",
+                                         self._action_location(path, name))
                 needed |= resources[name]
             executed = not (needed & used)
             description = {"goal": goal.text, **self.skills.describe(path), "executed": executed}
@@ -143,6 +144,14 @@ class Agent:
     def _events(self) -> list:
         events = getattr(self.environment, "events", None)
         return list(events() or []) if callable(events) else []
+
+    def _action_location(self, path: Path, name: str) -> str:
+        """Where the program writes the action ``name`` of ``path`` (its primitive clause), for errors."""
+        for step in reversed(path.steps):
+            for action in self.program.skills[step.clause].actions:
+                if action.name == name:
+                    return location(self.program.path, action.span)
+        return self.program.path
 
     # ---------------------------------------------------------------- inspection
 

@@ -76,17 +76,17 @@ def test_json_is_pure_and_versioned(files) -> None:
     assert {d["code"] for d in document["diagnostics"]} == {"E0302", "W0404"}
 
 
-def test_missing_file_is_an_io_error_on_stderr(files) -> None:
+def test_missing_file_is_diagnostic_e0001_and_exit_2(files) -> None:
     proc = run("check", str(files["clean"]), "no/such/file.icr")
     assert proc.returncode == 2
-    assert b"no/such/file.icr" in proc.stderr and b"cannot read" in proc.stderr
-    assert b"no/such" not in proc.stdout
+    out = proc.stdout.decode()
+    assert "no/such/file.icr: error[E0001]: cannot read the file: no such file" in out
+    assert out.rstrip().endswith("found 1 error in 2 files")
+    assert proc.stderr == b""
     assert_no_traceback(proc)
-
-
-def test_directory_is_an_io_error(tmp_path) -> None:
-    proc = run("check", str(tmp_path))
-    assert proc.returncode == 2 and b"is a directory" in proc.stderr
+    document = json.loads(run("check", "--format", "json", "no/such/file.icr").stdout)
+    assert [d["code"] for d in document["diagnostics"]] == ["E0001"]
+    assert document["summary"] == {"errors": 1, "warnings": 0, "files": 1, "ok": False}
 
 
 def test_usage_errors_exit_2() -> None:

@@ -54,3 +54,38 @@ def test_summary_is_printed():
     result = invoke(PROGRAM, "--cycles", "20", "-q")
     assert result.exit_code == 0
     assert "cycles per second" in result.output and "pedestrians hit" in result.output
+
+
+def test_quiet_and_verbose_together_are_a_usage_error():
+    result = invoke(PROGRAM, "--cycles", "1", "-q", "-v")
+    assert result.exit_code == 2 and "exclude each other" in result.output
+
+
+def test_vv_adds_beliefs_and_paths_to_v():
+    once = invoke(PROGRAM, "--cycles", "3", "-v").output
+    twice = invoke(PROGRAM, "--cycles", "3", "-vv").output
+    assert "beliefs:" not in once and "path for " not in once
+    assert twice.count("  beliefs: ") == 3
+    # each path line names a skill head with the line of its clause in driving.icr
+    path_line = next(line for line in twice.splitlines() if line.startswith("  path for "))
+    lines = Path(PROGRAM).read_text().splitlines()
+    import re
+    for head, number in re.findall(r"\((\S+) [^()]*\) \(line (\d+)\)", path_line):
+        assert lines[int(number) - 1].lstrip().startswith(f"(({head} "), (head, number)
+    stripped = [line for line in twice.splitlines() if not line.startswith(("  beliefs: ", "  path for "))]
+    # apart from them (and the timing line of the summary) -vv prints what -v prints
+    assert stripped[:-1] == once.splitlines()[:-1]
+
+
+def test_repl_and_render_use_the_scenarios_seed_like_run(tmp_path):
+    import sim
+    seed = sim.load_config("ambulance")["seed"]
+    repl = CliRunner().invoke(cli, ["repl", PROGRAM, "--scenario", "ambulance"], input=":quit\n")
+    assert repl.exit_code == 0, repl.output
+    from icarus.cli.repl import _factories
+    assert _factories(PROGRAM, "ambulance", None).environment().config["seed"] == seed
+    out = tmp_path / "frame.png"
+    drawn = CliRunner().invoke(cli, ["render", "--scenario", "ambulance", "-o", str(out)])
+    assert drawn.exit_code == 0 and out.exists()
+    from icarus.cli.view import _simulate
+    assert _simulate("ambulance", None, 0)[2] == seed

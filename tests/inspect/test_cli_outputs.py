@@ -91,3 +91,50 @@ def test_render_a_recorded_cycle(trace_file, tmp_path):
     assert png_size(out) == (300, 300)
     missing = run("render", "--trace", trace_file, "--cycle", 99, "-o", tmp_path / "f2.png")
     assert missing.exit_code == 1 and "no cycle 99 (it records 0 to 9)" in missing.output
+
+
+# --- issue 14: formats by suffix, --belief that matches nothing or repeated, traces of no city
+
+
+def test_plot_and_render_write_the_format_the_suffix_names(trace_file, tmp_path):
+    # the magic bytes of each format (SVG is XML with an <svg> element; PDF starts %PDF-)
+    svg, pdf = tmp_path / "goals.svg", tmp_path / "goals.PDF"
+    assert run("plot", trace_file, "-o", svg).exit_code == 0
+    assert svg.read_text().lstrip().startswith("<?xml") and "<svg" in svg.read_text()
+    assert run("plot", trace_file, "-o", pdf).exit_code == 0
+    assert pdf.read_bytes().startswith(b"%PDF-")
+    frame = tmp_path / "frame.svg"
+    assert run("render", "--trace", trace_file, "-o", frame).exit_code == 0
+    assert "<svg" in frame.read_text()
+    refused = run("plot", trace_file, "-o", tmp_path / "goals.gif")
+    assert refused.exit_code == 2 and "*.png, *.svg, *.pdf" in refused.output
+    assert not (tmp_path / "goals.gif").exists()
+
+
+def test_a_belief_no_cycle_holds_is_refused_and_beliefs_repeat(trace_file, tmp_path):
+    out = tmp_path / "goals.png"
+    wrong = run("plot", trace_file, "-o", out, "--belief", "(emergncy me)")
+    assert wrong.exit_code == 1 and "--belief (emergncy me): no cycle" in wrong.output
+    assert not out.exists()
+    # the hand-built trace believes (emergency me) only; a second --belief that matches nothing fails too
+    twice = run("plot", trace_file, "-o", out, "--belief", "(emergency me)", "--belief", "(other me)")
+    assert twice.exit_code == 1 and "(other me)" in twice.output
+    from icarus.inspect.goalseries import belief_series
+    cycles = read_trace(trace_file).cycles
+    fig = goal_figure(goal_series(cycles), beliefs=[("a", belief_series(cycles, "(emergency me)")),
+                                                    ("b", belief_series(cycles, "(EMERGENCY  me)"))])
+    assert [line.get_label() for line in fig.axes[1].get_lines()] == ["a", "b"]
+
+
+def test_a_trace_of_no_city_is_said_so(tmp_path):
+    import json
+    trace = tmp_path / "blocks.jsonl"
+    cycle = {"type": "cycle", "cycle": 1, "goals": [{"goal": "(on a b)", "priority": 1.0}], "actions": [],
+             "paths": [], "events": []}
+    trace.write_text(json.dumps({"type": "header", "program": "blocks.icr"}) + "\n" + json.dumps(cycle) + "\n")
+    drawn = run("render", "--trace", trace, "-o", tmp_path / "f.png")
+    assert drawn.exit_code == 1 and "not a run in the city" in drawn.output
+    assert not (tmp_path / "f.png").exists()
+    viewed = CliRunner().invoke(cli, ["view", str(trace), "-o", str(tmp_path / "r.html")])
+    assert viewed.exit_code == 0 and "not a run in the city" in viewed.stderr
+    assert "(on a b)" in (tmp_path / "r.html").read_text()

@@ -231,8 +231,12 @@ def test_negated_goals_are_satisfied_when_nothing_matches_and_negated_skill_head
 
 def test_an_action_the_environment_does_not_offer_is_a_runtime_problem():
     env = ScriptedEnv(lambda c: [me(), ("car", "c1", {"forward": 3, "lane": 0})], {"*gas": ("pedals",)})
-    with pytest.raises(icarus.RuntimeProblem, match=r"offers no action `\*steer`.*it offers \*gas"):
+    with pytest.raises(icarus.RuntimeProblem, match=r"offers no action `\*steer`.*it offers \*gas") as caught:
         icarus.Agent(icarus.loads(CRUISER), env).step()
+    # .where points at the action in the program: the line and column of "(*steer 35)", found in the text
+    before = CRUISER[:CRUISER.index("(*steer 35)")]
+    line, col = before.count("\n") + 1, len(before) - before.rfind("\n")
+    assert caught.value.where == f"<string>:{line}:{col}"
 
 
 def test_existential_goal_variables_stay_variables_and_skills_bind_them():
@@ -314,3 +318,23 @@ def test_a_path_never_holds_the_same_instantiated_goal_twice():
     record = icarus.Agent(program, env).step()
     assert record["paths"] == [] and record["actions"] == []  # (ready a) -> (set a) -> (ready a) is refused
     assert record["impasses"] == ["(ready a)"]
+
+
+def test_load_checks_a_program_against_the_environments_vocabulary(tmp_path):
+    # an environment whose vocabulary() offers percept `block` with attribute `on`, and action *lift/1
+    class Offered(ScriptedEnv):
+        def vocabulary(self):
+            return {"percepts": {"block": ["on"]}, "actions": {"*lift": 1}}
+
+    env = Offered(lambda c: [], {"*lift": ("hand",)})
+    good = "(create-concepts ((on ?x ?y) :percepts ((block ?x on ?y))))\n(create-skills ((on ?x ?y) :percepts ((block ?x)) :actions ((*lift ?x))))\n(create-goals (on a b))\n"
+    bad = good.replace("*lift ?x", "*lfit ?x")
+    assert icarus.loads(good, environment=env).skills
+    with pytest.raises(icarus.ProgramError) as caught:
+        icarus.loads(bad, environment=env)
+    assert [d.code for d in caught.value.diagnostics if d.is_error] == ["E0312"]
+    icarus.loads(bad)                                  # without the environment nothing knows *lfit is wrong
+    path = tmp_path / "bad.icr"
+    path.write_text(bad)
+    with pytest.raises(icarus.ProgramError):
+        icarus.load(path, environment=env)
