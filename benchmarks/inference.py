@@ -1,9 +1,19 @@
-"""Inference speed: blocks-world hierarchies and driving percept sets, per full recomputation.
+"""Inference speed: blocks-world hierarchies, classic-style programs and driving percept sets.
 
-Run: ``python benchmarks/inference.py`` (``--quick`` for fewer repetitions). Prints a table of
-median milliseconds per inference over several runs, with the number of beliefs and the cost
-per belief, and, when clipspy is installed, the same rules run in CLIPS in the same process and
-the ratio CLIPS / icarus. The workloads' concepts are written in ICARUS syntax below.
+Run: ``python benchmarks/inference.py`` (``--quick`` for fewer repetitions; ``pip install -e
+'.[bench]'`` for the CLIPS column). Prints
+
+1. a table of median milliseconds per full recomputation over several runs, with the number of
+   beliefs and the cost per belief, and, when clipspy is installed, the same rules run in CLIPS in
+   the same process (reset + assert + run) and the ratio CLIPS / icarus;
+2. the classic-style programs (benchmarks/programs/blocks-classic.icr and hanoi-classic.icr,
+   written the way the Lisp ICARUS domains are: objects with positions, relations from tests)
+   timed as ``icarus.infer``, beside CLIPS, and with the conditions of every clause shuffled
+   (5 seeds): the worst and best median and their spread;
+3. the driving agent's cycle in the default city split into perception, inference, goals,
+   skills and recording (``Agent.phase_seconds``).
+
+The workloads' concepts are written in ICARUS syntax below or in benchmarks/programs/.
 """
 
 from __future__ import annotations
@@ -18,6 +28,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import icarus  # noqa: E402
+from icarus.lang.ir import shuffle_conditions  # noqa: E402
 from icarus.runtime.inference import Inference  # noqa: E402
 from icarus.runtime.values import observe  # noqa: E402
 
@@ -148,6 +159,149 @@ def _constructs(text: str) -> list[str]:
     return out
 
 
+# ----------------------------------------------------------------------------- classic-style programs
+
+PROGRAMS = Path(__file__).resolve().parent / "programs"
+
+
+def classic_blocks_percepts(n: int) -> list:
+    """Towers of four blocks (width 2, height 2) standing on one table, hand empty."""
+    columns = (n + TOWER - 1) // TOWER
+    out = [("table", "t1", {"xpos": -1, "ypos": 0, "width": 3 * columns + 1, "height": 1}),
+           ("hand", "h1", {"status": "empty"})]
+    for i in range(n):
+        column, level = divmod(i, TOWER)
+        out.append(("block", f"b{i}", {"xpos": 3 * column, "ypos": 1 + 2 * level, "width": 2, "height": 2}))
+    return out
+
+
+def hanoi_percepts(n: int) -> list:
+    """Three pegs; disk k (width k) on peg k mod 3, the disks of each peg stacked largest first."""
+    out = [("peg", f"p{j}", {"xpos": 100 * j, "ypos": 0, "height": n + 2}) for j in range(3)]
+    stacks: dict[int, list[int]] = {0: [], 1: [], 2: []}
+    for k in range(n, 0, -1):
+        stacks[k % 3].append(k)
+    for j, disks in stacks.items():
+        for level, k in enumerate(disks):
+            out.append(("disk", f"d{k}", {"xpos": 100 * j, "ypos": 1 + level, "width": k, "height": 1}))
+    return out
+
+
+# The same rules in CLIPS. Salience follows the strata, so that a rule with a negation fires
+# only after every rule it negates has fired (all percepts are asserted before run).
+CLIPS_CLASSIC_BLOCKS = """
+(deftemplate block (slot name) (slot xpos) (slot ypos) (slot width) (slot height))
+(deftemplate table (slot name) (slot xpos) (slot ypos) (slot width) (slot height))
+(deftemplate hand (slot name) (slot status))
+(deftemplate is-block (slot b))
+(deftemplate is-table (slot t))
+(deftemplate on (slot x) (slot y))
+(deftemplate ontable (slot b) (slot t))
+(deftemplate clear (slot b))
+(deftemplate holding (slot b))
+(deftemplate hand-empty)
+(deftemplate base (slot b) (slot t))
+(deftemplate above (slot x) (slot y))
+(deftemplate tower-top (slot b) (slot t))
+(deftemplate unstackable (slot b) (slot from))
+(defrule is-block (declare (salience 100)) (block (name ?b)) => (assert (is-block (b ?b))))
+(defrule is-table (declare (salience 100)) (table (name ?t)) => (assert (is-table (t ?t))))
+(defrule on (declare (salience 100)) (block (name ?u) (xpos ?x) (ypos ?yu))
+  (block (name ?l&~?u) (xpos ?x) (ypos ?yl) (height ?hl)) (test (= ?yu (+ ?yl ?hl)))
+  => (assert (on (x ?u) (y ?l))))
+(defrule ontable (declare (salience 100)) (block (name ?b) (xpos ?xb) (ypos ?yb))
+  (table (name ?t) (xpos ?xt) (ypos ?yt) (width ?wt) (height ?ht))
+  (test (and (<= ?xt ?xb) (<= ?xb (+ ?xt ?wt)) (= ?yb (+ ?yt ?ht)))) => (assert (ontable (b ?b) (t ?t))))
+(defrule holding (declare (salience 100)) (hand (status ?b)) (block (name ?b)) => (assert (holding (b ?b))))
+(defrule hand-empty (declare (salience 100)) (hand (status empty)) => (assert (hand-empty)))
+(defrule clear (declare (salience 90)) (block (name ?b)) (not (on (y ?b))) (not (holding (b ?b)))
+  => (assert (clear (b ?b))))
+(defrule base (declare (salience 90)) (ontable (b ?b) (t ?t)) => (assert (base (b ?b) (t ?t))))
+(defrule above1 (declare (salience 90)) (on (x ?x) (y ?y)) => (assert (above (x ?x) (y ?y))))
+(defrule above2 (declare (salience 90)) (above (x ?y) (y ?z)) (on (x ?x) (y ?y)) => (assert (above (x ?x) (y ?z))))
+(defrule tower-top (declare (salience 80)) (clear (b ?b)) (base (b ?b0) (t ?t)) (above (x ?b) (y ?b0))
+  => (assert (tower-top (b ?b) (t ?t))))
+(defrule unstackable (declare (salience 80)) (on (x ?b) (y ?f)) (clear (b ?b)) (hand-empty)
+  => (assert (unstackable (b ?b) (from ?f))))
+"""
+
+CLIPS_HANOI = """
+(deftemplate disk (slot name) (slot xpos) (slot ypos) (slot width) (slot height))
+(deftemplate peg (slot name) (slot xpos) (slot ypos) (slot height))
+(deftemplate on-peg (slot d) (slot p))
+(deftemplate on-disk (slot u) (slot l))
+(deftemplate smaller-than (slot a) (slot b))
+(deftemplate top-disk (slot d) (slot p))
+(deftemplate empty-peg (slot p))
+(deftemplate between-on (slot s) (slot m) (slot l) (slot p))
+(deftemplate largest-smaller-on (slot s) (slot d) (slot p))
+(deftemplate blocked-to (slot d) (slot to))
+(deftemplate moveable (slot d) (slot from) (slot to))
+(deftemplate not-on-peg (slot d) (slot p))
+(deftemplate all-disks-on (slot p))
+(defrule on-peg (declare (salience 100)) (disk (name ?d) (xpos ?x) (ypos ?yd))
+  (peg (name ?p) (xpos ?x) (ypos ?yp) (height ?hp)) (test (and (>= ?yd ?yp) (< ?yd (+ ?yp ?hp))))
+  => (assert (on-peg (d ?d) (p ?p))))
+(defrule on-disk (declare (salience 100)) (disk (name ?u) (xpos ?x) (ypos ?yu))
+  (disk (name ?l&~?u) (xpos ?x) (ypos ?yl) (height ?hl)) (test (= ?yu (+ ?yl ?hl)))
+  => (assert (on-disk (u ?u) (l ?l))))
+(defrule smaller-than (declare (salience 100)) (disk (name ?a) (width ?wa)) (disk (name ?b) (width ?wb&:(< ?wa ?wb)))
+  => (assert (smaller-than (a ?a) (b ?b))))
+(defrule top-disk (declare (salience 90)) (disk (name ?d)) (on-peg (d ?d) (p ?p)) (not (on-disk (l ?d)))
+  => (assert (top-disk (d ?d) (p ?p))))
+(defrule empty-peg (declare (salience 90)) (peg (name ?p)) (not (on-peg (p ?p))) => (assert (empty-peg (p ?p))))
+(defrule between-on (declare (salience 90)) (disk (name ?s)) (disk (name ?m)) (disk (name ?l)) (peg (name ?p))
+  (on-peg (d ?s) (p ?p)) (on-peg (d ?m) (p ?p)) (smaller-than (a ?s) (b ?m)) (smaller-than (a ?m) (b ?l))
+  => (assert (between-on (s ?s) (m ?m) (l ?l) (p ?p))))
+(defrule not-on-peg (declare (salience 90)) (disk (name ?d)) (peg (name ?p)) (not (on-peg (d ?d) (p ?p)))
+  => (assert (not-on-peg (d ?d) (p ?p))))
+(defrule largest-smaller-on (declare (salience 80)) (disk (name ?s)) (disk (name ?d)) (peg (name ?p))
+  (on-peg (d ?s) (p ?p)) (smaller-than (a ?s) (b ?d)) (not (between-on (s ?s) (l ?d) (p ?p)))
+  => (assert (largest-smaller-on (s ?s) (d ?d) (p ?p))))
+(defrule blocked-to (declare (salience 80)) (top-disk (d ?o) (p ?to)) (smaller-than (a ?o) (b ?d))
+  => (assert (blocked-to (d ?d) (to ?to))))
+(defrule all-disks-on (declare (salience 80)) (peg (name ?p)) (not (not-on-peg (p ?p))) => (assert (all-disks-on (p ?p))))
+(defrule moveable (declare (salience 70)) (peg (name ?from)) (peg (name ?to&~?from)) (top-disk (d ?d) (p ?from))
+  (not (blocked-to (d ?d) (to ?to))) => (assert (moveable (d ?d) (from ?from) (to ?to))))
+"""
+
+
+def classic_rows(runs: int) -> list:
+    """(workload, beliefs, icarus median, CLIPS median, shuffled worst, shuffled best) per size."""
+    rows = []
+    for file, clips_rules, make, sizes in (("blocks-classic.icr", CLIPS_CLASSIC_BLOCKS, classic_blocks_percepts,
+                                            (160, 640)),
+                                           ("hanoi-classic.icr", CLIPS_HANOI, hanoi_percepts, (12, 24, 40))):
+        program = icarus.load(PROGRAMS / file)
+        shuffled = [shuffle_conditions(program, random.Random(seed)) for seed in range(5)]
+        for n in sizes:
+            percepts = make(n)
+            beliefs = icarus.infer(program, percepts)
+            ms = median_ms(lambda: icarus.infer(program, percepts), runs)
+            others = []
+            for variant in shuffled:
+                assert icarus.infer(variant, percepts) == beliefs, "shuffling conditions changed the beliefs"
+                others.append(median_ms(lambda: icarus.infer(variant, percepts), runs))
+            clips_run = clips_runner(clips_rules, percepts)
+            clips_ms = median_ms(clips_run, runs) if clips_run else None
+            unit = "blocks" if "blocks" in file else "disks"
+            rows.append((f"{file[:-4]}, {n} {unit}", len(beliefs), ms, clips_ms, max(others), min(others)))
+    return rows
+
+
+def driving_phases(cycles: int) -> dict[str, float]:
+    """Microseconds per cycle of each phase of the driving agent in the default city."""
+    import sim
+    from icarus.drive import Drive
+    program = icarus.load(Path(__file__).resolve().parents[1] / "programs" / "driving.icr")
+    drive = Drive(program, sim.load_scenario("default"))
+    for _ in range(cycles):
+        drive.cycle()
+    phases = dict(drive.agent.phase_seconds)
+    phases["agent (CLI)"] = drive.agent_seconds
+    return {k: 1e6 * v / cycles for k, v in phases.items()}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer repetitions")
@@ -185,6 +339,26 @@ def main() -> None:
               f"| {clips_text} | {ratio} |")
     if clips_runner("", []) is None:
         print("\nCLIPS column: clipspy is not installed (pip install clipspy) so no comparison was run.")
+
+    print(f"\nclassic-style programs, icarus.infer (observe + infer + sorted beliefs), median of {runs} runs; "
+          "shuffled: the conditions of every clause shuffled, 5 seeds, worst and best median\n")
+    header = (f"| {'workload':<28} | {'beliefs':>7} | {'icarus ms':>9} | {'CLIPS ms':>8} | {'CLIPS/icarus':>12} "
+              f"| {'shuffled worst':>14} | {'shuffled best':>13} | {'spread':>6} |")
+    print(header)
+    print("|" + "|".join("-" * (len(c)) for c in header.split("|")[1:-1]) + "|")
+    for name, count, ms, clips_ms, worst, best in classic_rows(runs):
+        clips_text = f"{clips_ms:8.2f}" if clips_ms is not None else "     n/a"
+        ratio = f"{clips_ms / ms:12.2f}" if clips_ms is not None else "         n/a"
+        print(f"| {name:<28} | {count:>7} | {ms:9.2f} | {clips_text} | {ratio} | {worst:14.2f} | {best:13.2f} "
+              f"| {worst / best:6.2f} |")
+
+    cycles = 100 if args.quick else 400
+    phases = driving_phases(cycles)
+    print(f"\ndriving agent (programs/driving.icr) in the default city, {cycles} cycles: microseconds per cycle\n")
+    print("| phase        | us/cycle |")
+    print("|--------------|----------|")
+    for name, us in phases.items():
+        print(f"| {name:<12} | {us:8.1f} |")
 
 
 if __name__ == "__main__":

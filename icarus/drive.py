@@ -48,14 +48,18 @@ class CycleOutcome:
 
 
 class _TimedWorld:
-    """The world as the agent sees it, timing the simulator's share of each cycle."""
+    """The world as the agent sees it, timing the simulator's share of each cycle: advancing,
+    and building percepts and snapshots (so the agent's time is the agent's own)."""
 
     def __init__(self, world: "sim.World") -> None:
         self.world = world
         self.seconds = 0.0
 
     def percepts(self):
-        return self.world.percepts()
+        t0 = time.perf_counter()
+        out = self.world.percepts()
+        self.seconds += time.perf_counter() - t0
+        return out
 
     def actions(self):
         return self.world.actions()
@@ -72,7 +76,10 @@ class _TimedWorld:
         return self.world.events()
 
     def snapshot(self):
-        return self.world.snapshot()
+        t0 = time.perf_counter()
+        out = self.world.snapshot()
+        self.seconds += time.perf_counter() - t0
+        return out
 
 
 class Drive:

@@ -201,6 +201,8 @@ def _derivation_lines(d: Mapping) -> list[str]:
         lines.append(f"    combined {d.get('combiner', '?')}({values}) = {number(d.get('degree'))}")
     else:
         lines.append("    crisp: every condition holds, degree 1")
+    if d.get("plan"):
+        lines.append("    plan     " + "; ".join(d["plan"]))
     return lines
 
 
@@ -226,7 +228,13 @@ def why_not_text(answer: Any) -> str:
         if failed is None:
             lines.append(f"  clause at {where}: holds, degree {number(clause.get('degree'))}")
         elif isinstance(failed, Mapping):
-            lines.append(f"  clause at {where}: first failed {failed.get('kind', 'condition')} {failed.get('condition')}")
+            lookup = ""
+            if failed.get("keys"):
+                lookup = " looked up by " + ", ".join(failed["keys"])
+                if failed.get("tests"):
+                    lookup += " (the key of " + " ".join(failed["tests"]) + ")"
+            lines.append(f"  clause at {where}: first failed {failed.get('kind', 'condition')} "
+                         f"{failed.get('condition')}{lookup}")
             seen = clause.get("saw")
             if seen:
                 shown = "; ".join(", ".join(f"{k} = {v}" for k, v in binding.items()) for binding in seen)

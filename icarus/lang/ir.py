@@ -298,6 +298,24 @@ class Program:
         return list(dict.fromkeys(s.name for s in self.skills if s.is_operator))
 
 
+def shuffle_conditions(program: Program, rng) -> Program:
+    """The program with the conditions of every clause in another order (``rng.shuffle``):
+    percepts, relations and tests of concepts; percepts, start, requires and tests of skills;
+    the conditions of goals. For checking that nothing depends on the order they are written in."""
+    from dataclasses import replace
+
+    def shuffled(items: tuple) -> tuple:
+        out = list(items)
+        rng.shuffle(out)
+        return tuple(out)
+    concepts = tuple(replace(c, percepts=shuffled(c.percepts), relations=shuffled(c.relations),
+                             tests=shuffled(c.tests)) for c in program.concepts)
+    skills = tuple(replace(s, percepts=shuffled(s.percepts), start=shuffled(s.start), requires=shuffled(s.requires),
+                           tests=shuffled(s.tests)) for s in program.skills)
+    goals = tuple(replace(g, nominate=shuffled(g.nominate)) for g in program.goals)
+    return replace(program, concepts=concepts, skills=skills, goals=goals)
+
+
 def format_value(value, is_string: bool = False) -> str:
     """Print a constant the way a program would write it."""
     if value is None:

@@ -7,10 +7,13 @@ prioritise -> for each unsatisfied goal in priority order find (or keep) a skill
 resources its actions use are still free this cycle, execute it -> the environment advances ->
 record. The environment protocol is in docs/api.md. ``agent.beliefs``, ``agent.goals``,
 ``agent.paths`` and ``agent.percepts`` describe the last cycle, before its actions took effect.
+``agent.phase_seconds`` accumulates the seconds spent in each part of the cycle (perception,
+inference, goals, skills, recording; the environment's own calls included where they happen).
 """
 
 from __future__ import annotations
 
+from time import perf_counter
 from typing import Any, Callable, Iterable
 
 from ..lang.ir import Literal, Negation, Program
@@ -60,9 +63,10 @@ class Agent:
         self.relations: dict[str, Relation] = {}
         self.goals: list[Goal] = []
         self.paths: dict[tuple, Path] = {}
-        self.percepts: list[tuple] = []
+        self._observed: list = []
         self.last_record: CycleRecord | None = None
         self._order = _pred_order(program)
+        self.phase_seconds = {"perception": 0.0, "inference": 0.0, "goals": 0.0, "skills": 0.0, "recording": 0.0}
 
     # ---------------------------------------------------------------- the cycle
 
@@ -71,12 +75,20 @@ class Agent:
         env = self.environment
         self.cycle += 1
         cycle = self.cycle
+        phases = self.phase_seconds
+        t0 = perf_counter()
         observed = observe(env.percepts())
-        self.percepts = [p.as_tuple() for p in observed]
+        self._observed = observed
+        t1 = perf_counter()
         self.relations = self.inference.run(observed)
+        t2 = perf_counter()
         goals = self.nominator.nominate(self.relations)
         listed = self.memory.update(goals, cycle)
         self.goals = goals
+        t3 = perf_counter()
+        phases["perception"] += t1 - t0
+        phases["inference"] += t2 - t1
+        phases["goals"] += t3 - t2
         resources = self._resources()
         used: set[str] = set()
         previous_paths = self.paths
@@ -112,7 +124,10 @@ class Agent:
                 actions.append({"action": name, "args": list(args), "goal": goal.text})
         for act in actions:
             env.execute(act["action"], tuple(act["args"]))
+        t4 = perf_counter()
+        phases["skills"] += t4 - t3
         env.advance()
+        t5 = perf_counter()
         record = CycleRecord(cycle, [g.as_dict() for g in listed], actions, paths, impasses, self._events())
         if self.record_beliefs:
             record.beliefs = [{"literal": format_literal(b.literal), "degree": b.degree} for b in self.beliefs]
@@ -121,7 +136,13 @@ class Agent:
         if self.record_world and callable(getattr(env, "snapshot", None)):
             record.world = env.snapshot()
         self.last_record = record
+        phases["recording"] += perf_counter() - t5
         return record
+
+    @property
+    def percepts(self) -> list[tuple]:
+        """Last cycle's percepts as ``(type, name, {attribute: value})`` in canonical form."""
+        return [p.as_tuple() for p in self._observed]
 
     def run(self, max_cycles: int = 1000, until: Callable[["Agent"], bool] | None = None) -> list[CycleRecord]:
         """Step until ``until(agent)`` is true (checked after each cycle) or ``max_cycles`` have run."""

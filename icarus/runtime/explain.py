@@ -41,10 +41,13 @@ def _derivations(agent, clause: ConceptClause, inputs: dict[str, Any], probe: bo
             found.append({"env": list(env), "axes": list(plan.axes)})
         return emit
     head_vars = tuple(t.name for t in clause.head.args if isinstance(t, Var))
+    ran = inference.plan_of(clause)
+    if ran.entry is None:  # never ran (no cycle yet): plan it for the current sizes
+        ran.prepare()
     plan = compile_plan(body_of(clause, inference.tolerance), names, inference.ctx, finish, inference.is_continuous,
-                        probe=probe, extra_vars=head_vars)
+                        probe=probe, extra_vars=head_vars, sequence=ran.sequence_used)
     plan.run([inputs[n] for n in names])
-    return plan, found
+    return plan, found, ran.describe()
 
 
 def _value(env, slots, name):
@@ -71,7 +74,7 @@ def explain(agent, text: str) -> dict:
         inputs = _head_inputs(clause, literal)
         if inputs is None:
             continue
-        plan, found = _derivations(agent, clause, inputs)
+        plan, found, steps = _derivations(agent, clause, inputs)
         threshold = clause.threshold if clause.threshold is not None else program.options.threshold
         graded = inference.is_continuous(clause.name)
         for d in found:
@@ -91,6 +94,7 @@ def explain(agent, text: str) -> dict:
                 "degree": degree,
                 "threshold": threshold,
                 "kept": degree > threshold,
+                "plan": steps,
             })
     return {"literal": str(literal), "believed": bool(agent.query(literal)), "derivations": derivations, "goal": goal}
 
@@ -193,14 +197,14 @@ def why_not(agent, text: str) -> dict:
         if inputs is None:
             clauses.append({"clause": index, "where": where, "failed": f"head {clause.head} does not unify with {literal}"})
             continue
-        plan, found = _derivations(agent, clause, inputs, probe=True)
+        plan, found, steps = _derivations(agent, clause, inputs, probe=True)
         if found:
             threshold = clause.threshold if clause.threshold is not None else program.options.threshold
             graded = agent.inference.is_continuous(clause.name)
             degrees = [agent.inference.combine(plan.axis_values(d["axes"])) if graded else 1.0 for d in found]
             best = max(degrees)
             entry = {"clause": index, "where": where, "failed": None if best > threshold else
-                     f"degree {best:.6g} is not above the threshold {threshold}", "degree": best}
+                     f"degree {best:.6g} is not above the threshold {threshold}", "degree": best, "plan": steps}
             if best <= threshold and graded:
                 entry["axes"] = _graded_axes(plan, found[degrees.index(best)], clause, agent.inference.tolerance)
             clauses.append(entry)
@@ -208,12 +212,12 @@ def why_not(agent, text: str) -> dict:
         failed, at = None, None
         for k, op in enumerate(plan.ops):
             if plan.counts[k] > 0 and plan.counts[k + 1] == 0:
-                failed, at = {"kind": op.kind, "condition": str(op.node)}, k
+                failed, at = _failed(op), k
                 break
         if failed is None and plan.ops and plan.counts[0] == 0:
-            failed = {"kind": plan.ops[0].kind, "condition": str(plan.ops[0].node)}
-        entry = {"clause": index, "where": where, "failed": failed}
-        if at is not None and plan.ops[at].kind == "test":
+            failed = _failed(plan.ops[0])
+        entry = {"clause": index, "where": where, "failed": failed, "plan": steps}
+        if at is not None and (plan.ops[at].kind == "test" or plan.ops[at].joined_tests):
             entry["saw"] = _values_seen(agent, clause, plan, at, inputs)
         clauses.append(entry)
     believed = bool(agent.query(literal))
@@ -224,17 +228,32 @@ def why_not(agent, text: str) -> dict:
 SEEN_LIMIT = 5  # at most this many distinct bindings of a failed test's variables are reported
 
 
+def _failed(op) -> dict:
+    """A failed step for people: its kind and condition, and for a lookup its keys and the
+    equality tests that became keys (the lookup found nothing, so those tests failed)."""
+    out = {"kind": op.kind, "condition": str(op.node)}
+    if op.keys:
+        out["keys"] = [str(k) for k in op.keys]
+    if op.joined_tests:
+        out["tests"] = [str(t) for t in op.joined_tests]
+    return out
+
+
 def _values_seen(agent, clause: ConceptClause, plan, at: int, inputs: dict[str, Any]) -> list[dict[str, str]]:
     """The values of the failed test's variables in the candidates that reached it: the
-    solutions of the conditions joined before it (the first ``at`` steps of the plan)."""
-    earlier = plan.ops[:at]
-    joined = [op.joined_tests[0] for op in earlier if op.joined_tests]
+    solutions of the conditions joined before it (the first ``at`` steps of the plan). When the
+    failed step is a lookup keyed by equality tests, the values its candidates had without
+    those tests (the step itself joined, its tests left out)."""
+    failed = plan.ops[at]
+    earlier = plan.ops[:at + 1] if failed.joined_tests else plan.ops[:at]
+    joined = [t for op in plan.ops[:at] for t in op.joined_tests]
     prefix = Body(tuple(op.node for op in earlier if op.kind == "percept"),
                   tuple(op.node for op in earlier if op.kind in ("relation", "delta", "negation")),
                   tuple(op.node for op in earlier if op.kind in ("test", "graded")) + tuple(joined),
                   frozenset(v.name for v in clause.pivot),
                   clause.tolerance if clause.tolerance is not None else agent.inference.tolerance)
-    names = list(dict.fromkeys(v.name for v in expr_vars(plan.ops[at].node)))
+    shown = failed.joined_tests if failed.joined_tests else (failed.node,)
+    names = list(dict.fromkeys(v.name for t in shown for v in expr_vars(t)))
     seen: list[dict[str, str]] = []
 
     def finish(sub):

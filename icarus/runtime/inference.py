@@ -78,6 +78,7 @@ class Inference:
         self.ctx = Context()
         self._sink: list | None = None  # in a recursive round, new facts wait here
         self.components: list[tuple[bool, list[_ClausePlans]]] = []
+        self._by_clause: dict[int, _ClausePlans] = {}
         by_name: dict[str, list[ConceptClause]] = {}
         for clause in program.concepts:
             by_name.setdefault(clause.name, []).append(clause)
@@ -93,10 +94,15 @@ class Inference:
                         positives = [r for r in clause.relations if isinstance(r, Literal)]
                         variants = [self._compile(clause, delta_at=i) for i, r in enumerate(positives) if r.pred in members]
                     plans.append(_ClausePlans(clause, full, variants))
+                    self._by_clause[id(clause)] = plans[-1]
             self.components.append((recursive, plans))
 
     def is_continuous(self, pred: str) -> bool:
         return pred in self.continuous
+
+    def plan_of(self, clause: ConceptClause) -> Plan:
+        """The full (non-delta) plan of one of the program's clauses, as it last ran."""
+        return self._by_clause[id(clause)].full
 
     def _compile(self, clause: ConceptClause, delta_at: int | None = None, probe: bool = False,
                  inputs: tuple[str, ...] = (), finish=None) -> Plan:

@@ -1,27 +1,41 @@
-"""Compiling a clause body into a join plan: a chain of closures over positional slots.
+"""Compiling a clause body into a join plan: a chain of closures over positional slots, in an
+order chosen from cost estimates, never from the order the conditions are written in.
 
 Contract: :func:`compile_plan` takes a :class:`Body` (percept patterns, relations, tests, pivot,
 tolerance), the variables already bound on entry and a ``finish`` factory, and returns a
 :class:`Plan` whose ``run(inputs)`` calls the final step once per solution. Each step binds slots
 in one list (no dict copies) and calls the next step; nothing is undone because the order is
-fixed at compile time, so a step only ever reads slots that earlier steps wrote.
+fixed for one build, so a step only ever reads slots that earlier steps wrote.
 
-Join order: tests and negations run as soon as their variables are bound; the next generator
-(percept pattern or positive relation) is the first in source order that can use a hash index
-(a constant or bound argument, or a crisp ``(= ?attr expr)`` test on one of its attributes whose
-other side is bound), otherwise the first in source order. In a semi-naive variant the relation
-that reads last round's new facts goes first.
+Planning (docs/architecture.md, "The join planner"): the plan is built at run time, from the sizes
+of the percept types and relations it reads, and rebuilt when one of those sizes moves into
+another size class (a factor of 8, :func:`size_class`); builds are cached by size classes. Within
+a build, the order of the generators (percept patterns and positive relations) minimises an
+estimated number of candidates (:func:`order_ops`); tests and negations run as soon as their
+variables are bound. Everything is decided on the body's conditions sorted by their printed form,
+so the order the program writes them in cannot change the plan, and ties break the same way.
+
+Keys (:func:`lookup_keys`): a generator is looked up in a hash index on all of its key parts at
+once (composite keys): constants, variables already bound, and crisp equality tests -- ``=``,
+``equal``, ``eq`` -- whose other side is bound. An arithmetic equality is solved for the one
+variable the generator binds (``(= ?y1 (+ ?y2 ?h))`` gives ``ypos = ?y1 - ?h`` once ``?y1 ?h`` are
+bound); such a solved key is exact only over integers, so it is used when the key and the
+indexed column are integers, and otherwise the step falls back to its exact keys, and the test
+also stays as a filter. Graded tests (a pivot variable) are never keys: they must see near misses.
 
 Degrees (semantics.md §3): graded tests, positive relations to continuous concepts and negations
-of continuous concepts push one degree each onto ``plan.axes``; ``plan.axis_labels`` names them in
-the same order. ``plan.axis_groups`` says which pushed degrees form one axis (the graded tests on
-one pivot variable: one axis, their ``min``; everything else its own axis), in order of first
-appearance, and ``plan.merge`` maps the pushed degrees to those axes (None when they are the axes). Program values only ever reach closures as constants; no source is generated.
+of continuous concepts each write one axis into a fixed position of ``plan.axes``, positions
+given by the sorted conditions, so the combined degree does not depend on the join order either.
+``plan.axis_labels`` names the positions in the same order. ``plan.axis_groups`` says which
+positions form one axis (the graded tests on one pivot variable: one axis, their ``min``;
+everything else its own axis), in order of first appearance, and ``plan.merge`` maps the written
+degrees to those axes (None when they are the axes). Program values only ever reach closures as
+constants; no source is generated.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Callable
 
 from ..lang.ir import Call, Condition, Const, Expr, Literal, Negation, PerceptPattern, Var, expr_vars
@@ -32,7 +46,11 @@ from .values import const_value
 
 _MISSING = object()
 GRADABLE = frozenset(MIRROR)
+EQUALITIES = frozenset(("=", "equal", "eq"))
 _EMPTY_RELATION = Relation()
+KEY_SELECTIVITY = 0.1  # the fraction of a generator's rows one key part is estimated to keep
+FILTER_SELECTIVITY = 0.5  # the fraction of partial solutions one test or negation keeps
+EXHAUSTIVE_LIMIT = 8  # up to this many generators the order is the cheapest of all orders
 
 
 @dataclass(frozen=True)
@@ -63,40 +81,45 @@ class Context:
         return self.delta.get(pred, _EMPTY_RELATION)
 
 
+@dataclass(frozen=True)
+class KeyPart:
+    """One part of a generator's hash key: the attribute (``NAME`` for the name) or argument
+    position it looks up, the expression giving the value, and where it came from.
+
+    ``test`` is the equality test it was taken from (None for a constant or a bound variable
+    written in the pattern); ``numeric`` asks that the value be a number (``=`` compares numbers
+    only); ``exact`` is False for an arithmetic equality solved for the variable (exact over
+    integers only, see the module docstring)."""
+
+    at: Any
+    expr: Expr
+    test: Expr | None = None
+    numeric: bool = False
+    exact: bool = True
+
+    def __str__(self) -> str:
+        where = "name" if self.at == NAME else str(self.at)
+        return f"{where}={self.expr}"
+
+
 @dataclass
 class Op:
-    """One step of a plan, for explanations: its kind, the IR node and what it consumed."""
+    """One step of a plan, for explanations: its kind, the IR node, its key parts and the tests
+    the keys made redundant (``joined_tests``)."""
 
     kind: str  # "percept", "relation", "delta", "negation", "test", "graded"
     node: Any
     joined_tests: tuple = ()
+    keys: tuple[KeyPart, ...] = ()
 
-
-@dataclass
-class Plan:
-    """A compiled body: ``run(inputs)`` enumerates solutions into the finish step."""
-
-    slots: dict[str, int]
-    inputs: tuple[str, ...]
-    ops: list[Op]
-    axis_labels: list[str]
-    axes: list
-    percept_slots: list[int]
-    entry: Callable[[list], None] = None
-    counts: list[int] | None = None
-    axis_groups: list[tuple[int, ...]] | None = None
-    merge: Callable[[list], list] | None = None
-
-    def axis_values(self, pushed) -> list:
-        """The clause's axes from the degrees its steps pushed (see the module docstring)."""
-        return self.merge(pushed) if self.merge is not None else list(pushed)
-
-    def run(self, inputs=()) -> None:
-        env = [UNBOUND] * len(self.slots)
-        for name, value in zip(self.inputs, inputs):
-            env[self.slots[name]] = value
-        self.axes.clear()
-        self.entry(env)
+    def describe(self) -> str:
+        """One line for people: ``lookup (block ?y ...) by xpos=?x1`` or ``scan ...`` or ``test ...``."""
+        if self.kind in ("percept", "relation", "delta"):
+            what = {"percept": "", "relation": "", "delta": "new "}[self.kind] + str(self.node)
+            if self.keys:
+                return f"lookup {what} by " + ", ".join(map(str, self.keys))
+            return f"scan {what}"
+        return f"{self.kind} {self.node}"
 
 
 def _lit(cond: Condition) -> Literal:
@@ -111,92 +134,259 @@ def _pattern_terms(p: PerceptPattern) -> list:
     return ([p.name] if p.name is not None else []) + [v for _, v in p.attrs]
 
 
+def _names(expr: Expr) -> set[str]:
+    return {v.name for v in expr_vars(expr)}
+
+
 def _is_index_const(term) -> bool:
     """A constant usable as a hash key (quoted strings compare with raw values instead)."""
     return isinstance(term, Const) and not term.is_string
 
 
-def _eq_join(test: Expr, pattern: PerceptPattern, bound: set[str], pivot: frozenset[str]):
-    """``(attr, key_expr)`` when ``test`` is a crisp ``(= ?v expr)`` joinable on an attribute of ``pattern``."""
-    if not (isinstance(test, Call) and test.fn == "=" and len(test.args) == 2):
+def _gen_vars(kind: str, node) -> set[str]:
+    return _term_vars(_pattern_terms(node)) if kind == "percept" else _term_vars(node.args)
+
+
+# ----------------------------------------------------------------------------- keys
+
+
+def _solve(expr: Expr, target: Expr, var: str) -> Expr | None:
+    """An expression for ``var`` given ``expr == target``, when ``var`` occurs once in ``expr``
+    under ``+``, ``-``, ``1+`` and ``1-`` only (exact over integers); else None."""
+    if isinstance(expr, Var):
+        return target if expr.name == var else None
+    if not isinstance(expr, Call):
         return None
-    if {v.name for v in expr_vars(test)} & pivot:
+    fn, args = expr.fn, expr.args
+    holders = [i for i, a in enumerate(args) if var in _names(a)]
+    if len(holders) != 1 or sum(v.name == var for v in expr_vars(expr)) != 1:
         return None
-    for side, other in ((test.args[0], test.args[1]), (test.args[1], test.args[0])):
-        if isinstance(side, Var) and side.name not in bound:
-            if not {v.name for v in expr_vars(other)} <= bound:
-                continue
-            for attr, value in pattern.attrs:
-                if isinstance(value, Var) and value.name == side.name:
-                    return attr, other
+    i = holders[0]
+    others = args[:i] + args[i + 1:]
+    if fn == "+" and args:
+        return _solve(args[i], Call("-", (target, *others)) if others else target, var)
+    if fn == "-" and len(args) == 1:
+        return _solve(args[0], Call("-", (target,)), var)
+    if fn == "-" and len(args) >= 2:
+        if i == 0:  # a - b - c = t  ->  a = t + b + c
+            return _solve(args[0], Call("+", (target, *others)), var)
+        # a - b - c = t  ->  b = a - c - t
+        return _solve(args[i], Call("-", (args[0], *args[1:i], *args[i + 1:], target)), var)
+    if fn == "1+" and len(args) == 1:
+        return _solve(args[0], Call("1-", (target,)), var)
+    if fn == "1-" and len(args) == 1:
+        return _solve(args[0], Call("1+", (target,)), var)
     return None
 
 
-def _has_key(pattern: PerceptPattern, bound: set[str]) -> bool:
-    for term in _pattern_terms(pattern):
-        if _is_index_const(term) or (isinstance(term, Var) and term.name in bound):
-            return True
-    return False
+def _equality_key(test: Expr, var: str, bound: set[str], pivot: frozenset[str]) -> KeyPart | None:
+    """A key part giving ``var`` from a crisp equality test whose other variables are bound."""
+    if not (isinstance(test, Call) and test.fn in EQUALITIES and len(test.args) == 2):
+        return None
+    names = _names(test)
+    if var not in names or not (names - {var}) <= bound:
+        return None
+    numeric = test.fn == "="
+    if numeric and names & pivot:
+        return None  # a graded test: it must see near misses
+    for side, other in ((test.args[0], test.args[1]), (test.args[1], test.args[0])):
+        if var in _names(other):
+            continue
+        if isinstance(side, Var) and side.name == var:
+            return KeyPart(None, other, test, numeric, True)
+        if numeric:
+            solved = _solve(side, other, var)
+            if solved is not None:
+                return KeyPart(None, solved, test, True, False)
+    return None
 
 
-def _relation_has_key(literal: Literal, bound: set[str]) -> bool:
-    return any(_is_index_const(t) or (isinstance(t, Var) and t.name in bound) for t in literal.args)
+def lookup_keys(kind: str, node, bound: set[str], tests, pivot: frozenset[str]) -> tuple[KeyPart, ...]:
+    """Every key part a generator can be looked up by, given the variables ``bound`` before it
+    and the tests not yet placed (see the module docstring); in attribute order."""
+    parts: list[KeyPart] = []
+    seen: set[str] = set()
+    if kind == "percept":
+        terms = ([(NAME, node.name)] if node.name is not None else []) + list(node.attrs)
+    else:
+        terms = list(enumerate(node.args))
+    for at, term in terms:
+        if isinstance(term, Const):
+            if _is_index_const(term):
+                parts.append(KeyPart(at, term))
+            continue
+        if term.name in bound:
+            parts.append(KeyPart(at, term))
+            continue
+        if term.name in seen:
+            continue
+        seen.add(term.name)
+        for test in tests:
+            part = _equality_key(test, term.name, bound, pivot)
+            if part is not None and (part.exact or kind == "percept"):
+                parts.append(KeyPart(at, part.expr, part.test, part.numeric, part.exact))
+                break
+    return tuple(parts)
 
 
-def order_ops(body: Body, inputs: tuple[str, ...], delta_at: int | None = None) -> list[Op]:
-    """The static join order of a body (see the module docstring)."""
-    bound = set(inputs)
-    positives = [r for r in body.relations if isinstance(r, Literal)]
-    negations = [r for r in body.relations if isinstance(r, Negation)]
-    bindable = set(bound)
-    for p in body.percepts:
-        bindable |= _term_vars(_pattern_terms(p))
-    for r in positives:
-        bindable |= _term_vars(r.args)
+# ----------------------------------------------------------------------------- ordering
+
+
+def size_class(n: int) -> int:
+    """0 for nothing, then one class per factor of 8 (1-7, 8-63, 64-511, ...)."""
+    return (n.bit_length() + 2) // 3
+
+
+def _class_size(c: int) -> float:
+    """A representative size for a size class (the plan depends on the class, not the count)."""
+    return 0.0 if c == 0 else 2.8 * 8.0 ** (c - 1)
+
+
+def canonical_key(node) -> tuple:
+    """How conditions are sorted before planning: by kind, then printed form."""
+    rank = 0 if isinstance(node, PerceptPattern) else 1 if isinstance(node, Literal) else \
+        2 if isinstance(node, Negation) else 3
+    return rank, str(node)
+
+
+def _generators(body: Body, delta_at: int | None) -> list[tuple[str, Any]]:
     gens: list[tuple[str, Any]] = [("percept", p) for p in body.percepts]
+    positives = [r for r in body.relations if isinstance(r, Literal)]
     gens += [("delta" if i == delta_at else "relation", r) for i, r in enumerate(positives)]
-    tests = list(body.tests)
+    return sorted(gens, key=lambda g: (canonical_key(g[1]), g[0]))
+
+
+def sources(body: Body, delta_at: int | None = None) -> list[tuple[str, Any]]:
+    """The generators of a body in canonical order (what :func:`order_ops` sequences)."""
+    return _generators(body, delta_at)
+
+
+def choose_order(body: Body, inputs: tuple[str, ...], sizes: list[float], delta_at: int | None = None) -> list[int]:
+    """The cheapest sequence (indexes into :func:`sources`) under the cost model.
+
+    ``sizes[i]`` is the estimated size of generator ``i``. A step looked up by ``k`` key parts
+    yields ``size * KEY_SELECTIVITY ** k`` candidates (at most 1 when a percept's name is a key,
+    or when a relation is fully bound); each test or negation that becomes runnable keeps
+    ``FILTER_SELECTIVITY`` of the rows. The cost of an order is the sum over its steps of
+    rows-before x (1 + candidates). Up to ``EXHAUSTIVE_LIMIT`` generators every order is weighed
+    (dynamic programming over subsets), beyond that a greedy choice; ties go to the earlier
+    generator in canonical order. A semi-naive delta always goes first.
+    """
+    gens = _generators(body, delta_at)
+    n = len(gens)
+    if n == 0:
+        return []
+    tests = sorted(body.tests, key=lambda t: str(t))
+    crisp = [t for t in tests if not _is_graded(t, body.pivot)]
+    filters = [frozenset(_names(t)) for t in tests]
+    filters += [frozenset(_term_vars(r.literal.args)) for r in body.relations if isinstance(r, Negation)]
+    gvars = [frozenset(_gen_vars(k, g)) for k, g in gens]
+    bindable = set(inputs).union(*gvars)
+    filters = [f & bindable for f in filters]
+    inputs_set = frozenset(inputs)
+    memo: dict[tuple, float] = {}
+
+    def candidates(i: int, bound: frozenset) -> float:
+        key = (i, bound)
+        hit = memo.get(key)
+        if hit is not None:
+            return hit
+        kind, node = gens[i]
+        size = sizes[i]
+        parts = lookup_keys(kind, node, set(bound), crisp, body.pivot)
+        if kind == "percept" and any(p.at == NAME for p in parts):
+            est = min(size, 1.0)
+        elif kind != "percept" and len({p.at for p in parts}) == len(node.args):
+            est = min(size, 1.0) * FILTER_SELECTIVITY
+        else:
+            est = size * KEY_SELECTIVITY ** len(parts)
+        memo[key] = est
+        return est
+
+    def step(i: int, bound: frozenset, rows: float) -> tuple[float, float, frozenset]:
+        cand = candidates(i, bound)
+        after = bound | gvars[i]
+        kept = sum(1 for f in filters if f <= after and not f <= bound)
+        return rows * (1.0 + cand), rows * cand * FILTER_SELECTIVITY ** kept, after
+
+    first = [i for i, g in enumerate(gens) if g[0] == "delta"]
+    start_rows = FILTER_SELECTIVITY ** sum(1 for f in filters if f <= inputs_set)
+    if n > EXHAUSTIVE_LIMIT:
+        order, bound, rows = [], inputs_set, start_rows
+        left = list(range(n))
+        while left:
+            pool = [i for i in left if i in first] or left
+            best = None
+            for i in pool:
+                cost, new_rows, after = step(i, bound, rows)
+                if best is None or cost < best[0]:
+                    best = (cost, i, new_rows, after)
+            _, i, rows, bound = best
+            order.append(i)
+            left.remove(i)
+        return order
+    table: dict[int, tuple[float, float, frozenset, tuple[int, ...]]] = {0: (0.0, start_rows, inputs_set, ())}
+    for mask in range(1 << n):
+        entry = table.get(mask)
+        if entry is None:
+            continue
+        cost, rows, bound, seq = entry
+        for i in range(n):
+            bit = 1 << i
+            if mask & bit or (mask == 0 and first and i not in first):
+                continue
+            extra, new_rows, after = step(i, bound, rows)
+            total = cost + extra
+            old = table.get(mask | bit)
+            if old is None or total < old[0]:
+                table[mask | bit] = (total, new_rows, after, seq + (i,))
+    return list(table[(1 << n) - 1][3])
+
+
+def _is_graded(test: Expr, pivot: frozenset[str]) -> bool:
+    return isinstance(test, Call) and test.fn in GRADABLE and bool(_names(test) & pivot)
+
+
+def order_ops(body: Body, inputs: tuple[str, ...], delta_at: int | None = None,
+              sequence: list[int] | None = None) -> list[Op]:
+    """The steps of a body for one generator sequence (default: canonical order), with keys.
+
+    Tests and negations run as soon as their variables are bound (in canonical order); each
+    generator takes every key part :func:`lookup_keys` finds; an exact key taken from a test makes
+    that test redundant (``joined_tests``); a solved (inexact) one leaves it as a filter.
+    """
+    gens = _generators(body, delta_at)
+    if sequence is None:
+        sequence = list(range(len(gens)))
+    bound = set(inputs)
+    negations = sorted((r for r in body.relations if isinstance(r, Negation)), key=str)
+    bindable = set(bound)
+    for kind, node in gens:
+        bindable |= _gen_vars(kind, node)
+    tests = sorted(body.tests, key=str)
     negs = list(negations)
     ops: list[Op] = []
 
     def flush() -> None:
-        changed = True
-        while changed:
-            changed = False
-            for t in list(tests):
-                if {v.name for v in expr_vars(t)} <= bound:
-                    tests.remove(t)
-                    graded = isinstance(t, Call) and t.fn in GRADABLE and bool({v.name for v in expr_vars(t)} & body.pivot)
-                    ops.append(Op("graded" if graded else "test", t))
-                    changed = True
-            for n in list(negs):
-                if (_term_vars(n.literal.args) & bindable) <= bound:
-                    negs.remove(n)
-                    ops.append(Op("negation", n))
-                    changed = True
+        for t in list(tests):
+            if _names(t) <= bound:
+                tests.remove(t)
+                ops.append(Op("graded" if _is_graded(t, body.pivot) else "test", t))
+        for n in list(negs):
+            if (_term_vars(n.literal.args) & bindable) <= bound:
+                negs.remove(n)
+                ops.append(Op("negation", n))
 
     flush()
-    while gens:
-        pick = next((g for g in gens if g[0] == "delta"), None)
-        if pick is None:
-            pick = next((g for g in gens if (g[0] == "percept" and (_has_key(g[1], bound) or any(
-                _eq_join(t, g[1], bound, body.pivot) for t in tests))) or
-                (g[0] != "percept" and _relation_has_key(g[1], bound))), gens[0])
-        gens.remove(pick)
-        kind, node = pick
-        joined: tuple = ()
-        if kind == "percept":
-            if not _has_key(node, bound):
-                for t in tests:
-                    hit = _eq_join(t, node, bound, body.pivot)
-                    if hit:
-                        tests.remove(t)
-                        joined = (t, hit)
-                        break
-            bound |= _term_vars(_pattern_terms(node))
-        else:
-            bound |= _term_vars(node.args)
-        ops.append(Op(kind, node, joined))
+    for i in sequence:
+        kind, node = gens[i]
+        crisp = [t for t in tests if not _is_graded(t, body.pivot)]
+        keys = lookup_keys(kind, node, bound, crisp, body.pivot)
+        joined = tuple(dict.fromkeys(p.test for p in keys if p.test is not None and p.exact))
+        for t in joined:
+            tests.remove(t)
+        bound |= _gen_vars(kind, node)
+        ops.append(Op(kind, node, joined, keys))
         flush()
     for t in tests:  # variables never bound: the test fails at run time
         ops.append(Op("test", t))
@@ -205,97 +395,187 @@ def order_ops(body: Body, inputs: tuple[str, ...], delta_at: int | None = None) 
     return ops
 
 
+# ----------------------------------------------------------------------------- plans
+
+
+class Plan:
+    """A compiled body: ``run(inputs)`` enumerates solutions into the finish step.
+
+    ``slots``, ``axes`` and ``axis_labels`` are fixed for the plan's life; ``ops``, ``entry``,
+    ``percept_slots`` (the percept each pattern matched, in ``ops`` order) and ``counts`` describe
+    the build that ran last. ``sequence`` (indexes into :func:`sources`) forces one order, e.g.
+    an explanation replaying the order inference used.
+    """
+
+    def __init__(self, body: Body, inputs: tuple[str, ...], ctx: Context, finish: Callable,
+                 continuous: Callable[[str], bool], delta_at: int | None, probe: bool,
+                 extra_vars: tuple[str, ...], sequence: list[int] | None) -> None:
+        self.body = body
+        self.inputs = tuple(inputs)
+        self.ctx = ctx
+        self.continuous = continuous
+        self.delta_at = delta_at
+        self.probe = probe
+        self.sequence = sequence
+        self.gens = _generators(body, delta_at)
+        slots: dict[str, int] = {}
+        for name in inputs:
+            slots.setdefault(name, len(slots))
+        for kind, node in self.gens:
+            for t in (_pattern_terms(node) if kind == "percept" else node.args):
+                if isinstance(t, Var):
+                    slots.setdefault(t.name, len(slots))
+        for r in sorted((r for r in body.relations if isinstance(r, Negation)), key=str):
+            for t in r.literal.args:
+                if isinstance(t, Var):
+                    slots.setdefault(t.name, len(slots))
+        for t in sorted(body.tests, key=str):
+            for v in expr_vars(t):
+                slots.setdefault(v.name, len(slots))
+        for name in extra_vars:
+            slots.setdefault(name, len(slots))
+        # One slot per percept pattern (after every variable) holds the percept it matched, so that
+        # two patterns of one clause never match the same percept and explanations can show it.
+        self.pattern_slot: dict[int, int] = {}
+        for i, (kind, _node) in enumerate(self.gens):
+            if kind == "percept":
+                self.pattern_slot[i] = len(slots)
+                slots[f"#p{len(self.pattern_slot) - 1}"] = len(slots)
+        self.slots = slots
+        # Axes: one fixed position per axis-producing condition, in canonical order.
+        producers: list[tuple[tuple, Any]] = []
+        for t in body.tests:
+            if _is_graded(t, body.pivot):
+                producers.append((canonical_key(t), t))
+        for r in body.relations:
+            if continuous(_lit(r).pred):
+                producers.append((canonical_key(r), r))
+        producers.sort(key=lambda x: x[0])
+        self.axis_labels = [str(node) for _, node in producers]
+        self._axis_nodes = [node for _, node in producers]
+        self.axes: list = [1.0] * len(producers)
+        groups: dict[Any, list[int]] = {}
+        for k, node in enumerate(self._axis_nodes):
+            pivots = _names(node) & body.pivot if not isinstance(node, (Literal, Negation)) else set()
+            groups.setdefault(("pivot", pivots.pop()) if len(pivots) == 1 else k, []).append(k)
+        self.axis_groups = [tuple(g) for g in groups.values()]
+        self.merge = axis_merger(self.axis_groups)
+        self.tail = finish(self)
+        self._builds: dict = {}
+        self._sig = None
+        self.ops: list[Op] = []
+        self.entry: Callable | None = None
+        self.sequence_used: list[int] = []
+        self.percept_slots: list[int] = []
+        self.counts: list[int] | None = None
+
+    def _signature(self) -> tuple:
+        ctx = self.ctx
+        out = []
+        for kind, node in self.gens:
+            if kind == "percept":
+                n = len(ctx.percepts.by_type.get(node.type, ())) if ctx.percepts is not None else 0
+            elif kind == "delta":
+                r = ctx.delta.get(node.pred)
+                n = len(r.facts) if r is not None else 0
+            else:
+                r = ctx.relations.get(node.pred)
+                n = len(r.facts) if r is not None else 0
+            out.append((n.bit_length() + 2) // 3)
+        return tuple(out)
+
+    def prepare(self) -> None:
+        """Choose (or fetch) the build for the current sizes; ``run`` does this itself."""
+        sig = self._signature() if self.sequence is None else ()
+        if sig == self._sig:
+            return
+        build = self._builds.get(sig)
+        if build is None:
+            if self.sequence is not None:
+                sequence = self.sequence
+            else:
+                sequence = choose_order(self.body, self.inputs, [_class_size(c) for c in sig], self.delta_at)
+            build = self._builds[sig] = self._build(sequence)
+        self._sig = sig
+        self.sequence_used, self.ops, self.entry, self.percept_slots, self.counts = build
+
+    def run(self, inputs=()) -> None:
+        self.prepare()
+        env = [UNBOUND] * len(self.slots)
+        for name, value in zip(self.inputs, inputs):
+            env[self.slots[name]] = value
+        self.entry(env)
+
+    def axis_values(self, pushed) -> list:
+        """The clause's axes from the degrees its steps wrote (see the module docstring)."""
+        return self.merge(pushed) if self.merge is not None else list(pushed)
+
+    def describe(self) -> list[str]:
+        """The build that ran last, one line per step (see :meth:`Op.describe`)."""
+        return [op.describe() for op in self.ops]
+
+    def _build(self, sequence: list[int]):
+        body, slots, ctx, continuous = self.body, self.slots, self.ctx, self.continuous
+        ops = order_ops(body, self.inputs, self.delta_at, sequence)
+        bound_before: list[set[str]] = []
+        bound = set(self.inputs)
+        gen_index: list[int | None] = []
+        seq_iter = iter(sequence)
+        for op in ops:
+            bound_before.append(set(bound))
+            if op.kind in ("percept", "relation", "delta"):
+                gen_index.append(next(seq_iter))
+                bound |= _gen_vars(op.kind, op.node)
+            else:
+                gen_index.append(None)
+        # Axis positions: equal conditions take consecutive positions in join order.
+        free = {}
+        for k, node in enumerate(self._axis_nodes):
+            free.setdefault(canonical_key(node), []).append(k)
+        axis_of: dict[int, int] = {}
+        for i, op in enumerate(ops):
+            producing = op.kind == "graded" or (op.kind in ("relation", "delta", "negation") and
+                                                continuous(_lit(op.node).pred))
+            if producing:
+                axis_of[i] = free[canonical_key(op.node)].pop(0)
+        percept_slots = [self.pattern_slot[gen_index[i]] for i, op in enumerate(ops) if op.kind == "percept"]
+        counts = [0] * (len(ops) + 1) if self.probe else None
+        step = self.tail
+        if counts is not None:
+            step = _counted(step, counts, len(ops))
+        axes = self.axes
+        for i in range(len(ops) - 1, -1, -1):
+            op = ops[i]
+            before = bound_before[i]
+            if op.kind == "percept":
+                mine = self.pattern_slot[gen_index[i]]
+                earlier = [self.pattern_slot[gen_index[j]] for j in range(i)
+                           if ops[j].kind == "percept" and ops[j].node.type == op.node.type]
+                step = _percept_step(op, before, slots, mine, earlier, ctx, step)
+            elif op.kind in ("relation", "delta"):
+                step = _relation_step(op, before, slots, ctx, axis_of.get(i), axes, step)
+            elif op.kind == "negation":
+                step = _negation_step(op.node, before, slots, ctx, axis_of.get(i), axes, step)
+            elif op.kind == "graded":
+                step = _graded_step(op.node, body.pivot, body.tolerance, slots, axis_of[i], axes, step)
+            else:
+                step = _test_step(op.node, slots, step)
+            if counts is not None:
+                step = _counted(step, counts, i)
+        return list(sequence), ops, step, percept_slots, counts
+
+
 def compile_plan(body: Body, inputs: tuple[str, ...], ctx: Context, finish: Callable,
                  continuous: Callable[[str], bool] = lambda pred: False, delta_at: int | None = None,
-                 probe: bool = False, extra_vars: tuple[str, ...] = ()) -> Plan:
+                 probe: bool = False, extra_vars: tuple[str, ...] = (), sequence: list[int] | None = None) -> Plan:
     """Compile ``body`` into a :class:`Plan`; ``finish(plan)`` returns the final step ``f(env)``.
 
     ``continuous(pred)`` says whether beliefs of ``pred`` carry graded degrees (an axis).
     ``extra_vars`` get slots even if the body never binds them (for heads and actions).
     ``probe`` counts how many candidates pass each step (for why-not explanations).
+    ``sequence`` fixes the generator order (indexes into :func:`sources`) instead of planning.
     """
-    ops = order_ops(body, inputs, delta_at)
-    slots: dict[str, int] = {}
-    for name in inputs:
-        slots.setdefault(name, len(slots))
-    for op in ops:
-        if op.kind == "percept":
-            for v in _pattern_terms(op.node):
-                if isinstance(v, Var):
-                    slots.setdefault(v.name, len(slots))
-        elif op.kind in ("relation", "delta", "negation"):
-            for v in _lit(op.node).args:
-                if isinstance(v, Var):
-                    slots.setdefault(v.name, len(slots))
-        else:
-            for v in expr_vars(op.node):
-                slots.setdefault(v.name, len(slots))
-    for name in extra_vars:
-        slots.setdefault(name, len(slots))
-    # One slot per percept pattern (after every variable) holds the percept it matched, so that
-    # two patterns of one clause never match the same percept and explanations can show it.
-    base = len(slots)
-    percept_slots = [base + i for i in range(sum(op.kind == "percept" for op in ops))]
-    for i, slot in enumerate(percept_slots):
-        slots[f"#p{i}"] = slot
-    axes: list = []
-    plan = Plan(slots, tuple(inputs), ops, [], axes, percept_slots)
-    plan.counts = [0] * (len(ops) + 1) if probe else None
-
-    # Which slots are bound before each op (compile-time knowledge drives every step's shape).
-    bound_before: list[set[str]] = []
-    bound = set(inputs)
-    for op in ops:
-        bound_before.append(set(bound))
-        if op.kind == "percept":
-            bound |= _term_vars(_pattern_terms(op.node))
-        elif op.kind in ("relation", "delta"):
-            bound |= _term_vars(op.node.args)
-
-    labels: list[str] = []
-    groups: dict[Any, list[int]] = {}
-    for op in ops:
-        if op.kind == "graded":
-            pivots = {v.name for v in expr_vars(op.node)} & body.pivot
-            key = ("pivot", pivots.pop()) if len(pivots) == 1 else len(labels)
-        elif op.kind in ("relation", "delta", "negation") and continuous(_lit(op.node).pred):
-            key = len(labels)
-        else:
-            continue
-        groups.setdefault(key, []).append(len(labels))
-        labels.append(str(op.node))
-    plan.axis_labels = labels
-    plan.axis_groups = [tuple(g) for g in groups.values()]
-    plan.merge = axis_merger(plan.axis_groups)
-
-    step = finish(plan)
-    if probe:
-        step = _counted(step, plan.counts, len(ops))
-    # Build from the last op backwards; percept slots are numbered in op order.
-    pslot_of = {}
-    k = 0
-    for i, op in enumerate(ops):
-        if op.kind == "percept":
-            pslot_of[i] = percept_slots[k]
-            k += 1
-    for i in range(len(ops) - 1, -1, -1):
-        op = ops[i]
-        before = bound_before[i]
-        if op.kind == "percept":
-            earlier = [pslot_of[j] for j in range(i) if ops[j].kind == "percept" and ops[j].node.type == op.node.type]
-            step = _percept_step(op, before, slots, pslot_of[i], earlier, ctx, step)
-        elif op.kind in ("relation", "delta"):
-            step = _relation_step(op, before, slots, ctx, continuous(op.node.pred), axes, step)
-        elif op.kind == "negation":
-            step = _negation_step(op.node, before, slots, ctx, continuous(op.node.pred), axes, step)
-        elif op.kind == "graded":
-            step = _graded_step(op.node, body.pivot, body.tolerance, slots, axes, step)
-        else:
-            step = _test_step(op.node, slots, step)
-        if probe:
-            step = _counted(step, plan.counts, i)
-    plan.entry = step
-    return plan
+    return Plan(body, inputs, ctx, finish, continuous, delta_at, probe, extra_vars, sequence)
 
 
 def _counted(step, counts, k):
@@ -305,82 +585,110 @@ def _counted(step, counts, k):
     return counted
 
 
-def _key_fn(parts: list):
-    """A closure building a hash key from (kind, x) parts: ("c", value) or ("s", slot)."""
-    if len(parts) == 1:
-        kind, x = parts[0]
-        if kind == "c":
-            return lambda env: x
-        return lambda env: env[x]
-    getters = [(lambda env, x=x: x) if kind == "c" else (lambda env, x=x: env[x]) for kind, x in parts]
-    return lambda env: tuple(g(env) for g in getters)
+def _getter(part: KeyPart, slots):
+    """``f(env) -> value`` for one key part (EvalFailure when it cannot be computed)."""
+    expr = part.expr
+    if isinstance(expr, Const):
+        value = const_value(expr)
+        return lambda env: value
+    if isinstance(expr, Var):
+        s = slots[expr.name]
+        return lambda env: env[s]
+    return compile_expr(expr, slots)
+
+
+def _key_builder(parts: list[KeyPart], slots):
+    """``f(env) -> key`` (a value for one part, a tuple for several); raises EvalFailure or
+    returns _MISSING when a part's value cannot be a key (a non-number for ``=``, a non-integer
+    for a solved part)."""
+    getters = [_getter(p, slots) for p in parts]
+    checks = [(k, p.exact) for k, p in enumerate(parts) if p.numeric or not p.exact]
+    plain = [isinstance(p.expr, (Const, Var)) for p in parts]
+    if len(parts) == 1 and not checks and plain[0]:
+        return getters[0]
+    if not checks and all(plain):
+        if len(parts) == 2:
+            g0, g1 = getters
+            return lambda env: (g0(env), g1(env))
+        return lambda env: tuple([g(env) for g in getters])
+    single = len(parts) == 1
+
+    def key(env):
+        values = [g(env) for g in getters]
+        for k, exact in checks:
+            v = values[k]
+            if exact:
+                if type(v) is not int and type(v) is not float or v != v:
+                    return _MISSING
+            elif type(v) is not int:
+                return _MISSING
+        return values[0] if single else tuple(values)
+    return key
 
 
 def _percept_step(op: Op, bound: set[str], slots, pslot: int, earlier: list[int], ctx: Context, nxt):
     pattern: PerceptPattern = op.node
     type_ = pattern.type
-    key_attr = None
-    key_fn = None
-    numeric_key = False
-    const_checks: list[tuple[str, Any]] = []
+    parts = list(op.keys)
+    exact_parts = [p for p in parts if p.exact]
+    inexact = len(exact_parts) != len(parts)
+    key_attrs = tuple(p.at for p in parts)
+    key_fn = _key_builder(parts, slots) if parts else None
+    fallback_attrs = tuple(p.at for p in exact_parts)
+    fallback_fn = _key_builder(exact_parts, slots) if exact_parts else None
+    solved_attrs = frozenset(p.at for p in parts if not p.exact)
     raw_checks: list[tuple[str, Any]] = []
-    bound_checks: list[tuple[str, int]] = []
     binds: list[tuple[str, int]] = []
     post_checks: list[tuple[str, int]] = []
     name_const = _MISSING
-    name_slot = None
     name_bind = None
-    seen: set[str] = set()
-    if op.joined_tests:
-        _test, (attr, expr) = op.joined_tests
-        key_attr, key_fn, numeric_key = attr, compile_expr(expr, slots), True
-
+    seen: set[str] = set(bound)
+    keyed = {p.at for p in parts}
     name = pattern.name
     if isinstance(name, Const):
-        if key_fn is None and not name.is_string:
-            key_attr, key_fn = NAME, _key_fn([("c", const_value(name))])
-        else:
-            name_const = const_value(name) if not name.is_string else name.value.lower()
-    elif isinstance(name, Var):
-        if name.name in bound:
-            if key_fn is None:
-                key_attr, key_fn = NAME, _key_fn([("s", slots[name.name])])
-            else:
-                name_slot = slots[name.name]
-        else:
-            name_bind = slots[name.name]
-            seen.add(name.name)
+        if NAME not in keyed:
+            name_const = name.value.lower() if name.is_string else const_value(name)
+    elif isinstance(name, Var) and name.name not in seen:
+        name_bind = slots[name.name]
+        seen.add(name.name)
     for attr, value in pattern.attrs:
         if isinstance(value, Const):
             if value.is_string:
                 raw_checks.append((attr, value.value))
-            elif key_fn is None:
-                key_attr, key_fn = attr, _key_fn([("c", const_value(value))])
-            else:
-                const_checks.append((attr, const_value(value)))
-        elif value.name in bound:
-            if key_fn is None:
-                key_attr, key_fn = attr, _key_fn([("s", slots[value.name])])
-            else:
-                bound_checks.append((attr, slots[value.name]))
         elif value.name in seen:
-            post_checks.append((attr, slots[value.name]))
+            if attr not in keyed:
+                post_checks.append((attr, slots[value.name]))
         else:
             binds.append((attr, slots[value.name]))
             seen.add(value.name)
+    percepts_of = ctx  # read .percepts at run time: it changes every cycle
+
+    def candidates_for(env):
+        index = percepts_of.percepts
+        if key_fn is None:
+            return index.by_type.get(type_, ())
+        try:
+            key = key_fn(env)
+        except EvalFailure:
+            return ()
+        if key is not _MISSING:
+            if not inexact:
+                return index.lookup(type_, key_attrs, key)
+            if index.integral(type_, solved_attrs):
+                return index.lookup(type_, key_attrs, key)
+        if not inexact:
+            return ()
+        # A solved key that is not exact here: the exact keys only (its test still filters).
+        if fallback_fn is None:
+            return index.by_type.get(type_, ())
+        try:
+            key = fallback_fn(env)
+        except EvalFailure:
+            return ()
+        return () if key is _MISSING else index.lookup(type_, fallback_attrs, key)
 
     def step(env):
-        if key_fn is not None:
-            try:
-                key = key_fn(env)
-            except EvalFailure:
-                return
-            if numeric_key and type(key) is not int and type(key) is not float:
-                return
-            candidates = ctx.percepts.lookup(type_, key_attr, key)
-        else:
-            candidates = ctx.percepts.by_type.get(type_, ())
-        for p in candidates:
+        for p in candidates_for(env):
             if earlier:
                 clash = False
                 for s in earlier:
@@ -390,22 +698,10 @@ def _percept_step(op: Op, bound: set[str], slots, pslot: int, earlier: list[int]
                 if clash:
                     continue
             attrs = p.attrs
-            ok = True
             try:
-                for a, v in const_checks:
-                    if attrs[a] != v:
-                        ok = False
-                        break
-                if not ok:
-                    continue
-                for a, s in bound_checks:
-                    if attrs[a] != env[s]:
-                        ok = False
-                        break
-                if not ok:
-                    continue
                 if raw_checks:
                     raw = p.raw
+                    ok = True
                     for a, v in raw_checks:
                         if raw[a] != v:
                             ok = False
@@ -414,21 +710,97 @@ def _percept_step(op: Op, bound: set[str], slots, pslot: int, earlier: list[int]
                         continue
                 if name_const is not _MISSING and p.name != name_const:
                     continue
-                if name_slot is not None and p.name != env[name_slot]:
-                    continue
                 for a, s in binds:
                     env[s] = attrs[a]
-                for a, s in post_checks:
-                    if attrs[a] != env[s]:
-                        ok = False
-                        break
-                if not ok:
-                    continue
+                if post_checks:
+                    ok = True
+                    for a, s in post_checks:
+                        if attrs[a] != env[s]:
+                            ok = False
+                            break
+                    if not ok:
+                        continue
             except KeyError:  # the percept lacks an attribute the pattern names: no match
                 continue
             if name_bind is not None:
                 env[name_bind] = p.name
             env[pslot] = p
+            nxt(env)
+    return step
+
+
+def _relation_step(op: Op, bound: set[str], slots, ctx: Context, axis: int | None, axes: list, nxt):
+    literal: Literal = op.node
+    pred = literal.pred
+    parts = sorted(op.keys, key=lambda p: p.at)
+    positions = tuple(p.at for p in parts)
+    keyed = set(positions)
+    binds: list[tuple[int, int]] = []
+    repeats: list[tuple[int, int]] = []
+    seen: set[str] = set(bound)
+    for i, term in enumerate(literal.args):
+        if isinstance(term, Const):
+            continue
+        if term.name in seen:
+            if i not in keyed:
+                repeats.append((i, slots[term.name]))
+        else:
+            binds.append((i, slots[term.name]))
+            seen.add(term.name)
+    # A bound variable in the pattern is keyed; its first occurrence binds nothing.
+    source = ctx.delta_relation if op.kind == "delta" else ctx.relation
+    key_fn = _key_builder(parts, slots) if parts else None
+    graded = axis is not None
+
+    if len(keyed) == len(literal.args):
+        single = len(positions) == 1
+        if key_fn is None:  # a literal with no arguments
+            key_fn = lambda env: ()  # noqa: E731
+        binds_after = binds  # variables keyed by a test still need binding
+
+        def fully_bound(env):
+            try:
+                key = key_fn(env)
+            except EvalFailure:
+                return
+            if key is _MISSING:
+                return
+            degree = source(pred).facts.get((key,) if single else key)
+            if degree is None:
+                return
+            for i, s in binds_after:  # positions are 0..n-1 here, so the key holds argument i at i
+                env[s] = key if single else key[i]
+            if graded:
+                axes[axis] = degree
+            nxt(env)
+        return fully_bound
+
+    def step(env):
+        rel = source(pred)
+        if key_fn is not None:
+            try:
+                key = key_fn(env)
+            except EvalFailure:
+                return
+            if key is _MISSING:
+                return
+            candidates = rel.lookup(positions, key)
+        else:
+            candidates = list(rel.facts)
+        facts = rel.facts
+        for args in candidates:
+            for i, s in binds:
+                env[s] = args[i]
+            if repeats:
+                ok = True
+                for i, s in repeats:
+                    if args[i] != env[s]:
+                        ok = False
+                        break
+                if not ok:
+                    continue
+            if graded:
+                axes[axis] = facts[args]
             nxt(env)
     return step
 
@@ -455,56 +827,18 @@ def _arg_parts(literal: Literal, bound: set[str], slots):
     return tuple(positions), parts, binds, repeats
 
 
-def _relation_step(op: Op, bound: set[str], slots, ctx: Context, graded: bool, axes: list, nxt):
-    literal: Literal = op.node
-    pred = literal.pred
-    positions, parts, binds, repeats = _arg_parts(literal, bound, slots)
-    source = ctx.delta_relation if op.kind == "delta" else ctx.relation
-    key_fn = _key_fn(parts) if parts else None
-
-    if len(positions) == len(literal.args):
-        single = len(positions) == 1
-        if key_fn is None:  # a literal with no arguments
-            key_fn = lambda env: ()  # noqa: E731
-
-        def fully_bound(env):
-            key = key_fn(env)
-            degree = source(pred).facts.get((key,) if single else key)
-            if degree is None:
-                return
-            if graded:
-                axes.append(degree)
-                nxt(env)
-                axes.pop()
-            else:
-                nxt(env)
-        return fully_bound
-
-    def step(env):
-        rel = source(pred)
-        candidates = rel.lookup(positions, key_fn(env)) if key_fn is not None else list(rel.facts)
-        facts = rel.facts
-        for args in candidates:
-            for i, s in binds:
-                env[s] = args[i]
-            if repeats:
-                ok = True
-                for i, s in repeats:
-                    if args[i] != env[s]:
-                        ok = False
-                        break
-                if not ok:
-                    continue
-            if graded:
-                axes.append(facts[args])
-                nxt(env)
-                axes.pop()
-            else:
-                nxt(env)
-    return step
+def _key_fn(parts: list):
+    """A closure building a hash key from (kind, x) parts: ("c", value) or ("s", slot)."""
+    if len(parts) == 1:
+        kind, x = parts[0]
+        if kind == "c":
+            return lambda env: x
+        return lambda env: env[x]
+    getters = [(lambda env, x=x: x) if kind == "c" else (lambda env, x=x: env[x]) for kind, x in parts]
+    return lambda env: tuple(g(env) for g in getters)
 
 
-def _negation_step(neg: Negation, bound: set[str], slots, ctx: Context, graded: bool, axes: list, nxt):
+def _negation_step(neg: Negation, bound: set[str], slots, ctx: Context, axis: int | None, axes: list, nxt):
     literal = neg.literal
     pred = literal.pred
     positions, parts, _binds, repeats = _arg_parts(literal, bound, slots)
@@ -517,6 +851,7 @@ def _negation_step(neg: Negation, bound: set[str], slots, ctx: Context, graded: 
     key_fn = _key_fn(parts) if parts else None
     full = len(positions) == len(literal.args)
     single = len(positions) == 1
+    graded = axis is not None
 
     def matches(env):
         rel = ctx.relation(pred)
@@ -543,9 +878,8 @@ def _negation_step(neg: Negation, bound: set[str], slots, ctx: Context, graded: 
         degree = 1.0 - (max(found) if found else 0.0)
         if degree <= 0.0:
             return
-        axes.append(degree)
+        axes[axis] = degree
         nxt(env)
-        axes.pop()
     return graded_step
 
 
@@ -562,7 +896,7 @@ def _test_step(test: Expr, slots, nxt):
     return step
 
 
-def _graded_step(test: Call, pivot: frozenset[str], tolerance: float, slots, axes: list, nxt):
+def _graded_step(test: Call, pivot: frozenset[str], tolerance: float, slots, axis: int, axes: list, nxt):
     op = test.fn
     left, right = test.args[0], test.args[-1]
     if len(test.args) != 2:
@@ -574,9 +908,8 @@ def _graded_step(test: Call, pivot: frozenset[str], tolerance: float, slots, axe
                 degree = min(f(env) for f in inner)
             except EvalFailure:
                 return
-            axes.append(degree)
+            axes[axis] = degree
             nxt(env)
-            axes.pop()
         return chain
     pair = _graded_pair(op, left, right, pivot, tolerance, slots)
 
@@ -585,15 +918,14 @@ def _graded_step(test: Call, pivot: frozenset[str], tolerance: float, slots, axe
             degree = pair(env)
         except EvalFailure:
             return
-        axes.append(degree)
+        axes[axis] = degree
         nxt(env)
-        axes.pop()
     return step
 
 
 def _graded_pair(op: str, a: Expr, b: Expr, pivot, tolerance, slots):
     """``f(env) -> degree`` for ``(op a b)`` with the pivot on the side that mentions it."""
-    if {v.name for v in expr_vars(a)} & pivot:
+    if _names(a) & pivot:
         fx, fc, use = compile_expr(a, slots), compile_expr(b, slots), op
     else:
         fx, fc, use = compile_expr(b, slots), compile_expr(a, slots), MIRROR[op]

@@ -1,9 +1,10 @@
 """Working memories for one inference: percepts indexed for joins, and beliefs by predicate.
 
 Contract: a :class:`PerceptIndex` holds one cycle's observed percepts by type, plus the hash
-indexes the compiled plans look up (built on first use each cycle) (by ``(type, attribute)``, with ``NAME`` for the percept's
-name). A :class:`Relation` holds the beliefs of one predicate as ``{args: degree}`` plus hash
-indexes on the argument positions the plans join on; adding keeps the highest degree.
+indexes the compiled plans look up (built on first use each cycle), by ``(type, attributes)``
+with ``NAME`` for the percept's name, on one attribute or several at once (composite keys). A
+:class:`Relation` holds the beliefs of one predicate as ``{args: degree}`` plus hash indexes on
+the argument positions the plans join on (one or several); adding keeps the highest degree.
 """
 
 from __future__ import annotations
@@ -14,9 +15,9 @@ NAME = "#name"  # the index key for a percept's name
 
 
 class PerceptIndex:
-    """Percepts of one cycle, by type and by the (type, attribute) pairs plans look up."""
+    """Percepts of one cycle, by type and by the (type, attributes) keys plans look up."""
 
-    __slots__ = ("percepts", "by_type", "by_attr")
+    __slots__ = ("percepts", "by_type", "by_attr", "_integral")
 
     def __init__(self, observed: list) -> None:
         self.percepts = observed
@@ -24,30 +25,57 @@ class PerceptIndex:
         for p in observed:
             by_type.setdefault(p.type, []).append(p)
         self.by_type = by_type
-        self.by_attr: dict[tuple[str, str], dict] = {}
+        self.by_attr: dict[tuple, dict] = {}
+        self._integral: dict[tuple, bool] = {}
 
-    def lookup(self, type_: str, attr: str, key) -> list:
-        """Percepts of ``type_`` whose ``attr`` (or name, for ``NAME``) equals ``key``; indexes lazily."""
-        index = self.by_attr.get((type_, attr))
+    def lookup(self, type_: str, attrs: tuple[str, ...], key) -> list:
+        """Percepts of ``type_`` whose ``attrs`` (``NAME`` for the name) equal ``key`` -- a value
+        for one attribute, a tuple for several; the index is built on first use each cycle."""
+        index = self.by_attr.get((type_, attrs))
         if index is None:
-            index = self._build(type_, attr)
+            index = self._build(type_, attrs)
         return index.get(key, _EMPTY)
 
-    def _build(self, type_: str, attr: str) -> dict:
+    def integral(self, type_: str, attrs: frozenset) -> bool:
+        """True when no percept of ``type_`` has a non-integer number at one of ``attrs``
+        (solved arithmetic keys are exact only then)."""
+        known = self._integral.get((type_, attrs))
+        if known is None:
+            known = True
+            for p in self.by_type.get(type_, ()):
+                values = p.attrs
+                for a in attrs:
+                    v = values.get(a)
+                    if type(v) is float or (v is not None and type(v) is not int and type(v) is not str):
+                        known = False
+                        break
+                if not known:
+                    break
+            self._integral[(type_, attrs)] = known
+        return known
+
+    def _build(self, type_: str, attrs: tuple[str, ...]) -> dict:
         index: dict = {}
+        single = len(attrs) == 1
         for p in self.by_type.get(type_, ()):
-            if attr == NAME:
-                key = p.name
+            values = p.attrs
+            parts = []
+            for attr in attrs:
+                if attr == NAME:
+                    parts.append(p.name)
+                else:
+                    v = values.get(attr, _MISSING)
+                    if v is _MISSING:
+                        break
+                    parts.append(v)
             else:
-                key = p.attrs.get(attr, _MISSING)
-                if key is _MISSING:
-                    continue
-            bucket = index.get(key)
-            if bucket is None:
-                index[key] = [p]
-            else:
-                bucket.append(p)
-        self.by_attr[(type_, attr)] = index
+                key = parts[0] if single else tuple(parts)
+                bucket = index.get(key)
+                if bucket is None:
+                    index[key] = [p]
+                else:
+                    bucket.append(p)
+        self.by_attr[(type_, attrs)] = index
         return index
 
 

@@ -219,7 +219,9 @@ def test_whynot_shows_the_values_a_failed_test_saw_and_graded_distances(tmp_path
         ((calm ?self) :percepts ((self ?self level ?level)) :tests ((<= ?level 2)) :pivot (?level) :tolerance 5))""")
     session.handle(":step")
     normal = session.handle(":whynot (normal me)").splitlines()
-    assert normal[1].endswith("first failed test (equal ?status normal)")
+    # the equality test is the lookup key of the pattern (with the head's ?self), so the lookup failed
+    assert normal[1].endswith("first failed percept (self ?self status ?status) looked up by name=?self, "
+                              "status=normal (the key of (equal ?status normal))")
     assert normal[2] == "    it saw ?status = emergency"                # calm.toml: status emergency
     calm = session.handle(":whynot (calm me)").splitlines()
     # level 8 against (<= ?level 2), tolerance 5: 1 - 6/5 < 0, so degree 0, not above the threshold 0

@@ -40,7 +40,10 @@ def test_derivations_name_the_percept_patterns_and_their_attributes(agent):
 
 def test_why_not_shows_the_values_a_failed_test_saw(agent):
     clause = agent.why_not("(red ?c)")["clauses"][0]
-    assert clause["failed"] == {"kind": "test", "condition": "(equal ?k red)"}
+    # (equal ?k red) is the lookup key of the only pattern, so the lookup is what failed
+    assert clause["failed"] == {"kind": "percept", "condition": "(car ?c colour ?k)", "keys": ["colour=red"],
+                                "tests": ["(equal ?k red)"]}
+    assert clause["plan"] == ["lookup (car ?c colour ?k) by colour=red"]
     assert sorted(clause["saw"], key=str) == [{"?k": "blue"}, {"?k": "green"}]
     only_k = agent.why_not("(red k)")["clauses"][0]                  # the head's constant narrows them
     assert only_k["saw"] == [{"?k": "blue"}]
