@@ -105,12 +105,15 @@ def _axes(plan, pushed, clause: ConceptClause, detail=None) -> list[dict]:
     ``detail(label, degree)`` gives the dict shown for one test or relation."""
     detail = detail or (lambda label, degree: {"axis": label, "degree": degree})
     pivots = [v.name for v in clause.pivot]
+    # The plan keeps axes in a canonical order; people read them in the order the clause writes them.
+    written = {str(c): k for k, c in reversed(list(enumerate((*clause.tests, *clause.relations))))}
+    at = [written.get(label, len(written)) for label in plan.axis_labels]
     out = []
-    for group in plan.axis_groups:
+    for group in sorted(plan.axis_groups, key=lambda g: min(at[i] for i in g)):
         if len(group) == 1:
             out.append(detail(plan.axis_labels[group[0]], pushed[group[0]]))
             continue
-        parts = [detail(plan.axis_labels[i], pushed[i]) for i in group]
+        parts = [detail(plan.axis_labels[i], pushed[i]) for i in sorted(group, key=lambda i: at[i])]
         first = plan.axis_labels[group[0]]
         pivot = next((p for p in pivots if p in first.replace("(", " ").replace(")", " ").split()), "?")
         out.append({"axis": f"{pivot}: " + " ".join(p["axis"] for p in parts), "pivot": pivot,
