@@ -28,6 +28,12 @@ from .values import bind_terms, format_literal, observe, sort_key
 REQUIRED = ("percepts", "actions", "execute", "advance")
 
 
+def _term(value):
+    """A goal argument as an IR term (a goal's unbound ``"?x"`` stays a variable)."""
+    from ..lang.ir import Const, Var
+    return Var(value) if isinstance(value, str) and value.startswith("?") else Const(value)
+
+
 def infer(program: Program, percepts: Iterable, combiner: str | None = None,
           tolerance: float | None = None) -> list[Belief]:
     """Beliefs for one set of percepts, sorted by predicate (program order) then arguments."""
@@ -44,7 +50,8 @@ class Agent:
 
     def __init__(self, program: Program, environment: Any, *, combiner: str | None = None,
                  tolerance: float | None = None, record_beliefs: bool = False, record_world: bool = False,
-                 record_percepts: bool = False) -> None:
+                 record_percepts: bool = False, solve: bool = False, problems: Iterable = (),
+                 solver_options: dict | None = None) -> None:
         missing = [m for m in REQUIRED if not callable(getattr(environment, m, None))]
         if missing:
             raise TypeError("an environment needs the methods percepts(), actions(), execute(name, args) and "
@@ -67,6 +74,13 @@ class Agent:
         self.last_record: CycleRecord | None = None
         self._order = _pred_order(program)
         self.phase_seconds = {"perception": 0.0, "inference": 0.0, "goals": 0.0, "skills": 0.0, "recording": 0.0}
+        self.solver = None
+        self._posed: set[tuple] = set()  # goals at an impasse already given to the solver
+        if solve:
+            from .solver import Solver
+            self.solver = Solver(program, self.skills, **(solver_options or {}))
+            for problem in (*getattr(program, "problems", ()), *problems):
+                self.solver.pose(problem)
 
     # ---------------------------------------------------------------- the cycle
 
@@ -93,7 +107,7 @@ class Agent:
         used: set[str] = set()
         previous_paths = self.paths
         self.paths = {}
-        actions, paths, impasses = [], [], []
+        actions, paths, impasses, impasse_keys = [], [], [], []
         for goal in goals:
             if goal.satisfied:
                 continue
@@ -104,6 +118,7 @@ class Agent:
             path = self.skills.path_for(goal.key, previous.steps if previous is not None else None)
             if path is None:
                 impasses.append(goal.text)
+                impasse_keys.append(goal)
                 continue
             needed: set[str] = set()
             for name, _args in path.actions:
@@ -122,6 +137,9 @@ class Agent:
             used |= needed
             for name, args in path.actions:
                 actions.append({"action": name, "args": list(args), "goal": goal.text})
+        solver_step = None
+        if self.solver is not None:
+            solver_step = self._solve(goals, impasse_keys, resources, used, actions)
         for act in actions:
             env.execute(act["action"], tuple(act["args"]))
         t4 = perf_counter()
@@ -129,6 +147,7 @@ class Agent:
         env.advance()
         t5 = perf_counter()
         record = CycleRecord(cycle, [g.as_dict() for g in listed], actions, paths, impasses, self._events())
+        record.solver = solver_step
         if self.record_beliefs:
             record.beliefs = [{"literal": format_literal(b.literal), "degree": b.degree} for b in self.beliefs]
         if self.record_percepts:
@@ -152,6 +171,38 @@ class Agent:
             if until is not None and until(self):
                 break
         return records
+
+    def _solve(self, goals: list[Goal], impasse_keys: list[Goal], resources: dict, used: set, actions: list):
+        """One problem-solving step: pose a goal at a (real) impasse, then let the solver act.
+
+        The solver's actions are executed after the goals' own, when their resources are free.
+        """
+        solver = self.solver
+        if solver.current is not None and solver.current.source.startswith("goal "):
+            if not any(f"goal {g.text}" == solver.current.source and not g.satisfied for g in goals):
+                solver.abandon(solver.current.source)
+        for goal in impasse_keys:
+            if goal.key not in self._posed:
+                self._posed.add(goal.key)
+                literal = Literal(goal.literal[0], tuple(_term(v) for v in goal.literal[1:]))
+                solver.pose([Negation(literal) if goal.negated else literal], source=f"goal {goal.text}")
+        if not solver.active:
+            return None
+        chosen, step = solver.step(self.relations, self.percepts, self.cycle)
+        needed: set[str] = set()
+        for name, _args in chosen:
+            if name not in resources:
+                raise RuntimeProblem(f"the environment offers no action `{name}` (chosen by the problem solver); "
+                                     f"it offers {', '.join(sorted(resources)) or 'none'}")
+            needed |= resources[name]
+        if needed & used:
+            step["events"].append("its actions wait: their resources are in use this cycle")
+            return step
+        used |= needed
+        focus = (step.get("choice") or {}).get("focus") or (step["stack"][-1].get("focus") if step["stack"] else None)
+        for name, args in chosen:
+            actions.append({"action": name, "args": list(args), "goal": f"solver: {focus}" if focus else "solver"})
+        return step
 
     def _resources(self) -> dict[str, frozenset[str]]:
         declared = self.environment.actions() or {}

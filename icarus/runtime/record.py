@@ -24,6 +24,7 @@ class CycleRecord:
     beliefs: list[dict] | None = None
     percepts: list[dict] | None = None
     world: Any = None
+    solver: dict | None = None  # the problem solver's step this cycle (docs/solving.md), when it took one
 
     def as_dict(self) -> dict:
         out: dict[str, Any] = {"type": "cycle", "cycle": self.cycle, "goals": self.goals, "actions": self.actions,
@@ -32,6 +33,8 @@ class CycleRecord:
             out["beliefs"] = self.beliefs
         if self.percepts is not None:
             out["percepts"] = self.percepts
+        if self.solver is not None:
+            out["solver"] = self.solver
         if self.world is not None:
             out["world"] = self.world
         return out

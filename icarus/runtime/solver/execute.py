@@ -1,0 +1,69 @@
+"""Executing the skill the solver chose: an *intention*, advanced one cycle at a time.
+
+Contract: :class:`Intention` ``(skills, knowledge, option)``; ``advance(relations)`` returns
+``("done", [])`` when the focus and what the skill achieves (an operator's ``:effects``, a
+teleoreactive clause's head) hold, ``("failed", reason)`` when it cannot go on, else
+``("running", actions)`` with this cycle's actions. The actions come from the ordinary skill
+runner (:meth:`~icarus.runtime.skills.SkillRunner.path_for`, the path kept from cycle to
+cycle, percepts re-read), so a chosen skill runs exactly as it would for a nominated goal. An
+operator's conditions are re-checked every cycle (a primitive aborts when they fail); a
+teleoreactive clause's when it is entered. A primitive repeats its action until its effects hold
+(durative skills); one whose actions leave the belief state unchanged for ``stall`` cycles fails.
+"""
+
+from __future__ import annotations
+
+from .knowledge import Knowledge, dialect_of
+from .match import goal_key, holds, state_key, substitute
+
+STALL_CYCLES = 3
+
+
+class Intention:
+    """One chosen skill instance being executed (see the module docstring)."""
+
+    def __init__(self, skills, knowledge: Knowledge, option, stall: int = STALL_CYCLES) -> None:
+        self.skills = skills
+        self.knowledge = knowledge
+        self.option = option
+        self.clause = knowledge.program.skills[option.clause]
+        self.operator = dialect_of(self.clause) == "operator"
+        head = self.knowledge.head(option.clause)
+        self.goal = goal_key(substitute(head, option.bindings))
+        self.stall = stall
+        from ..skills import PathStep
+        self.previous = [PathStep(self.goal, option.clause, dict(option.bindings))]
+        self.cycles = 0
+        self._last_state = None
+        self._still = 0
+
+    def _achieved(self, relations) -> bool:
+        b = self.option.bindings
+        if not holds(relations, self.option.focus, b):
+            return False
+        targets = self.knowledge.effects[self.option.clause] if self.operator else [self.knowledge.head(self.option.clause)]
+        return all(holds(relations, substitute(p, b), b) for p in targets)
+
+    def advance(self, relations):
+        if self._achieved(relations):
+            return "done", []
+        b = self.option.bindings
+        if self.operator or self.cycles == 0:
+            failed = [c for c in self.knowledge.conditions[self.option.clause] if not holds(relations, substitute(c, b))]
+            if failed:
+                from .match import text
+                return "failed", f"condition {text(substitute(failed[0], b))} no longer holds"
+        state = state_key(relations)
+        if self.cycles and state == self._last_state:
+            self._still += 1
+            if self._still >= self.stall:
+                return "failed", f"the world did not change in {self.stall} cycles"
+        else:
+            self._still = 0
+        self._last_state = state
+        path = self.skills.path_for(self.goal, self.previous)
+        if path is None or path.steps[0].clause != self.option.clause:
+            return "failed", "no executable path"
+        self.previous = path.steps
+        self.cycles += 1
+        return "running", list(path.actions)

@@ -1,0 +1,551 @@
+"""Means-ends problem solving interleaved with execution (problem-solving.md §2, docs/solving.md).
+
+Contract: :class:`Solver` ``(program, skills, **options)``. ``pose(goals, source)`` queues a
+problem (a conjunction of IR conditions or patterns); ``step(relations, percepts, cycle)`` takes
+one solver step against this cycle's beliefs and returns ``(actions, record)``: the actions of
+the skill it is executing (to be executed this cycle) and a JSON-able account of the step (None
+when there was nothing to solve). ``results`` lists each finished problem (solved or not, with
+its cycles, nodes, failures, backtracks and the reason it stopped); ``solutions`` the record of
+how each subproblem was solved, for learning (see :class:`~icarus.runtime.solver.problems.Choice`).
+
+One step makes at most one choice -- push a subproblem, start executing a skill, give a
+problem up -- after the bookkeeping the fresh beliefs call for (an executing skill finished, a
+subproblem now satisfied). Every choice is ordered (docs/solving.md); ``seed`` only breaks ties
+among equally scored candidates at random.
+"""
+
+from __future__ import annotations
+
+import itertools
+import random
+from typing import Any, Iterable
+
+from ...lang.ir import Program, Var
+from ..values import sort_key
+from .execute import STALL_CYCLES, Intention
+from .knowledge import Knowledge, dialect_of
+from .match import (Pattern, holds, instances, is_ground, partial_match, pattern_of, state_key, substitute, text)
+from .problems import Choice, Option, Problem, RootResult
+
+MAX_NODES = 5000
+MAX_CYCLES = 5000
+MAX_EXPANSIONS = 200  # candidate instances one skill may give for one focus (variables bound by type)
+MAX_TRANSITIONS = 200  # bookkeeping transitions within one step (a safety net)
+
+
+def _unify(pattern: Pattern, focus: Pattern) -> dict[str, Any] | None:
+    """Bindings of ``pattern``'s variables that make it equal ``focus`` (the focus's variables bind nothing)."""
+    if pattern[0] != focus[0] or pattern[1] != focus[1] or len(pattern[2]) != len(focus[2]):
+        return None
+    out: dict[str, Any] = {}
+    for a, v in zip(pattern[2], focus[2]):
+        if isinstance(v, Var):
+            continue
+        if isinstance(a, Var):
+            if out.setdefault(a.name, v) != v:
+                return None
+        elif a != v:
+            return None
+    return out
+
+
+def _matches(a: Pattern, b: Pattern) -> bool:
+    """Whether two patterns of the same polarity could denote the same literal."""
+    if a[1] != b[1] or len(a[2]) != len(b[2]):
+        return False
+    return all(isinstance(x, Var) or isinstance(y, Var) or x == y for x, y in zip(a[2], b[2]))
+
+
+class Solver:
+    """The problem stack and its search (see the module docstring)."""
+
+    def __init__(self, program: Program, skills, *, seed: int | None = None, sampling: bool = False,
+                 max_nodes: int = MAX_NODES, max_cycles: int = MAX_CYCLES, stall: int = STALL_CYCLES) -> None:
+        self.program = program
+        self.skills = skills
+        self.knowledge = Knowledge(program)
+        self.rng = random.Random(seed) if seed is not None else None
+        self.sampling = sampling
+        self.max_nodes = max_nodes
+        self.max_cycles = max_cycles
+        self.stall = stall
+        self.queue: list[tuple[list[Pattern], str]] = []
+        self.stack: list[Problem] = []
+        self.results: list[RootResult] = []
+        self.solutions: list[dict] = []
+        self.current: RootResult | None = None
+        self._ids = itertools.count(1)
+        self._memory: dict[tuple, set] = {}  # failure memory by problem signature (kept across restarts)
+        self._rel: dict = {}
+        self._state: frozenset = frozenset()
+        self._names: dict[str, list] = {}
+        self._all_names: list = []
+        self._log: list[str] = []
+        self._considered: dict | None = None
+
+    # ---------------------------------------------------------------- posing problems
+
+    def pose(self, goals: Iterable, source: str = "problem") -> None:
+        """Queue a problem: IR conditions (or patterns), solved after those already queued."""
+        patterns = [g if isinstance(g, tuple) else pattern_of(g) for g in goals]
+        self.queue.append((patterns, source))
+
+    @property
+    def active(self) -> bool:
+        return bool(self.stack or self.queue)
+
+    def abandon(self, source: str) -> None:
+        """Drop the current root problem if it came from ``source`` (its goal was retracted)."""
+        if self.current is not None and self.current.source == source:
+            self._finish(False, "abandoned: the goal is no longer nominated", self.current.last_cycle)
+
+    # ---------------------------------------------------------------- one step
+
+    def step(self, relations: dict, percepts: list, cycle: int) -> tuple[list, dict | None]:
+        self._rel = relations
+        self._state = state_key(relations)
+        self._index_names(percepts)
+        self._log = []
+        self._considered = None
+        if not self.stack:
+            if not self.queue:
+                return [], None
+            goals, source = self.queue.pop(0)
+            self.current = RootResult(text_goals(goals), source, cycle)
+            self._push(goals, "all", None, None, cycle)
+            self._log.append(f"new problem {_goals_text(goals)}")
+        root = self.current
+        root.last_cycle = cycle
+        root.cycles = cycle - root.first_cycle + 1
+        actions: list = []
+        if root.cycles > self.max_cycles:
+            self._finish(False, f"cycle budget exceeded ({self.max_cycles} cycles)", cycle)
+        else:
+            actions = self._advance(cycle)
+        return actions, self._record(cycle)
+
+    def _advance(self, cycle: int) -> list:
+        for _ in range(MAX_TRANSITIONS):
+            if not self.stack:
+                return []
+            top = self.stack[-1]
+            if top.intention is not None:
+                status, value = top.intention.advance(self._rel)
+                if status == "running":
+                    return value
+                option = top.choice
+                top.intention = None
+                if status == "done":
+                    self._log.append(f"executed {option.label} for {text(option.focus)}")
+                    top.choice = option
+                    if not self._loop(top):
+                        self._solved_choice(top, cycle)
+                else:
+                    self._log.append(f"{option.label} failed: {value}")
+                    self._fail_choice(top, value)
+                continue
+            if self._satisfied(top):
+                self._pop_solved(top, cycle)
+                if not self.stack:
+                    return []
+                parent = self.stack[-1]
+                if self._loop(parent):
+                    continue
+                if parent.choice is not None and parent.choice.method == "skill":
+                    unmet = self._unmet(parent.choice)
+                    if not unmet:
+                        actions = self._start(parent, cycle)
+                        if actions is None:
+                            continue
+                        return actions
+                    # a condition achieved earlier was undone: solve what is unmet now
+                    if self._push_for(parent, parent.choice, unmet, cycle):
+                        return []
+                    continue
+                if parent.choice is not None:  # concept chaining: its relations hold now
+                    self._solved_choice(parent, cycle)
+                continue
+            top.note_achieved(self._rel)
+            option = self._choose(top)
+            if option is None:
+                self._fail_problem(top, cycle)
+                return []
+            self.current.nodes += 1
+            if self.current.nodes > self.max_nodes:
+                self._finish(False, f"node budget exceeded ({self.max_nodes} nodes)", cycle)
+                return []
+            top.choice = option
+            option.started = cycle
+            option.state = self._state
+            if option.method == "skill" and not option.unmet:
+                actions = self._start(top, cycle)
+                if actions is None:
+                    continue
+                return actions
+            self._push(option.unmet, option.kind, top, option, cycle)
+            self._log.append(f"{text(option.focus)}: {option.label}; subproblem {_goals_text(option.unmet, option.kind)}")
+            return []
+        return []
+
+    # ---------------------------------------------------------------- problems
+
+    def _push(self, goals: list[Pattern], kind: str, parent: Problem | None, option: Option | None, cycle: int) -> None:
+        signature = (kind, tuple(text(g) for g in goals))
+        if self.sampling:
+            memory = self._memory.setdefault(signature, set())
+        else:
+            memory = set()
+        problem = Problem(next(self._ids), list(goals), kind, parent, option, cycle, memory)
+        problem.seen.add(self._state)
+        problem.held_at_start = [text(g) for g in goals if holds(self._rel, g)]
+        self.stack.append(problem)
+        if option is not None:
+            option.children.append(problem.id)
+
+    def _push_for(self, problem: Problem, option: Option, unmet: list[Pattern], cycle: int) -> bool:
+        if self._repeats_ancestor(problem, unmet):
+            self._fail_choice(problem, "its unmet conditions repeat an ancestor's goals")
+            return False
+        option.unmet = unmet
+        self.current.nodes += 1
+        self._push(unmet, "all", problem, option, cycle)
+        self._log.append(f"{option.label}: conditions undone; subproblem {_goals_text(unmet)}")
+        return True
+
+    def _satisfied(self, problem: Problem) -> bool:
+        if problem.kind == "any":
+            return any(holds(self._rel, g) for g in problem.goals)
+        match = partial_match(self._rel, problem.goals, required=self._required(problem.goals))
+        return match is not None and not match[1]
+
+    def _required(self, patterns: list[Pattern]) -> list[int]:
+        k = self.knowledge
+        return [i for i, p in enumerate(patterns) if k.unchainable(p[0], p[1])]
+
+    def _pop_solved(self, problem: Problem, cycle: int) -> None:
+        self.stack.pop()
+        problem.status = "solved"
+        problem.note_achieved(self._rel)
+        self._log.append(f"solved {_goals_text(problem.goals, problem.kind)}")
+        if problem.parent is None:
+            self._finish(True, "solved", cycle)
+        elif problem.via is not None:
+            problem.via.achieved.extend(g for g in problem.achieved if g not in problem.via.achieved)
+
+    def _fail_problem(self, problem: Problem, cycle: int) -> None:
+        self.stack.pop()
+        problem.status = "failed"
+        self._log.append(f"no way to solve {_goals_text(problem.goals, problem.kind)}")
+        if problem.parent is None:
+            self._finish(False, "no candidate left (every choice failed)", cycle)
+            return
+        self.current.backtracks += 1
+        if self.sampling:  # iterative sampling: start again from the root, keeping failure memories
+            self._fail_choice(problem.parent, "its subproblem failed")
+            while len(self.stack) > 1:
+                self.stack.pop()
+            self.stack[0].choice = None
+            self.stack[0].intention = None
+            self.current.restarts += 1
+            self._log.append("restart from the root")
+            return
+        self._fail_choice(problem.parent, "its subproblem failed")
+        problem.parent.seen.add(self._state)
+
+    def _fail_choice(self, problem: Problem, reason: str) -> None:
+        option = problem.choice
+        problem.choice = None
+        problem.intention = None
+        if option is None:
+            return
+        problem.memory.add((option.state, text(option.focus), option.key))
+        self.current.failures += 1
+        option.outcome = f"failed: {reason}"
+
+    def _solved_choice(self, problem: Problem, cycle: int) -> None:
+        option = problem.choice
+        problem.choice = None
+        option.outcome = "achieved"
+        option.finished = cycle
+        problem.memory.add((option.state, text(option.focus), option.key))  # tried: not repeated in that state
+        self.solutions.append(Choice.of(option, self.knowledge, problem).as_dict())
+
+    def _loop(self, problem: Problem) -> bool:
+        """Belief-state loop check when control returns to ``problem``; True when its choice failed for it."""
+        key = self._state
+        if key in problem.seen:
+            if problem.choice is not None:
+                self._log.append(f"loop: {_goals_text(problem.goals, problem.kind)} has seen this belief state")
+                self._fail_choice(problem, "it led back to a belief state already seen")
+                return True
+            return False
+        problem.seen.add(key)
+        return False
+
+    def _finish(self, solved: bool, reason: str, cycle: int) -> None:
+        result = self.current
+        result.solved = solved
+        result.reason = reason
+        result.last_cycle = cycle
+        result.cycles = cycle - result.first_cycle + 1
+        self.results.append(result)
+        self._log.append(f"problem {'solved' if solved else 'not solved'}: {reason}")
+        self.stack.clear()
+        self.current = None
+
+    # ---------------------------------------------------------------- executing
+
+    def _start(self, problem: Problem, cycle: int) -> list | None:
+        """Start executing ``problem``'s chosen skill; its first actions, or None when it ended at once."""
+        problem.intention = Intention(self.skills, self.knowledge, problem.choice, self.stall)
+        self._log.append(f"execute {problem.choice.label} for {text(problem.choice.focus)}")
+        status, value = problem.intention.advance(self._rel)
+        if status == "running":
+            return value
+        option = problem.choice
+        problem.intention = None
+        if status == "done":
+            problem.choice = option
+            if not self._loop(problem):
+                self._solved_choice(problem, cycle)
+        else:
+            self._log.append(f"{option.label} failed: {value}")
+            self._fail_choice(problem, value)
+        return None
+
+    # ---------------------------------------------------------------- choosing
+
+    def _choose(self, problem: Problem) -> Option | None:
+        considered = {"problem": problem.id, "focus": None, "candidates": [], "rejected": []}
+        self._considered = considered
+        if problem.kind == "any":
+            foci = [g for g in problem.goals]
+            context = {}
+        else:
+            match = partial_match(self._rel, problem.goals, required=self._required(problem.goals))
+            if match is None:
+                considered["rejected"].append({"skill": None, "reason": "an unchainable goal does not hold"})
+                return None
+            context, unsat = match
+            foci = [substitute(problem.goals[i], context) for i in unsat]
+        satisfied = self._protected(problem, context)
+        unsatisfied = list(foci)
+        for focus in foci:
+            for ground in self._instances(focus):
+                options = self._skill_options(ground, problem, unsatisfied, satisfied, considered)
+                options += self._concept_options(ground, considered)
+                for option in options:
+                    reason = None
+                    if (self._state, text(ground), option.key) in problem.memory:
+                        reason = "failed before in this problem" if option.method == "skill" else "tried before"
+                    elif option.unmet and self._repeats_ancestor(problem, option.unmet):
+                        reason = "loop: its subproblem repeats an ancestor's goals"
+                        problem.memory.add((self._state, text(ground), option.key))
+                    if reason is not None:
+                        considered["rejected"].append({"skill": option.label, "focus": text(ground), "reason": reason})
+                        continue
+                    considered["focus"] = text(ground)
+                    considered["chosen"] = option.label
+                    return option
+        return None
+
+    def _instances(self, focus: Pattern) -> list[Pattern]:
+        """A negated focus with variables stands for each belief it denies: one ground focus per belief."""
+        if not focus[0] or is_ground(focus):
+            return [focus]
+        return [substitute(focus, b) for b in instances(self._rel, focus)]
+
+    def _protected(self, problem: Problem, context: dict) -> list[Pattern]:
+        """What holds now and should stay true: the goals of this problem and its ancestors, the
+        conditions of the skills they chose, and (one level down) the relations of those that are
+        defined concepts. An effect that would undo one of them is a *clobber*."""
+        found: list[Pattern] = []
+        p = problem
+        while p is not None:
+            goals = [substitute(g, context) if p is problem else g for g in p.goals]
+            if p.choice is not None and p.choice.method == "skill":
+                goals += [substitute(c, p.choice.bindings) for c in self.knowledge.conditions[p.choice.clause]]
+            found.extend(goals)
+            p = p.parent
+        out = []
+        for g in found:
+            if not holds(self._rel, g):
+                continue
+            out.append(g)
+            if not g[0] and self.knowledge.is_defined(g[1]):
+                for clause in self.knowledge.concepts[g[1]]:
+                    b = _unify((False, *pattern_of(clause.head)[1:]), g)
+                    if b is not None:
+                        out.extend(substitute(pattern_of(r), b) for r in clause.relations)
+        return out
+
+    def _repeats_ancestor(self, problem: Problem, goals: list[Pattern]) -> bool:
+        texts = {text(g) for g in goals}
+        p = problem
+        while p is not None:
+            if {text(g) for g in p.goals} <= texts:
+                return True
+            p = p.parent
+        return False
+
+    def _index_names(self, percepts: list) -> None:
+        names: dict[str, set] = {}
+        for type_, name, _attrs in percepts:
+            if name is not None:
+                names.setdefault(type_, set()).add(name)
+        self._names = {t: sorted(v, key=sort_key) for t, v in names.items()}
+        self._all_names = sorted({n for v in names.values() for n in v}, key=sort_key)
+
+    def _domain(self, clause: int, var: str) -> list:
+        types = self.knowledge.var_types(clause, var)
+        if not types:
+            return self._all_names
+        values = set()
+        for t in types:
+            values.update(self._names.get(t, ()))
+        return sorted(values, key=sort_key)
+
+    def _skill_options(self, focus: Pattern, problem: Problem, unsatisfied: list[Pattern],
+                       satisfied: list[Pattern], considered: dict) -> list[Option]:
+        k = self.knowledge
+        found: list[Option] = []
+        for index, achieving in k.achievers.get((focus[0], focus[1]), ()):
+            bindings = _unify(achieving, focus)
+            if bindings is None:
+                continue
+            conds = k.conditions[index]
+            required = self._required(conds)
+            label_base = _skill_label(self.program, index)
+            match = partial_match(self._rel, conds, bindings, required)
+            if match is None:
+                considered["rejected"].append({"skill": _label(label_base, k.head(index), bindings), "focus": text(focus),
+                                               "reason": "an unchainable condition does not hold"})
+                continue
+            partial, _ = match
+            missing = sorted(v for v in k.must_bind[index] if v not in partial)
+            domains = [self._domain(index, v) for v in missing]
+            taken = set(partial.values())
+            for values in itertools.islice(itertools.product(*domains), MAX_EXPANSIONS):
+                if len(set(values)) < len(values) or taken.intersection(values):
+                    continue  # a variable nothing binds takes a value no other variable of the skill has
+                full = dict(partial)
+                full.update(zip(missing, values))
+                label = _label(label_base, k.head(index), full)
+                unmet_i = [j for j, c in enumerate(conds) if not holds(self._rel, c, full)]
+                bad = [j for j in unmet_i if j in required]
+                if bad:
+                    considered["rejected"].append({"skill": label, "focus": text(focus), "reason":
+                                                   f"unchainable condition {text(substitute(conds[bad[0]], full))} does not hold"})
+                    continue
+                effects = [substitute(e, full) for e in k.effects[index]]
+                if dialect_of(self.program.skills[index]) != "operator":
+                    effects.append(substitute(k.head(index), full))
+                if any(a[0] != b[0] and a[1:] == b[1:] for a in effects for b in effects):
+                    considered["rejected"].append({"skill": label, "focus": text(focus),
+                                                   "reason": "its effects contradict each other"})
+                    continue
+                covered = sum(1 for g in unsatisfied if any(e[0] == g[0] and _matches(e, g) for e in effects))
+                clobbers = sum(1 for g in satisfied if any(e[0] != g[0] and _matches(e, g) for e in effects))
+                unmet = [substitute(conds[j], full) for j in unmet_i]
+                held = [substitute(conds[j], full) for j in range(len(conds)) if j not in unmet_i]
+                key = (index, tuple(sorted(((n, v) for n, v in full.items() if n in k.must_bind[index]),
+                                           key=sort_key)))
+                tie = self.rng.random() if self.rng is not None else 0.0
+                score = (-covered, clobbers, len(unmet), tie, index, sort_key(key[1]))
+                found.append(Option(focus, "skill", index, full, unmet, held, score, "all", key, label))
+        found.sort(key=lambda o: o.score)
+        for option in found[:12]:
+            considered["candidates"].append({"skill": option.label, "focus": text(focus), "covers": -option.score[0],
+                                             "clobbers": option.score[1], "unmet": [text(u) for u in option.unmet]})
+        return found
+
+    def _concept_options(self, focus: Pattern, considered: dict) -> list[Option]:
+        k = self.knowledge
+        negated, pred, args = focus
+        if not k.is_defined(pred):
+            return []
+        out = []
+        for ci, clause in enumerate(k.concepts[pred]):
+            head = pattern_of(clause.head)
+            bindings = _unify((negated, *head[1:]), focus)
+            if bindings is None or not clause.relations:
+                continue
+            rels = [pattern_of(r) for r in clause.relations]
+            label = f"concept {text(substitute(head, bindings))} (clause {ci + 1})"
+            if not negated:
+                match = partial_match(self._rel, rels, bindings, self._required(rels))
+                if match is None:
+                    considered["rejected"].append({"skill": label, "focus": text(focus),
+                                                   "reason": "an unchainable relation does not hold"})
+                    continue
+                full, unsat = match
+                if not unsat:
+                    continue
+                unmet = [substitute(rels[j], full) for j in unsat]
+                held = [substitute(rels[j], full) for j in range(len(rels)) if j not in unsat]
+                kind = "all"
+            else:  # falsify the belief: undo any one relation of a derivation of it
+                match = partial_match(self._rel, rels, bindings, range(len(rels)))
+                if match is None:
+                    continue
+                full, _ = match
+                unmet = []
+                for r in rels:
+                    flipped = (not r[0], r[1], substitute(r, full)[2])
+                    if not k.unchainable(flipped[0], flipped[1]):
+                        unmet.append(flipped)
+                if not unmet:
+                    considered["rejected"].append({"skill": label, "focus": text(focus),
+                                                   "reason": "none of its relations can be undone"})
+                    continue
+                held = [substitute(r, full) for r in rels]
+                kind = "any"
+            key = ("concept", pred, ci, tuple(sorted(full.items(), key=sort_key)))
+            out.append(Option(focus, "concept", ci, full, unmet, held, (0,), kind, key, label))
+            considered["candidates"].append({"skill": label, "focus": text(focus), "unmet": [text(u) for u in unmet],
+                                             "kind": kind})
+        return out
+
+    def _unmet(self, option: Option) -> list[Pattern]:
+        conds = self.knowledge.conditions[option.clause]
+        return [substitute(c, option.bindings) for c in conds if not holds(self._rel, c, option.bindings)]
+
+    # ---------------------------------------------------------------- the record
+
+    def _record(self, cycle: int) -> dict:
+        stack = []
+        for p in self.stack:
+            entry = {"id": p.id, "goals": [text(g) for g in p.goals], "kind": p.kind}
+            if p.choice is not None:
+                entry["focus"] = text(p.choice.focus)
+                entry["skill"] = p.choice.label
+                entry["executing"] = p.intention is not None
+            stack.append(entry)
+        result = self.current or (self.results[-1] if self.results else None)
+        out: dict[str, Any] = {"stack": stack, "events": list(self._log)}
+        if self._considered is not None:
+            out["choice"] = self._considered
+        if result is not None:
+            out.update({"problem": result.goals, "nodes": result.nodes, "failures": result.failures,
+                        "backtracks": result.backtracks})
+            if result.solved is not None and self.current is None:
+                out["outcome"] = "solved" if result.solved else f"not solved: {result.reason}"
+        return out
+
+
+def text_goals(goals: list[Pattern]) -> list[str]:
+    return [text(g) for g in goals]
+
+
+def _goals_text(goals: list[Pattern], kind: str = "all") -> str:
+    if kind == "any":
+        return "one of " + " ".join(text(g) for g in goals)
+    return "(" + " ".join(text(g) for g in goals) + ")"
+
+
+def _skill_label(program: Program, index: int) -> str:
+    return "operator" if dialect_of(program.skills[index]) == "operator" else "skill"
+
+
+def _label(kind: str, head: Pattern, bindings: dict) -> str:
+    return f"{kind} {text(substitute(head, bindings))}"

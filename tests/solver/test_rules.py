@@ -1,0 +1,180 @@
+"""One test per rule of the solver (problem-solving.md §2) on FlagWorld (tests/solver/flags.py).
+
+Each program is a few lines; the expected choices follow from the rule under test and the
+documented candidate order (docs/solving.md), worked by hand.
+"""
+
+import icarus
+from icarus.runtime.query import parse_literal
+from icarus.runtime.solver.knowledge import Knowledge
+
+from .flags import FlagWorld
+
+CONCEPTS = """
+(create-concepts
+  ((on ?f) :percepts ((flag ?f on t)))
+  ((thing ?t) :percepts ((thing ?t))))
+"""
+
+
+def agent_for(skills, flags, goals, things=(), extra="", **options):
+    program = icarus.loads(CONCEPTS + extra + "(create-skills " + skills + ")")
+    world = FlagWorld(flags, things)
+    agent = icarus.Agent(program, world, solve=True, problems=[[parse_literal(g) for g in goals]],
+                         solver_options=options)
+    return agent, world
+
+
+def run(agent, cycles=40):
+    return agent.run(max_cycles=cycles, until=lambda a: not a.solver.active)
+
+
+def steps(records):
+    return [r.solver for r in records if r.solver is not None]
+
+
+def test_skill_chaining_binds_the_candidate_to_its_goal():
+    # (on ?f) can be achieved for any flag; the focus (on b) must bind ?f to b (v3.1 did not)
+    agent, world = agent_for("((on ?f) :percepts ((flag ?f)) :actions ((*set ?f)))", {"a": False, "b": False}, ["(on b)"])
+    run(agent)
+    assert world.history == [("*set", ("b",))] and agent.solver.results[0].solved
+
+
+def test_unmet_conditions_become_a_subproblem_and_are_solved_first():
+    skills = """((on b) :start ((on a)) :actions ((*set b)))
+                ((on a) :actions ((*set a)))"""
+    agent, world = agent_for(skills, {"a": False, "b": False}, ["(on b)"])
+    records = run(agent)
+    assert world.history == [("*set", ("a",)), ("*set", ("b",))]
+    assert steps(records)[0]["stack"][-1]["goals"] == ["(on a)"]
+
+
+def test_candidates_order_fewest_unmet_conditions_first():
+    # two ways to (on c): one needs (on a), one holds already; the second is chosen although later
+    skills = """((on c) :start ((on a)) :actions ((*set c)))
+                ((on c) :start ((on b)) :actions ((*set c) (*set a)))
+                ((on a) :actions ((*set a)))"""
+    agent, world = agent_for(skills, {"a": False, "b": True, "c": False}, ["(on c)"])
+    records = run(agent)
+    choice = steps(records)[0]["choice"]
+    assert [c["unmet"] for c in choice["candidates"]] == [[], ["(on a)"]]
+    assert world.history == [("*set", ("c",)), ("*set", ("a",))]
+
+
+def test_concept_chaining_works_on_the_relations_of_a_defined_concept():
+    extra = "(create-concepts ((both ?x ?y) :relations ((on ?x) (on ?y))))"
+    agent, world = agent_for("((on ?f) :percepts ((flag ?f)) :actions ((*set ?f)))", {"a": False, "b": True},
+                             ["(both a b)"], extra=extra)
+    records = run(agent)
+    assert agent.solver.results[0].solved and world.history == [("*set", ("a",))]
+    first = steps(records)[0]
+    assert first["choice"]["chosen"] == "concept (both a b) (clause 1)"
+    assert first["stack"][-1]["goals"] == ["(on a)"]  # (on b) already holds
+
+
+def test_a_negated_defined_concept_is_a_disjunctive_subproblem():
+    # (not (both a b)): undo either relation; the first one that can be undone is chosen
+    extra = "(create-concepts ((both ?x ?y) :relations ((on ?x) (on ?y))))"
+    agent, world = agent_for("((not (on ?f)) :percepts ((flag ?f)) :actions ((*clear ?f)))", {"a": True, "b": True},
+                             ["(not (both a b))"], extra=extra)
+    records = run(agent)
+    assert agent.solver.results[0].solved and world.history == [("*clear", ("a",))]
+    sub = steps(records)[0]["stack"][-1]
+    assert sub["kind"] == "any" and sub["goals"] == ["(not (on a))", "(not (on b))"]
+
+
+def test_unchainable_conditions_are_computed_once_and_must_already_hold():
+    # (thing ?t) is a percept-only concept no skill mentions: it can only be found true
+    skills = """((on ?f) :percepts ((flag ?f)) :start ((thing ?f)) :actions ((*set ?f)))"""
+    agent, world = agent_for(skills, {"a": False, "b": False}, ["(on a)"], things=["b"])
+    knowledge = Knowledge(agent.program)
+    assert knowledge.unchainable(False, "thing") and not knowledge.unchainable(False, "on")
+    assert knowledge.unchainable(True, "on")  # nothing clears a flag here
+    records = run(agent)
+    assert not agent.solver.results[0].solved and world.history == []
+    rejected = steps(records)[0]["choice"]["rejected"]
+    assert rejected[0]["reason"] == "an unchainable condition does not hold"
+
+
+def test_failure_memory_skips_a_skill_that_failed_in_this_state():
+    # the first skill does nothing (the world never changes): it fails after the stall limit and
+    # is not chosen again in that state; the second one works
+    skills = """((on a) :actions ((*noop a)))
+                ((on a) :start ((on b)) :actions ((*set a)))"""
+    agent, world = agent_for(skills, {"a": False, "b": True}, ["(on a)"], stall=2)
+    records = run(agent)
+    result = agent.solver.results[0]
+    assert result.solved and result.failures == 1
+    assert world.history == [("*noop", ("a",)), ("*noop", ("a",)), ("*set", ("a",))]
+    rejected = [r for s in steps(records) if "choice" in s for r in s["choice"]["rejected"]]
+    assert rejected == [{"skill": "skill (on a)", "focus": "(on a)", "reason": "failed before in this problem"}]
+
+
+def test_a_subproblem_repeating_an_ancestors_goals_is_a_loop():
+    # (on a) needs (on b), and (on b) needs (on a): the second subproblem would repeat the root
+    skills = """((on a) :start ((on b)) :actions ((*set a)))
+                ((on b) :start ((on a)) :actions ((*set b)))"""
+    agent, world = agent_for(skills, {"a": False, "b": False}, ["(on a)"])
+    records = run(agent)
+    assert not agent.solver.results[0].solved and world.history == []
+    reasons = [r["reason"] for s in steps(records) if "choice" in s for r in s["choice"]["rejected"]]
+    assert "loop: its subproblem repeats an ancestor's goals" in reasons
+
+
+def test_returning_to_a_belief_state_already_seen_is_a_loop():
+    # (on a) and (on b) each undo the other: after a, then b, then a again, the root problem sees
+    # its belief state (a on, b off) a second time and fails that choice; nothing else achieves both
+    skills = """((on a) :actions ((*set a) (*clear b)))
+                ((on b) :actions ((*set b) (*clear a)))"""
+    agent, world = agent_for(skills, {"a": False, "b": False}, ["(on a)", "(on b)"])
+    records = run(agent)
+    assert not agent.solver.results[0].solved
+    events = [e for s in steps(records) for e in s["events"]]
+    assert any(e.startswith("loop: ((on a) (on b)) has seen this belief state") for e in events)
+    assert len(world.history) == 6  # three executions of two actions each, then it gives up
+
+
+def test_node_budget_is_reported():
+    skills = """((on b) :start ((on a)) :actions ((*set b)))
+                ((on a) :actions ((*set a)))"""
+    agent, world = agent_for(skills, {"a": False, "b": False}, ["(on b)"], max_nodes=1)
+    run(agent)
+    result = agent.solver.results[0]
+    assert not result.solved and result.reason == "node budget exceeded (1 nodes)"
+
+
+def test_cycle_budget_is_reported():
+    skills = """((on b) :start ((on a)) :actions ((*set b)))
+                ((on a) :actions ((*set a)))"""
+    agent, world = agent_for(skills, {"a": False, "b": False}, ["(on b)"], max_cycles=2)
+    run(agent)
+    result = agent.solver.results[0]
+    assert not result.solved and result.reason == "cycle budget exceeded (2 cycles)"
+    assert world.history == [("*set", ("a",))]
+
+
+def test_a_seed_only_breaks_ties():
+    # three equally good skills for (on ?f) with ?f free: without a seed the first in order
+    # (flag a); with seeds, any of them, each run repeatable
+    skills = "((on ?f) :percepts ((flag ?f)) :actions ((*set ?f)))"
+    firsts = []
+    for seed in (None, 1, 2, 3, 4, 5, 1):
+        agent, world = agent_for(skills, {"a": False, "b": False, "c": False}, ["(on ?x)"], seed=seed)
+        run(agent)
+        firsts.append(world.history[0][1][0])
+    assert firsts[0] == "a" and firsts[1] == firsts[-1]
+    assert len(set(firsts[1:])) > 1
+
+
+def test_iterative_sampling_restarts_from_the_root():
+    # (on c) needs (on a) (which cannot be achieved: its skill needs an unchainable thing) or
+    # (on b); the failed subproblem sends the solver back to the root, which then takes the other way
+    skills = """((on c) :start ((on a)) :actions ((*set c)))
+                ((on c) :start ((on b) (on d)) :actions ((*set c)))
+                ((on a) :start ((thing a)) :actions ((*set a)))
+                ((on b) :actions ((*set b)))"""
+    agent, world = agent_for(skills, {"a": False, "b": False, "c": False, "d": True}, ["(on c)"], sampling=True)
+    run(agent)
+    result = agent.solver.results[0]
+    assert result.solved and result.restarts == 1
+    assert world.history == [("*set", ("b",)), ("*set", ("c",))]
