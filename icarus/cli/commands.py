@@ -4,3 +4,4 @@ from . import view  # noqa: F401
 from . import repl  # noqa: F401
 from . import run  # noqa: F401
 from . import catalog  # noqa: F401
+from . import worlds  # noqa: F401

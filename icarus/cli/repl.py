@@ -1,13 +1,14 @@
-"""``icarus repl PROGRAM [--scenario NAME|FILE|none | --world NAME[:ARGS]] [--seed N]``: an interactive session.
+"""``icarus repl PROGRAM [--scenario NAME|FILE|none | --world NAME[:ARGS] [--state FILE]] [--seed N]``: an interactive session.
 
 The interpreter is :class:`icarus.inspect.session.Session`; this module only reads input and
 prints answers. With a terminal it uses prompt_toolkit (line editing, history in the user's data
 directory, completion of commands and concept names, continuation while parentheses are open);
 when input is piped it reads plain lines, joining them until each s-expression is closed, and
-prints only the answers, so sessions can be scripted. ``--world`` opens the session on a classic
-program's world instead of the city (:mod:`icarus.inspect.worlds`). Exit code 0 at :quit or end of
-input, 1 when the scenario is invalid, 2 when the program file cannot be read or the options are
-wrong (including a ``--world`` spec that cannot be read).
+prints only the answers, so sessions can be scripted. ``--world`` opens the session on one of the
+classic worlds instead of the city (:mod:`icarus.worlds`), ``--state`` starts it from a JSON
+state file. Exit code 0 at :quit or end of input, 1 when the scenario is invalid, 2 when the
+program file cannot be read or the options are wrong (including a ``--world`` spec or ``--state``
+file that cannot be read).
 """
 
 from __future__ import annotations
@@ -29,7 +30,8 @@ def history_path() -> Path:
     return Path(base) / "icarus" / "history"
 
 
-def _factories(program: str, scenario: str, seed: int | None, world: str | None = None) -> Factories:
+def _factories(program: str, scenario: str, seed: int | None, world: str | None = None,
+               state: list | None = None) -> Factories:
     from .programs import check_program
 
     def load():
@@ -37,8 +39,8 @@ def _factories(program: str, scenario: str, seed: int | None, world: str | None 
 
     def environment():
         if world is not None:
-            from ..inspect.worlds import open_world
-            return open_world(world)
+            from ..worlds import open_world
+            return open_world(world, state=state, seed=seed)
         if scenario.lower() == "none":
             return EmptyEnvironment()
         import sim
@@ -57,26 +59,26 @@ def _factories(program: str, scenario: str, seed: int | None, world: str | None 
               help="City scenario name or .toml file (default: `default`); `none` for an environment "
                    "without percepts.")
 @click.option("--world", default=None, metavar="NAME[:ARGS]",
-              help="Instead of the city, a classic program's world: `blocks[:TOWERS]` (e.g. blocks:b,a/c; "
-                   "default a/b/c) or `subtraction[:TOP-BOTTOM]` (default 805-237).")
+              help="Instead of the city, a classic world, e.g. tower-of-hanoi:disks=4, gripper:balls=4,seed=2, "
+                   "subtraction:805-237 (`icarus worlds` lists them; docs/worlds.md).")
+@click.option("--state", "state_path", default=None, metavar="FILE", type=click.Path(dir_okay=False),
+              help="Start the --world from this JSON list of percepts, e.g. [[\"block\", \"a\", \"xpos\", 0, ...], ...].")
 @click.option("--seed", type=click.IntRange(min=0), default=None,
-              help="Random seed (default: the scenario's, as for `icarus run`).")
-def repl(program: str, scenario: str | None, world: str | None, seed: int | None) -> None:
+              help="Random seed (default: the scenario's, as for `icarus run`; also a generated world's, "
+                   "unless its ARGS give one).")
+def repl(program: str, scenario: str | None, world: str | None, state_path: str | None, seed: int | None) -> None:
     """Explore a program interactively: query beliefs, step cycles, ask why (and why not)."""
     from .programs import not_found_hint, program_path
     if not Path(program_path(program)).is_file():
         click.echo(f"icarus repl: cannot read {program}: no such file{not_found_hint(program)}", err=True)
         sys.exit(2)
-    if world is not None:
-        from ..inspect.worlds import WorldError, open_world
+    state = None
+    if world is not None or state_path is not None:
+        from .worlds import open_or_exit
         if scenario is not None:
             click.echo("icarus repl: --world and --scenario exclude each other (a world replaces the city)", err=True)
             sys.exit(2)
-        try:
-            open_world(world)                    # a bad spec is reported before the session opens
-        except WorldError as error:
-            click.echo(f"icarus repl: --world: {error}", err=True)
-            sys.exit(2)
+        _, state = open_or_exit("repl", world, state_path, seed)   # bad input is reported before the session opens
     scenario = scenario or "default"
     if world is None and scenario.lower() != "none":
         import sim
@@ -85,7 +87,7 @@ def repl(program: str, scenario: str | None, world: str | None, seed: int | None
         except sim.ScenarioError as error:
             click.echo(f"icarus repl: scenario error: {error}", err=True)
             sys.exit(1)
-    session = Session(_factories(program, scenario, seed, world))
+    session = Session(_factories(program, scenario, seed, world, state))
     interactive = sys.stdin.isatty() and sys.stdout.isatty()
     if interactive:
         _interactive(session)

@@ -1,17 +1,17 @@
-"""programs/blocks.icr against BlocksWorld: reactive stacking, undoing a wrong start."""
+"""programs/blocks.icr against the `blocks` world: reactive stacking, undoing a wrong start."""
 
 from pathlib import Path
 
 import pytest
 
 import icarus
-from icarus.runtime.worlds import BlocksWorld
+from icarus.worlds.blocks import SimpleBlocks
 
 PROGRAM = Path(__file__).resolve().parents[2] / "programs" / "blocks.icr"
 
 
 def run(towers, max_cycles=30):
-    world = BlocksWorld(towers)
+    world = SimpleBlocks.from_towers(towers)
     agent = icarus.Agent(icarus.load(PROGRAM), world)
     agent.run(max_cycles=max_cycles, until=lambda a: all(g.satisfied for g in a.goals) and a.goals)
     return world, agent
