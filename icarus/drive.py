@@ -1,6 +1,7 @@
 """Driving an ICARUS agent in the built-in city simulator: the glue between ``icarus.Agent`` and ``sim``.
 
-Contract: :class:`Drive` pairs one agent (a loaded program) with one ``sim.World``; ``cycle()`` runs
+Contract: :class:`Drive` pairs one agent (a loaded program) with one ``sim.World`` (or any other
+environment with ``events()``, ``snapshot()`` and ``metrics()``, such as the classic worlds); ``cycle()`` runs
 one ICARUS cycle against the world (perceive, infer, nominate, execute; the agent sends its actions
 to the world, which advances one tick) and returns a :class:`CycleOutcome` holding the agent's
 cycle record as a dict (with ``world`` = the simulator's ``snapshot()`` and the tick's world
@@ -136,8 +137,15 @@ def open_world(scenario: str, seed: int | None) -> "sim.World":
 
 
 def summary(drive: Drive) -> dict[str, Any]:
-    """The run's figures: the world's metrics plus cycles and speed of the run."""
+    """The run's figures: the world's metrics plus cycles and speed of the run.
+
+    A world other than the city (a classic world of :mod:`icarus.worlds`) gives its own metrics
+    (actions, refused, goals-hold) with the cycles and timings.
+    """
     m = drive.world.metrics()
+    if not isinstance(drive.world, sim.World):
+        return {"cycles": drive.cycles, **m, "cycles-per-second": drive.cycles_per_second,
+                "agent-seconds": drive.agent_seconds, "sim-seconds": drive.sim_seconds}
     return {
         "cycles": drive.cycles,
         "simulated-seconds": m["time"],

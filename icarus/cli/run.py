@@ -1,4 +1,4 @@
-"""``icarus run PROGRAM``: drive an agent in the city and tell what happened, cycle by cycle.
+"""``icarus run PROGRAM``: run an agent in the city (or a classic world) and tell what happened, cycle by cycle.
 
 Output: a readable account on stdout in the spirit of the paper's narratives -- goals as they are
 nominated (``+``) and retracted (``-``) with their priorities, the actions executed and the goal
@@ -6,12 +6,18 @@ each served, notable world events -- then a summary (cycles, distance, collision
 and all it was involved in, pedestrians hit, red lights run, cycles per second). ``--quiet`` prints only the summary (with a progress bar
 on stderr when it is a terminal); ``-v`` prints every cycle's goals and actions.
 
+``--world NAME[:ARGS]`` runs the agent in one of the classic worlds instead of the city
+(:mod:`icarus.worlds`; ``--state FILE`` starts it from a JSON list of percepts): the account is
+the same, the world's refused actions are its events, the run stops once the world's own goals
+hold, and the summary gives cycles, actions, refusals and whether those goals hold.
+
 ``--trace-json FILE`` writes the JSON-lines trace (header, one line per cycle with the world
 snapshot, summary); an existing file is never overwritten unless ``--force`` is given. The trace
 holds no timings, so the same program, scenario and seed give byte-identical traces.
 
-Exit codes: 0 done; 1 the program or the scenario has errors (a clear message, no traceback);
-2 usage or I/O problems (such as an existing trace file without ``--force``).
+Exit codes: 0 done; 1 the program, the scenario or the ``--state`` file has errors (a clear
+message, no traceback); 2 usage or I/O problems (such as an existing trace file without
+``--force``, or a ``--world`` that cannot be read).
 """
 
 from __future__ import annotations
@@ -32,7 +38,13 @@ TIMINGS = ("cycles-per-second", "agent-seconds", "sim-seconds")  # kept out of t
 @click.argument("program", type=click.Path(dir_okay=False))
 @click.option("--scenario", default="default", show_default=True, metavar="NAME|FILE",
               help="A shipped scenario (default, cruiser, ambulance) or a scenario .toml file.")
-@click.option("--seed", type=click.IntRange(min=0), default=None, help="Random seed (default: the scenario's).")
+@click.option("--world", "world_spec", default=None, metavar="NAME[:ARGS]",
+              help="Instead of the city, a classic world, e.g. tower-of-hanoi:disks=4 or gripper:balls=4,seed=2 "
+                   "(`icarus worlds` lists them; docs/worlds.md).")
+@click.option("--state", "state_path", default=None, metavar="FILE", type=click.Path(dir_okay=False),
+              help="Start the --world from this JSON list of percepts.")
+@click.option("--seed", type=click.IntRange(min=0), default=None,
+              help="Random seed (default: the scenario's; also a generated world's unless its ARGS give one).")
 @click.option("--cycles", type=click.IntRange(min=1), default=DEFAULT_CYCLES, show_default=True,
               help="How many cycles (0.1 s ticks) to run.")
 @click.option("--trace-json", "trace_path", type=click.Path(dir_okay=False), default=None,
@@ -43,9 +55,9 @@ TIMINGS = ("cycles-per-second", "agent-seconds", "sim-seconds")  # kept out of t
 @click.option("-q", "--quiet", is_flag=True, help="Only the summary (and a progress bar on a terminal).")
 @click.option("-v", "--verbose", count=True,
               help="Every cycle's goals and actions (-vv: also the number of beliefs and each goal's skill path).")
-def run(program: str, scenario: str, seed: int | None, cycles: int, trace_path: str | None, trace_beliefs: bool,
-        force: bool, quiet: bool, verbose: int) -> None:
-    """Run PROGRAM in the city simulator and narrate the run."""
+def run(program: str, scenario: str, world_spec: str | None, state_path: str | None, seed: int | None, cycles: int,
+        trace_path: str | None, trace_beliefs: bool, force: bool, quiet: bool, verbose: int) -> None:
+    """Run PROGRAM in the city simulator (or a classic --world) and narrate the run."""
     import sim
 
     import icarus
@@ -56,18 +68,28 @@ def run(program: str, scenario: str, seed: int | None, cycles: int, trace_path: 
     if quiet and verbose:
         raise click.UsageError("-q/--quiet and -v/--verbose exclude each other")
     loaded = load_or_exit("run", program)
-    try:
-        world = driving.open_world(scenario, seed)
-    except sim.ScenarioError as error:
-        click.echo(f"icarus run: scenario error: {error}", err=True)
-        sys.exit(1)
+    classic = world_spec is not None or state_path is not None
+    if classic:
+        from .worlds import open_or_exit, trace_header
+        if scenario != "default":
+            click.echo("icarus run: --world and --scenario exclude each other (a world replaces the city)", err=True)
+            sys.exit(2)
+        world, _ = open_or_exit("run", world_spec, state_path, seed)
+    else:
+        try:
+            world = driving.open_world(scenario, seed)
+        except sim.ScenarioError as error:
+            click.echo(f"icarus run: scenario error: {error}", err=True)
+            sys.exit(1)
 
     trace_file = _open_trace(trace_path, force)
     to_stdout = trace_path == "-"
-    out = _Narrator(quiet=quiet or to_stdout, verbose=verbose)
+    out = _Narrator(quiet=quiet or to_stdout, verbose=verbose, every_action=classic)
     session = driving.Drive(loaded, world, record_beliefs=trace_beliefs)
     writer = TraceWriter(trace_file) if trace_file is not None else None
-    if writer is not None:
+    if writer is not None and classic:
+        writer.header(program=str(program), **trace_header(world))
+    elif writer is not None:
         writer.header(program=str(program), scenario=world.config["name"], seed=world.config["seed"],
                       config=world.config, map=world.map_data())
     out.start(program, world, cycles)
@@ -79,6 +101,9 @@ def run(program: str, scenario: str, seed: int | None, cycles: int, trace_path: 
                     writer.cycle(outcome.record)
                 out.cycle(outcome, session)
                 bar.update(1)
+                if classic and world.finished():
+                    out.finished(world, outcome.cycle)
+                    break
     except icarus.RuntimeProblem as problem:
         click.echo(f"icarus run: {problem}", err=True)
         sys.exit(1)
@@ -156,13 +181,19 @@ QUIET_EVENTS = {"light"}  # lights change everywhere all the time; -v shows them
 class _Narrator:
     """Prints the account of a run."""
 
-    def __init__(self, quiet: bool, verbose: int) -> None:
+    def __init__(self, quiet: bool, verbose: int, every_action: bool = False) -> None:
         self.quiet = quiet
         self.verbose = verbose
+        self.every_action = every_action  # a classic world's actions all matter; the city's repeat
         self._last_actions: list[str] = []
 
     def start(self, program: str, world, cycles: int) -> None:
         if self.quiet:
+            return
+        if not hasattr(world, "config"):
+            from .worlds import start_lines
+            for line in start_lines(program, world, cycles):
+                click.echo(line)
             return
         c = world.config
         click.echo(f"icarus run {program}: scenario {c['name']} (seed {c['seed']}), {cycles} cycles of {c['sim']['tick']:g} s")
@@ -188,7 +219,7 @@ class _Narrator:
             lines.append(f"  - retracted {name}")
         actions = [f"{_action_text(a)} for {_action_goal(a)}" if _action_goal(a) else _action_text(a)
                    for a in record.get("actions", [])]
-        names = [a.split(" ")[0] for a in actions]
+        names = actions if self.every_action else [a.split(" ")[0] for a in actions]
         if self.verbose:
             goals = ", ".join(f"{g['goal']} {_number(g['priority'])}{' (satisfied)' if g.get('satisfied') else ''}"
                               for g in record.get("goals", []))
@@ -212,7 +243,16 @@ class _Narrator:
             for line in lines:
                 click.echo(line)
 
+    def finished(self, world, cycle: int) -> None:
+        if not self.quiet:
+            click.echo(f"the world's goals hold after cycle {cycle}: {world.describe()}")
+
     def summary(self, figures: dict, stream_err: bool = False) -> None:
+        if "distance" not in figures:
+            from .worlds import summary_lines
+            for line in summary_lines(figures):
+                click.echo(line, err=stream_err)
+            return
         lines = [
             "summary:",
             f"  cycles             {figures['cycles']}  ({figures['simulated-seconds']:.1f} s simulated)",

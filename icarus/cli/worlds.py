@@ -43,3 +43,33 @@ def worlds() -> None:
     from ..worlds import listing
 
     click.echo(listing())
+
+
+# ---------------------------------------------------------------------------- icarus run in a classic world
+
+
+def trace_header(world) -> dict:
+    """The trace header's fields for a run in a classic world: its name, arguments, start and goals."""
+    from ..worlds import format_literal
+
+    return {"world": world.NAME, "args": dict(world.args), "state": world.state(),
+            "goals": [format_literal(g) for g in world.goals]}
+
+
+def start_lines(program: str, world, cycles: int) -> list[str]:
+    args = ",".join(f"{k}={v}" for k, v in world.given.items())
+    lines = [f"icarus run {program}: world {world.NAME}{' (' + args + ')' if args else ''}, up to {cycles} cycles"]
+    if world.goals:
+        lines.append(f"  its problem: {world.problem_text()}")
+    return lines
+
+
+def summary_lines(figures: dict) -> list[str]:
+    lines = ["summary:",
+             f"  cycles             {figures['cycles']}",
+             f"  actions            {figures['actions']} done, {figures['refused']} refused"]
+    if "goals-hold" in figures:
+        lines.append(f"  world's goals      {'hold' if figures['goals-hold'] else 'do not hold'}")
+    lines.append(f"  cycles per second  {figures['cycles-per-second']:.0f}  (agent {figures['agent-seconds']:.2f} s, "
+                 f"world {figures['sim-seconds']:.2f} s)")
+    return lines

@@ -248,7 +248,9 @@ def make_world(name: str, args: Mapping[str, Any] | str | None = None, *, state:
     for p in world.params:
         if p.kind is int and isinstance(full[p.name], int) and full[p.name] < 0:
             raise WorldError(f"{world.name}: `{p.name}` must not be negative")
-    return world.build(full)
+    built = world.build(full)
+    built.given = given
+    return built
 
 
 def open_world(spec: str, *, state: list | None = None, seed: int | None = None) -> World:

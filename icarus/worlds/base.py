@@ -86,6 +86,7 @@ class World:
             self.objects[name] = (normal(type_), {str(k).lower(): normal(v) for k, v in attrs.items()})
         self.goals: tuple[Literal, ...] = tuple(_literal(g) for g in goals)
         self.args: dict[str, Any] = dict(args or {})
+        self.given: dict[str, Any] = {}   # the arguments the user gave (make_world fills it in)
         self.pending: list[tuple[str, tuple]] = []
         self.history: list[tuple[str, tuple]] = []
         self.refusals: list[dict] = []
@@ -136,8 +137,8 @@ class World:
                                      f"{', '.join(self.SCHEMA[type_]) or 'no attributes'})")
                 value = attrs[attr]
                 if not _kind_ok(kind, value):
-                    raise WorldError(f"{where}: `{attr}` must be {'a ' if kind in (INT, NUMBER, NAME) else ''}{kind}, "
-                                     f"not `{_show(value)}`")
+                    article = {INT: "an ", NUMBER: "a ", NAME: "a "}.get(kind, "")
+                    raise WorldError(f"{where}: `{attr}` must be {article}{kind}, not `{_show(value)}`")
         problem = self.check_state()
         if problem:
             raise WorldError(problem)
