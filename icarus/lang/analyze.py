@@ -24,18 +24,21 @@ from .ir import Action, Call, Condition, ConceptClause, Expr, Literal, Negation,
 class Vocabulary:
     """What an environment offers: percept types with their attributes, and action arities.
 
-    ``name`` is the environment's name for messages (``city``).
+    ``name`` is the environment's name for messages (``city``). An arity is a number, or
+    ``(fewest, most)`` for an action with optional arguments (``*grasp-and-lift block [y]``).
     """
 
     percepts: dict[str, frozenset[str]] = field(default_factory=dict)
-    actions: dict[str, int] = field(default_factory=dict)
+    actions: dict[str, int | tuple[int, int]] = field(default_factory=dict)
     name: str = "the environment"
 
     @classmethod
     def from_mapping(cls, data: Mapping, name: str = "the environment") -> "Vocabulary":
-        """Build from ``{"percepts": {type: [attr...]}, "actions": {name: arity}}`` (as ``sim.vocabulary.vocabulary()``)."""
+        """Build from ``{"percepts": {type: [attr...]}, "actions": {name: arity}}`` (as ``sim.vocabulary.vocabulary()``);
+        an arity is a number or ``[fewest, most]``."""
         percepts = {str(t).lower(): frozenset(str(a).lower() for a in attrs) for t, attrs in data.get("percepts", {}).items()}
-        actions = {str(a).lower(): int(n) for a, n in data.get("actions", {}).items()}
+        actions = {str(a).lower(): (int(n) if isinstance(n, int) else (int(n[0]), int(n[1])))
+                   for a, n in data.get("actions", {}).items()}
         return cls(percepts, actions, name)
 
 
@@ -236,9 +239,11 @@ class _Analyzer:
             self.sink.error("E0312", f"unknown action `{action.name}` in the {env} environment", action.span,
                             did_you_mean(action.name, vocabulary.actions, "an action"),
                             f"the {env} environment accepts " + ", ".join(f"`{a}`" for a in sorted(vocabulary.actions)))
-        elif len(action.args) != arity:
-            self.sink.error("E0313", f"action `{action.name}` takes {_args(arity)}, but is given {len(action.args)}",
-                            action.span)
+        else:
+            low, high = (arity, arity) if isinstance(arity, int) else arity
+            if not low <= len(action.args) <= high:
+                self.sink.error("E0313", f"action `{action.name}` takes {_range(low, high)}, but is given {len(action.args)}",
+                                action.span)
 
 
 # -------------------------------------------------------------------- helpers

@@ -201,7 +201,8 @@ class World:
 
     def vocabulary(self) -> dict:
         return {"percepts": {t: list(attrs) for t, attrs in self.SCHEMA.items()},
-                "actions": {name: most for name, (_, most) in self.ACTIONS.items()}}
+                "actions": {name: fewest if fewest == most else [fewest, most]
+                            for name, (fewest, most) in self.ACTIONS.items()}}
 
     def metrics(self) -> dict:
         out = {"actions": len(self.history), "refused": len(self.refusals)}

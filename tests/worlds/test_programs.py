@@ -27,9 +27,22 @@ def test_every_classic_program_checks_without_a_diagnostic(path):
     assert result.ok and not result.diagnostics, [d.message for d in result.diagnostics]
 
 
-def test_every_classic_program_is_named_after_a_world():
+def test_every_classic_program_is_named_after_a_world_and_uses_only_its_vocabulary():
     from icarus.worlds import WORLDS
-    assert {p.stem for p in CLASSIC.glob("*.icr")} <= set(WORLDS)
+    programs = sorted(CLASSIC.glob("*.icr"))
+    assert {p.stem for p in programs} <= set(WORLDS)
+    for path in programs:       # percept types, attributes, action names and arities (E0310-E0313)
+        icarus.load(path, environment=make_world(path.stem))
+
+
+def test_an_action_with_optional_arguments_is_checked_against_its_range():
+    text = ("(create-concepts ((up ?b) :percepts ((block ?b ypos 100))))\n"
+            "(create-skills ((up ?b) :percepts ((block ?b)) :actions ((*grasp-and-lift ?b 1 2))))\n")
+    assert make_world("blocksworld").vocabulary()["actions"]["*grasp-and-lift"] == [1, 2]
+    with pytest.raises(icarus.ProgramError) as error:
+        icarus.loads(text, environment=make_world("blocksworld"))
+    assert [d.message for d in error.value.diagnostics] == [
+        "action `*grasp-and-lift` takes 1 to 2 arguments, but is given 3"]
 
 
 @pytest.mark.parametrize("disks", [1, 3, 4, 5])
