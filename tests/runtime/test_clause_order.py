@@ -22,7 +22,7 @@ from hypothesis import strategies as st
 
 import icarus
 from icarus.lang.ir import shuffle_conditions
-from icarus.runtime.worlds import BlocksWorld, SubtractionWorld
+from icarus.worlds import make_world
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "benchmarks"))
@@ -91,8 +91,8 @@ def test_driving_beliefs_and_degrees_do_not_depend_on_clause_order(seed):
 @pytest.mark.parametrize("seed", range(3))
 def test_an_agent_does_the_same_whatever_the_clause_order(seed):
     """The blocks and subtraction programs driven to their goals: identical cycle records."""
-    for path, make in ((ROOT / "programs" / "blocks.icr", lambda: BlocksWorld([["b", "a"], ["c"]])),
-                       (ROOT / "programs" / "subtraction.icr", lambda: SubtractionWorld(432, 187))):
+    for path, make in ((ROOT / "programs" / "blocks.icr", lambda: make_world("blocks", "b,a/c")),
+                       (ROOT / "programs" / "subtraction.icr", lambda: make_world("subtraction", "432-187"))):
         program = icarus.load(path)
         runs = []
         for variant in (program, shuffle_conditions(program, random.Random(seed))):
