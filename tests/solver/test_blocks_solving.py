@@ -8,13 +8,13 @@ from pathlib import Path
 
 import icarus
 from icarus.runtime.query import parse_literal
-from icarus.runtime.worlds import BlocksWorld
+from icarus.worlds.blocks import SimpleBlocks
 
 PROGRAM = Path(__file__).parent / "programs" / "blocks-tr.icr"
 
 
 def solve(towers, goals, max_cycles=60, **options):
-    world = BlocksWorld(towers)
+    world = SimpleBlocks.from_towers(towers)
     agent = icarus.Agent(icarus.load(PROGRAM), world, solve=True, problems=[[parse_literal(g) for g in goals]],
                          solver_options=options)
     records = agent.run(max_cycles=max_cycles, until=lambda a: not a.solver.active)
