@@ -1,7 +1,8 @@
 """The ``icarus`` command line. Only this package prints and exits.
 
 Exit codes everywhere: 0 success (warnings allowed), 1 problems found in the user's input,
-2 usage, I/O or internal error.
+2 usage, I/O or internal error, 130 interrupted (Ctrl-C). A closed output pipe (``| head``) ends a
+command quietly with click's code 1.
 """
 
 from __future__ import annotations
@@ -29,9 +30,9 @@ def main(argv: list[str] | None = None) -> None:
     debug = "--debug" in args
     try:
         cli.main(args=args, prog_name="icarus", standalone_mode=False)
-    except click.exceptions.Abort:
-        click.echo("aborted", err=True)
-        sys.exit(2)
+    except click.exceptions.Abort:     # click's form of Ctrl-C (KeyboardInterrupt) and of EOF at a prompt
+        click.echo("interrupted", err=True)
+        sys.exit(130)
     except click.exceptions.Exit as done:
         sys.exit(done.exit_code)
     except click.ClickException as error:

@@ -56,7 +56,11 @@ def check(files: tuple[str, ...], output_format: str, strict: bool, env: str | N
 
 def _check_one(name: str, vocabulary: Vocabulary | None, environments: Mapping[str, Vocabulary]) -> CheckResult:
     if name == "-":
-        data = click.get_binary_stream("stdin").read()
+        try:
+            data = click.get_binary_stream("stdin").read()
+        except (RuntimeError, OSError):     # standard input is closed (`<&-`) or unreadable
+            return CheckResult(None, None, (Diagnostic("E0001", "error", "cannot read standard input: it is closed",
+                                                       "<stdin>", None),))
         try:
             text = data.decode("utf-8-sig")
         except UnicodeDecodeError as error:

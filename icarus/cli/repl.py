@@ -21,7 +21,7 @@ from pathlib import Path
 import click
 
 from . import cli
-from ..inspect.session import EmptyEnvironment, Factories, Session, needs_more
+from ..inspect.session import Balance, EmptyEnvironment, Factories, Session, needs_more
 
 
 def history_path() -> Path:
@@ -88,7 +88,7 @@ def repl(program: str, scenario: str | None, world: str | None, state_path: str 
             click.echo(f"icarus repl: scenario error: {error}", err=True)
             sys.exit(1)
     session = Session(_factories(program, scenario, seed, world, state))
-    interactive = sys.stdin.isatty() and sys.stdout.isatty()
+    interactive = sys.stdin is not None and sys.stdin.isatty() and sys.stdout.isatty()
     if interactive:
         _interactive(session)
     else:
@@ -121,17 +121,21 @@ def _show(text: str) -> None:
 def _piped(session: Session) -> None:
     """Read stdin line by line; a query may span lines while its parentheses are open."""
     _show(session.greeting)
-    pending = ""
+    if sys.stdin is None:                   # standard input closed (`<&-`): nothing to read
+        return
+    pending: list[str] = []
+    balance = Balance()
     for line in sys.stdin:
-        pending += line
-        if needs_more(pending):
+        pending.append(line)
+        if balance.feed(line).needs_more:
             continue
-        _show(_answer(session, pending))
-        pending = ""
+        _show(_answer(session, "".join(pending)))
+        pending, balance = [], Balance()
         if session.done:
             return
-    if pending.strip():
-        _show(f"error: input ended inside an unclosed `(`: {pending.strip()[:60]}")
+    text = "".join(pending).strip()
+    if text:
+        _show(f"error: input ended inside an unclosed `(`: {text.splitlines()[0][:60]}")
 
 
 def prompt_session(session: Session, history_file: Path | None = None, input=None, output=None):

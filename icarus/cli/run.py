@@ -22,15 +22,18 @@ message, no traceback); 2 usage or I/O problems (such as an existing trace file 
 
 from __future__ import annotations
 
+import signal
 import sys
 from pathlib import Path
 
 import click
 
 from . import cli
+from ..runtime.trace import LineFile, TraceWriteError
 from .programs import load_or_exit
 
 DEFAULT_CYCLES = 1000
+MAX_CYCLES = 10 ** 9  # about 3 years of simulated time; more is a typo (Ctrl-C stops any run cleanly)
 TIMINGS = ("cycles-per-second", "agent-seconds", "sim-seconds")  # kept out of the trace: it must be reproducible
 
 
@@ -45,7 +48,7 @@ TIMINGS = ("cycles-per-second", "agent-seconds", "sim-seconds")  # kept out of t
               help="Start the --world from this JSON list of percepts.")
 @click.option("--seed", type=click.IntRange(min=0), default=None,
               help="Random seed (default: the scenario's; also a generated world's unless its ARGS give one).")
-@click.option("--cycles", type=click.IntRange(min=1), default=DEFAULT_CYCLES, show_default=True,
+@click.option("--cycles", type=click.IntRange(min=1, max=MAX_CYCLES), default=DEFAULT_CYCLES, show_default=True,
               help="How many cycles (0.1 s ticks) to run.")
 @click.option("--trace-json", "trace_path", type=click.Path(dir_okay=False), default=None,
               help="Write the JSON-lines trace to this file (`-` for stdout, which silences the account).")
@@ -87,15 +90,19 @@ def run(program: str, scenario: str, world_spec: str | None, state_path: str | N
     out = _Narrator(quiet=quiet or to_stdout, verbose=verbose, every_action=classic)
     session = driving.Drive(loaded, world, record_beliefs=trace_beliefs)
     writer = TraceWriter(trace_file) if trace_file is not None else None
-    if writer is not None and classic:
-        writer.header(program=str(program), **trace_header(world))
-    elif writer is not None:
-        writer.header(program=str(program), scenario=world.config["name"], seed=world.config["seed"],
-                      config=world.config, map=world.map_data())
-    out.start(program, world, cycles)
+    ended = 0  # the exit code: 0 done, 130 interrupted, 2 the trace could not be written
     try:
-        with _progress(cycles, enabled=quiet and not to_stdout and sys.stderr.isatty()) as bar:
+        if writer is not None and classic:
+            writer.header(program=str(program), **trace_header(world))
+        elif writer is not None:
+            writer.header(program=str(program), scenario=world.config["name"], seed=world.config["seed"],
+                          config=world.config, map=world.map_data())
+        out.start(program, world, cycles)
+        with _progress(cycles, enabled=quiet and not to_stdout and sys.stderr.isatty()) as bar, \
+                _Interrupts() as interrupts:
             for _ in range(cycles):
+                if interrupts.requested:
+                    raise KeyboardInterrupt
                 outcome = session.cycle()
                 if writer is not None:
                     writer.cycle(outcome.record)
@@ -106,14 +113,76 @@ def run(program: str, scenario: str, world_spec: str | None, state_path: str | N
                     break
     except icarus.RuntimeProblem as problem:
         click.echo(f"icarus run: {problem}", err=True)
+        _finish_trace(writer, trace_file, driving.summary(session))
         sys.exit(1)
-    finally:
-        figures = driving.summary(session)
-        if writer is not None:
-            writer.summary(**{k: v for k, v in figures.items() if k not in TIMINGS})
-            if trace_file is not sys.stdout:
-                trace_file.close()
+    except BrokenPipeError:                 # the reader of the narration went away (`| head`)
+        _finish_trace(writer, trace_file, driving.summary(session))
+        raise                               # click exits quietly (code 1)
+    except KeyboardInterrupt:
+        click.echo(f"\nicarus run: interrupted after cycle {session.cycles}", err=True)
+        ended = 130
+    except TraceWriteError as error:
+        _trace_failed(error, session.cycles)
+        ended = 2
+    figures = driving.summary(session)
+    if ended != 2:
+        try:
+            _finish_trace(writer, trace_file, figures)
+        except TraceWriteError as error:
+            _trace_failed(error, session.cycles)
+            ended = 2
+    elif trace_file is not None:
+        trace_file.close()
     out.summary(figures, stream_err=to_stdout)
+    if ended:
+        sys.exit(ended)
+
+
+class _Interrupts:
+    """Ctrl-C during a run stops it after the cycle in progress (so the trace and the summary agree
+    on where it stopped); a second Ctrl-C interrupts at once."""
+
+    def __init__(self) -> None:
+        self.requested = False
+        self._previous = None
+
+    def _handle(self, signum, frame) -> None:
+        if self.requested:
+            raise KeyboardInterrupt
+        self.requested = True
+
+    def __enter__(self) -> "_Interrupts":
+        try:
+            self._previous = signal.signal(signal.SIGINT, self._handle)
+        except ValueError:                  # not the main thread (a test runner): Ctrl-C stays as it is
+            self._previous = None
+        return self
+
+    def __exit__(self, *exc) -> bool:
+        if self._previous is not None:
+            signal.signal(signal.SIGINT, self._previous)
+        return False
+
+
+def _finish_trace(writer, trace_file, figures: dict) -> None:
+    """The trace's summary line, then close the file (whatever happens)."""
+    if writer is None:
+        return
+    try:
+        writer.summary(**{k: v for k, v in figures.items() if k not in TIMINGS})
+    finally:
+        trace_file.close()
+
+
+def _trace_failed(error, cycles: int) -> None:
+    """Say that the trace could not be written, and how far it and the run got."""
+    if error.broken_pipe:                   # `--trace-json -` into a pipe that was closed: click exits quietly
+        raise error
+    name = "standard output" if error.name == "-" else error.name
+    click.echo(f"icarus run: cannot write {name}: {error.strerror}", err=True)
+    held = "nothing" if error.lines == 0 else "the header only" if error.lines == 1 else \
+        f"the header and cycles 1 to {error.lines - 1}, each on a complete line"
+    click.echo(f"icarus run: the run stopped after cycle {cycles}; the trace holds {held}", err=True)
 
 
 # ---------------------------------------------------------------------------- trace file
@@ -123,13 +192,14 @@ def _open_trace(path: str | None, force: bool):
     if path is None:
         return None
     if path == "-":
-        return sys.stdout
+        sys.stdout.flush()
+        return LineFile(sys.stdout.fileno(), "-", owned=False)
     target = Path(path)
     if target.exists() and not force:
         click.echo(f"icarus run: {path} exists; use --force to overwrite it", err=True)
         sys.exit(2)
     try:
-        return open(target, "w", encoding="utf-8")
+        return LineFile.create(path)
     except OSError as error:
         click.echo(f"icarus run: cannot write {path}: {error.strerror or error}", err=True)
         sys.exit(2)

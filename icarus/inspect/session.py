@@ -25,6 +25,7 @@ from . import present
 COMMANDS = (":step", ":run", ":goals", ":beliefs", ":percepts", ":path", ":why", ":whynot",
             ":trace", ":reload", ":help", ":quit")
 RUN_LIMIT = 10_000  # :run without a count stops here at the latest (or at Ctrl-C)
+MAX_COUNT = 10 ** 9  # the most cycles one :step or :run may ask for (as `icarus run --cycles`)
 
 HELP = """\
 (pred arg ...)      query the current beliefs: each binding with its degree; (not ...) works too
@@ -42,28 +43,49 @@ HELP = """\
 :quit               leave (Ctrl-D too)""" % RUN_LIMIT
 
 
+class Balance:
+    """Parentheses still open in text fed piece by piece, outside strings and ``;`` comments.
+
+    Incremental, so that piped input with an unclosed ``(`` costs linear time (rescanning the
+    whole pending input at every line took 44 s for 20,000 lines).
+    """
+
+    __slots__ = ("depth", "in_string", "escaped", "comment")
+
+    def __init__(self) -> None:
+        self.depth, self.in_string, self.escaped, self.comment = 0, False, False, False
+
+    def feed(self, text: str) -> "Balance":
+        depth, in_string, escaped, comment = self.depth, self.in_string, self.escaped, self.comment
+        for ch in text:
+            if comment:
+                comment = ch != "\n"
+            elif in_string:
+                if escaped:
+                    escaped = False
+                elif ch == "\\":
+                    escaped = True
+                elif ch == '"':
+                    in_string = False
+            elif ch == '"':
+                in_string = True
+            elif ch == ";":
+                comment = True
+            elif ch == "(":
+                depth += 1
+            elif ch == ")":
+                depth -= 1
+        self.depth, self.in_string, self.escaped, self.comment = depth, in_string, escaped, comment
+        return self
+
+    @property
+    def needs_more(self) -> bool:
+        return self.depth > 0 or self.in_string
+
+
 def needs_more(text: str) -> bool:
     """True while ``text`` has more ``(`` than ``)`` outside strings and ``;`` comments."""
-    depth, in_string, escaped, comment = 0, False, False, False
-    for ch in text:
-        if comment:
-            comment = ch != "\n"
-        elif in_string:
-            if escaped:
-                escaped = False
-            elif ch == "\\":
-                escaped = True
-            elif ch == '"':
-                in_string = False
-        elif ch == '"':
-            in_string = True
-        elif ch == ";":
-            comment = True
-        elif ch == "(":
-            depth += 1
-        elif ch == ")":
-            depth -= 1
-    return depth > 0 or in_string
+    return Balance().feed(text).needs_more
 
 
 @dataclass
@@ -172,8 +194,10 @@ class Session:
     def _count(self, rest: str, default: int | None) -> int | None:
         if not rest:
             return default
-        if not rest.isdigit() or int(rest) < 1:
-            raise UsageError(f"expected a positive number of cycles, got `{rest}`")
+        if not rest.isascii() or not rest.isdigit() or int(rest) < 1:
+            raise UsageError(f"expected a positive number of cycles, got `{rest[:40]}`")
+        if len(rest) > 12 or int(rest) > MAX_COUNT:
+            raise UsageError(f"at most {MAX_COUNT:,} cycles at a time, got `{rest[:40]}`")
         return int(rest)
 
     def _step(self, rest: str) -> str:
