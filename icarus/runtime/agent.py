@@ -108,6 +108,7 @@ class Agent:
         previous_paths = self.paths
         self.paths = {}
         actions, paths, impasses, impasse_keys = [], [], [], []
+        origins: list[Path | None] = []  # the skill path each action came from (None: the solver's)
         for goal in goals:
             if goal.satisfied:
                 continue
@@ -137,11 +138,16 @@ class Agent:
             used |= needed
             for name, args in path.actions:
                 actions.append({"action": name, "args": list(args), "goal": goal.text})
+                origins.append(path)
         solver_step = None
         if self.solver is not None:
             solver_step = self._solve(goals, impasse_keys, resources, used, actions)
-        for act in actions:
-            env.execute(act["action"], tuple(act["args"]))
+        origins += [None] * (len(actions) - len(origins))
+        for act, path in zip(actions, origins):
+            try:
+                env.execute(act["action"], tuple(act["args"]))
+            except (ValueError, TypeError, OverflowError) as error:  # the environment refuses the action
+                raise self._rejected(act, path, error) from None
         t4 = perf_counter()
         phases["skills"] += t4 - t3
         env.advance()
@@ -217,6 +223,17 @@ class Agent:
         events = getattr(self.environment, "events", None)
         return list(events() or []) if callable(events) else []
 
+    def _rejected(self, act: dict, path: Path | None, error: Exception) -> RuntimeProblem:
+        """The problem of an action the environment refused (e.g. ``(*gas nan)``), naming its skill."""
+        shown = "(" + " ".join([act["action"], *(_value_text(a) for a in act["args"])]) + ")"
+        reason = _value_text(str(error), 300)
+        if path is None:
+            return RuntimeProblem(f"the environment rejected the action {shown} of the problem solver "
+                                  f"({act['goal']}): {reason}", self.program.path)
+        clause = self.program.skills[path.steps[-1].clause]
+        return RuntimeProblem(f"the environment rejected the action {shown} of skill `{clause.head}` "
+                              f"(for goal {act['goal']}): {reason}", self._action_location(path, act["action"]))
+
     def _action_location(self, path: Path, name: str) -> str:
         """Where the program writes the action ``name`` of ``path`` (its primitive clause), for errors."""
         for step in reversed(path.steps):
@@ -266,6 +283,15 @@ class Agent:
         """Which condition failed first for a literal that is not believed (see :mod:`icarus.runtime.explain`)."""
         from .explain import why_not
         return why_not(self, text)
+
+
+def _value_text(value: Any, limit: int = 60) -> str:
+    """A value as a message shows it: cut to ``limit`` characters, a huge integer by its size only
+    (Python refuses to print integers of more than 4300 digits)."""
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 200:
+        return f"<an integer of about {int(value.bit_length() * 0.30103) + 1:,} digits>"
+    text = value if isinstance(value, str) else repr(value)
+    return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
 __all__ = ["Agent", "infer"]
