@@ -41,7 +41,7 @@ def replay_data(trace: Trace) -> dict[str, Any]:
             "peds": scene["pedestrians"],
             "sig": "".join(SIGNAL_CODE.get(scene["signals"].get(k, ""), "-") for k in signal_keys),
             "g": [[goal_index[str(g["goal"])], _num(g.get("priority")), _num(g.get("degree")),
-                   1 if g.get("satisfied") else 0, str(g.get("status", "")), g.get("since")]
+                   1 if g.get("satisfied") else 0, str(g.get("status", "")), _int(g.get("since"))]
                   for g in cycle.get("goals", [])],
             "act": [[_action_text(a), goal_index.get(str(a.get("goal")), -1) if isinstance(a, dict) else -1]
                     for a in cycle.get("actions", [])],
@@ -49,7 +49,7 @@ def replay_data(trace: Trace) -> dict[str, Any]:
         })
     return {
         "meta": {"program": str(header.get("program", "")), "scenario": str(header.get("scenario", "")),
-                 "seed": header.get("seed")},
+                 "seed": _int(header.get("seed"))},
         "map": static_scene(trace.map),
         "signals": [[*signal_at[k], k] for k in signal_keys],
         "goals": goals,
@@ -63,7 +63,10 @@ def replay_html(trace: Trace, title: str | None = None) -> str:
     meta = data["meta"]
     title = title or f"icarus replay: {meta['program']} on {meta['scenario']} (seed {meta['seed']})"
     payload = json.dumps(data, separators=(",", ":"), allow_nan=False)
-    payload = payload.replace("</", "<\\/")          # never close the <script> element early
+    # Inside a <script> element, `</script`, `<!--` and `<script` change how the HTML parser reads
+    # the rest (a trace string holding `<!--<script>` stopped the page's script). `<` only occurs
+    # inside JSON strings, where the escape \u003c means the same character to JSON and to JS.
+    payload = payload.replace("<", "\\u003c")
     assets = resources.files(__package__) / "assets"
     page = (assets / "replay.html").read_text(encoding="utf-8")
     page = page.replace("__TITLE__", escape(title))
@@ -76,6 +79,11 @@ def _num(value: Any) -> float | None:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         return None
     return round(float(value), 3)
+
+
+def _int(value: Any) -> int | None:
+    """An integer field of the trace (a cycle, a seed), or None when it is anything else."""
+    return value if isinstance(value, int) and not isinstance(value, bool) else None
 
 
 def _agent_state(snapshot: Any) -> list:

@@ -41,8 +41,8 @@ def static_scene(map_data: dict[str, Any] | None) -> dict[str, Any]:
     for node in m.get("intersections", []):
         x, y = float(node["x"]), float(node["y"])
         roads.append([x - hw, y - hw, x + hw, y + hw])
-        intersections.append({"name": node.get("name", ""), "x": x, "y": y,
-                              "control": node.get("control", "none")})
+        intersections.append({"name": str(node.get("name", "")), "x": x, "y": y,
+                              "control": str(node.get("control", "none"))})
     lines = [[*(_r(v) for v in ln["line"]), 1 if ln.get("color") == "yellow" else 0]
              for ln in m.get("lane_lines", []) if ln.get("kind") != "edge"]
     sidewalks = []
