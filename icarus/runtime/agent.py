@@ -78,9 +78,10 @@ class Agent:
         self._posed: set[tuple] = set()  # goals at an impasse already given to the solver
         if solve:
             from .solver import Solver
-            self.solver = Solver(program, self.skills, **(solver_options or {}))
+            self.solver = Solver(program, self.skills, operators=getattr(self, "operators", None),
+                                 **(solver_options or {}))
             for problem in (*getattr(program, "problems", ()), *problems):
-                self.solver.pose(problem)
+                self.solver.pose(getattr(problem, "goals", problem))
 
     # ---------------------------------------------------------------- the cycle
 

@@ -178,3 +178,30 @@ def test_iterative_sampling_restarts_from_the_root():
     result = agent.solver.results[0]
     assert result.solved and result.restarts == 1
     assert world.history == [("*set", ("b",)), ("*set", ("c",))]
+
+
+def test_a_bindings_constraint_rejects_a_subproblem():
+    # both ways to (on c) need one unmet flag; the first needs (on a), but a is a `thing`, and the
+    # constraint forbids goals (on ?f) for things: the second way, through (on b), is taken
+    skills = """((on c) :start ((on a)) :actions ((*set c)))
+                ((on c) :start ((on b)) :actions ((*set c)))
+                ((on a) :actions ((*set a)))
+                ((on b) :actions ((*set b)))"""
+    extra = """(create-constraints
+                 ((not-things) :type bindings-constraint :goal-conditions ((on ?f)) :belief-conditions ((thing ?f))))"""
+    agent, world = agent_for(skills, {"a": False, "b": False, "c": False}, ["(on c)"], things=["a"], extra=extra)
+    records = run(agent)
+    assert agent.solver.results[0].solved
+    assert world.history == [("*set", ("b",)), ("*set", ("c",))]
+    rejected = steps(records)[0]["choice"]["rejected"]
+    assert rejected == [{"skill": "skill (on c)", "focus": "(on c)", "reason": "constraint not-things rejects its subproblem"}]
+
+
+def test_program_problems_are_posed_in_order():
+    program = icarus.loads(CONCEPTS + "(create-skills ((on ?f) :percepts ((flag ?f)) :actions ((*set ?f))))"
+                           "(create-problems ((on b)) ((on a)))")
+    world = FlagWorld({"a": False, "b": False})
+    agent = icarus.Agent(program, world, solve=True)
+    run(agent)
+    assert [r.goals for r in agent.solver.results] == [["(on b)"], ["(on a)"]]
+    assert all(r.solved for r in agent.solver.results) and world.history == [("*set", ("b",)), ("*set", ("a",))]

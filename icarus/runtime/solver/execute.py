@@ -5,7 +5,9 @@ Contract: :class:`Intention` ``(skills, knowledge, option)``; ``advance(relation
 teleoreactive clause's head) hold, ``("failed", reason)`` when it cannot go on, else
 ``("running", actions)`` with this cycle's actions. The actions come from the ordinary skill
 runner (:meth:`~icarus.runtime.skills.SkillRunner.path_for`, the path kept from cycle to
-cycle, percepts re-read), so a chosen skill runs exactly as it would for a nominated goal. An
+cycle, percepts re-read) for a teleoreactive clause, and from the runtime's operator intentions
+(:class:`icarus.runtime.intentions.Operators`, primitives and macros) for an operator, so a
+chosen skill runs exactly as it would for a nominated goal. An
 operator's conditions are re-checked every cycle (a primitive aborts when they fail); a
 teleoreactive clause's when it is entered. A primitive repeats its action until its effects hold
 (durative skills); one whose actions leave the belief state unchanged for ``stall`` cycles fails.
@@ -22,8 +24,10 @@ STALL_CYCLES = 3
 class Intention:
     """One chosen skill instance being executed (see the module docstring)."""
 
-    def __init__(self, skills, knowledge: Knowledge, option, stall: int = STALL_CYCLES) -> None:
+    def __init__(self, skills, knowledge: Knowledge, option, stall: int = STALL_CYCLES, operators=None) -> None:
         self.skills = skills
+        self.operators = operators
+        self.running = None  # the operator intention (icarus.runtime.intentions), once started
         self.knowledge = knowledge
         self.option = option
         self.clause = knowledge.program.skills[option.clause]
@@ -61,9 +65,23 @@ class Intention:
         else:
             self._still = 0
         self._last_state = state
+        if self.operator and self.operators is not None:
+            return self._operate()
         path = self.skills.path_for(self.goal, self.previous)
         if path is None or path.steps[0].clause != self.option.clause:
             return "failed", "no executable path"
         self.previous = path.steps
         self.cycles += 1
         return "running", list(path.actions)
+
+    def _operate(self):
+        """An operator runs as the runtime's intention (primitives and macros alike)."""
+        if self.running is None:
+            self.running = self.operators.start(self.option.clause, dict(self.option.bindings))
+        step = self.operators.step(self.running)
+        if step.status == "running":
+            self.cycles += 1
+            return "running", list(step.actions)
+        if step.status == "failed":
+            return "failed", step.reason
+        return "running", []  # done by its own account; the focus is checked next cycle

@@ -59,11 +59,13 @@ def _matches(a: Pattern, b: Pattern) -> bool:
 class Solver:
     """The problem stack and its search (see the module docstring)."""
 
-    def __init__(self, program: Program, skills, *, seed: int | None = None, sampling: bool = False,
+    def __init__(self, program: Program, skills, *, operators=None, seed: int | None = None, sampling: bool = False,
                  max_nodes: int = MAX_NODES, max_cycles: int = MAX_CYCLES, stall: int = STALL_CYCLES) -> None:
         self.program = program
         self.skills = skills
+        self.operators = operators
         self.knowledge = Knowledge(program)
+        self.constraints = [c for c in getattr(program, "constraints", ()) if c.type == "bindings-constraint"]
         self.rng = random.Random(seed) if seed is not None else None
         self.sampling = sampling
         self.max_nodes = max_nodes
@@ -297,7 +299,7 @@ class Solver:
 
     def _start(self, problem: Problem, cycle: int) -> list | None:
         """Start executing ``problem``'s chosen skill; its first actions, or None when it ended at once."""
-        problem.intention = Intention(self.skills, self.knowledge, problem.choice, self.stall)
+        problem.intention = Intention(self.skills, self.knowledge, problem.choice, self.stall, self.operators)
         self._log.append(f"execute {problem.choice.label} for {text(problem.choice.focus)}")
         status, value = problem.intention.advance(self._rel)
         if status == "running":
@@ -341,6 +343,9 @@ class Solver:
                     elif option.unmet and self._repeats_ancestor(problem, option.unmet):
                         reason = "loop: its subproblem repeats an ancestor's goals"
                         problem.memory.add((self._state, text(ground), option.key))
+                    elif option.unmet and (violated := self._violates(option.unmet)) is not None:
+                        reason = f"constraint {violated} rejects its subproblem"
+                        problem.memory.add((self._state, text(ground), option.key))
                     if reason is not None:
                         considered["rejected"].append({"skill": option.label, "focus": text(ground), "reason": reason})
                         continue
@@ -357,8 +362,9 @@ class Solver:
 
     def _protected(self, problem: Problem, context: dict) -> list[Pattern]:
         """What holds now and should stay true: the goals of this problem and its ancestors, the
-        conditions of the skills they chose, and (one level down) the relations of those that are
-        defined concepts. An effect that would undo one of them is a *clobber*."""
+        conditions of the skills they chose, and one level down, for a defined concept, its
+        relations (for a negated one, the chainable relations flipped: making one true might make
+        the concept hold). An effect that would undo one of them is a *clobber*."""
         found: list[Pattern] = []
         p = problem
         while p is not None:
@@ -372,11 +378,17 @@ class Solver:
             if not holds(self._rel, g):
                 continue
             out.append(g)
-            if not g[0] and self.knowledge.is_defined(g[1]):
+            if self.knowledge.is_defined(g[1]):
                 for clause in self.knowledge.concepts[g[1]]:
-                    b = _unify((False, *pattern_of(clause.head)[1:]), g)
-                    if b is not None:
-                        out.extend(substitute(pattern_of(r), b) for r in clause.relations)
+                    b = _unify((g[0], *pattern_of(clause.head)[1:]), g)
+                    if b is None:
+                        continue
+                    for r in clause.relations:
+                        r = substitute(pattern_of(r), b)
+                        if not g[0]:
+                            out.append(r)  # it holds through each relation
+                        elif not self.knowledge.unchainable(not r[0], r[1]):
+                            out.append((not r[0], r[1], r[2]))  # making a relation true might make it hold
         return out
 
     def _repeats_ancestor(self, problem: Problem, goals: list[Pattern]) -> bool:
@@ -386,6 +398,35 @@ class Solver:
             if {text(g) for g in p.goals} <= texts:
                 return True
             p = p.parent
+        return False
+
+    def _violates(self, goals: list[Pattern]) -> str | None:
+        """The name of the first bindings constraint that rejects these goals, or None.
+
+        A ``bindings-constraint`` rejects them when its goal conditions all match goals of theirs
+        (same polarity) and, under the same binding, its belief conditions hold.
+        """
+        for constraint in self.constraints:
+            conds = [pattern_of(c) for c in constraint.goal_conditions]
+            beliefs = [pattern_of(c) for c in constraint.belief_conditions]
+            if self._constraint_matches(conds, 0, {}, goals, beliefs):
+                return constraint.name
+        return None
+
+    def _constraint_matches(self, conds, k, bindings, goals, beliefs) -> bool:
+        if k == len(conds):
+            return partial_match(self._rel, beliefs, bindings, range(len(beliefs))) is not None
+        cond = conds[k]
+        for goal in goals:
+            if goal[0] != cond[0]:
+                continue
+            b = _unify((False, cond[1], tuple(bindings.get(a.name, a) if isinstance(a, Var) else a for a in cond[2])),
+                       (False, goal[1], goal[2]))
+            if b is None:
+                continue
+            merged = {**bindings, **b}
+            if self._constraint_matches(conds, k + 1, merged, goals, beliefs):
+                return True
         return False
 
     def _index_names(self, percepts: list) -> None:
