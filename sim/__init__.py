@@ -8,6 +8,7 @@
 for the dot (`traffic__cars=50`) or a dict via `overrides={"traffic.cars": 50}`.
 """
 
+from .agentcar import ActionError
 from .config import ScenarioError, dumps_toml, load_config, scenario_names
 from .world import World
 
@@ -19,4 +20,4 @@ def load_scenario(source="default", overrides: dict | None = None, **kw) -> Worl
     return World(load_config(source, **{k.replace(".", "__"): v for k, v in over.items()}))
 
 
-__all__ = ["World", "ScenarioError", "load_scenario", "load_config", "dumps_toml", "scenario_names"]
+__all__ = ["World", "ScenarioError", "ActionError", "load_scenario", "load_config", "dumps_toml", "scenario_names"]

@@ -15,6 +15,7 @@ The car's centre (used by percepts and collisions) is half a wheelbase ahead of 
 from __future__ import annotations
 
 import math
+import numbers
 
 from .vocabulary import ARITY
 
@@ -22,6 +23,19 @@ LENGTH, WIDTH = 4.5, 1.8
 ROLLING = 0.1            # m/s^2
 DRAG = 0.0006            # 1/m  (times v^2)
 POWER = 60.0             # W/kg: engine power over mass, limits acceleration at speed
+
+
+class ActionError(ValueError):
+    """An action the simulator cannot execute: unknown name, wrong arity, arguments not a tuple or
+    list, or an argument that is not a finite real number (bool, a symbol, NaN, infinity, an integer
+    too large for a float).  The message names the action and the offending value."""
+
+
+def _show(x) -> str:
+    if isinstance(x, int) and not isinstance(x, bool) and x.bit_length() > 200:
+        return f"an integer of about {int(x.bit_length() * 0.30103) + 1} digits"
+    r = repr(x)
+    return r if len(r) <= 60 else r[:57] + "..."
 
 
 class AgentCar:
@@ -60,17 +74,26 @@ class AgentCar:
 
     @staticmethod
     def _number(name: str, args: tuple) -> float:
+        """The argument as a float: any finite real number (Python or numpy; not bool)."""
         x = args[0]
-        if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
-            raise ValueError(f"{name} needs a finite number, got {x!r}")
-        return float(x)
+        if isinstance(x, bool) or not isinstance(x, numbers.Real):     # numpy ints and floats are Real, numpy bools not
+            raise ActionError(f"{name} needs a finite number, got {_show(x)}")
+        try:
+            f = float(x)
+        except (OverflowError, ValueError, TypeError):
+            raise ActionError(f"{name} needs a finite number, got {_show(x)} (too large)") from None
+        if not math.isfinite(f):
+            raise ActionError(f"{name} needs a finite number, got {_show(x)}")
+        return f
 
     def apply(self, name: str, args: tuple) -> None:
-        if name not in ARITY:
-            raise ValueError(f"unknown action {name!r}; known actions: {', '.join(ARITY)}")
+        if not isinstance(name, str) or name not in ARITY:
+            raise ActionError(f"unknown action {_show(name)}; known actions: {', '.join(ARITY)}")
+        if not isinstance(args, (tuple, list)):
+            raise ActionError(f"{name}: the arguments must be a tuple (or list), got {type(args).__name__} {_show(args)}")
         args = tuple(args)
         if len(args) != ARITY[name]:
-            raise ValueError(f"{name} takes {ARITY[name]} argument(s), got {len(args)}: {args!r}")
+            raise ActionError(f"{name} takes {ARITY[name]} argument(s), got {len(args)}: {_show(args)}")
         if name == "*gas":
             self.throttle = min(max(self._number(name, args), 0.0), 100.0, self.max_throttle)
             self.brake = 0.0

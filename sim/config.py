@@ -13,6 +13,8 @@ import copy
 import difflib
 import json
 import math
+import re
+import reprlib
 import tomllib
 from importlib import resources
 from pathlib import Path
@@ -137,6 +139,29 @@ EVENT_PEDS = {
 TOP = {"seed": (0, _I, (0, 2**63 - 1)), "name": ("custom", _S, None), "description": ("", _S, None)}
 
 
+class _HugeInt:
+    """An integer literal with more digits than Python converts (4300): kept as its digit count only,
+    so that validation names its key instead of the parser failing without one."""
+
+    def __init__(self, digits: int) -> None:
+        self.digits = digits
+
+    def __repr__(self) -> str:
+        return f"an integer of {self.digits} digits"
+
+
+_REPR = reprlib.Repr()
+_REPR.maxlevel, _REPR.maxstring, _REPR.maxother = 3, 60, 60
+
+
+def _show(value) -> str:
+    """A bounded repr for messages: never deeper than 3 levels nor longer than about 60 characters
+    per item (a scenario value can be nested thousands deep or be a huge integer)."""
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 200:
+        return f"an integer of about {int(value.bit_length() * 0.30103) + 1} digits"
+    return _REPR.repr(value)
+
+
 def _suggest(key: str, options) -> str:
     near = difflib.get_close_matches(key, list(options), n=1)
     return f" (did you mean '{near[0]}'?)" if near else ""
@@ -145,38 +170,38 @@ def _suggest(key: str, options) -> str:
 def _check(path: str, value: Any, kind: str, cons) -> Any:
     if kind == _B:
         if not isinstance(value, bool):
-            raise ScenarioError(f"{path} must be true or false, got {value!r}")
+            raise ScenarioError(f"{path} must be true or false, got {_show(value)}")
         return value
     if kind == _I:
         if isinstance(value, bool) or not isinstance(value, int):
             if isinstance(value, float) and value.is_integer():
                 value = int(value)
             else:
-                raise ScenarioError(f"{path} must be an integer in {cons[0]}..{cons[1]}, got {value!r}")
+                raise ScenarioError(f"{path} must be an integer in {cons[0]}..{cons[1]}, got {_show(value)}")
         if not cons[0] <= value <= cons[1]:
-            raise ScenarioError(f"{path} must be an integer in {cons[0]}..{cons[1]}, got {value!r}")
+            raise ScenarioError(f"{path} must be an integer in {cons[0]}..{cons[1]}, got {_show(value)}")
         return value
     if kind == _F:
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-            raise ScenarioError(f"{path} must be a number in {cons[0]}..{cons[1]}, got {value!r}")
+            raise ScenarioError(f"{path} must be a number in {cons[0]}..{cons[1]}, got {_show(value)}")
         if not cons[0] <= value <= cons[1]:
-            raise ScenarioError(f"{path} must be a number in {cons[0]}..{cons[1]}, got {value!r}")
+            raise ScenarioError(f"{path} must be a number in {cons[0]}..{cons[1]}, got {_show(value)}")
         return float(value)
     if kind == _S:
         if not isinstance(value, str):
-            raise ScenarioError(f"{path} must be a string, got {value!r}")
+            raise ScenarioError(f"{path} must be a string, got {_show(value)}")
         if cons is not None and value not in cons:
-            raise ScenarioError(f"{path} must be one of: {', '.join(cons)}; got {value!r}"
+            raise ScenarioError(f"{path} must be one of: {', '.join(cons)}; got {_show(value)}"
                                 + _suggest(value, cons))
         return value
     if kind == "pair":
         if (not isinstance(value, list) or len(value) != 2
                 or not all(isinstance(v, int) and not isinstance(v, bool) for v in value)):
-            raise ScenarioError(f"{path} must be a pair of integers [column, row], got {value!r}")
+            raise ScenarioError(f"{path} must be a pair of integers [column, row], got {_show(value)}")
         return list(value)
     if kind == "table":
         if not isinstance(value, dict):
-            raise ScenarioError(f"{path} must be a table, got {value!r}")
+            raise ScenarioError(f"{path} must be a table, got {_show(value)}")
         return value
     raise AssertionError(kind)
 
@@ -283,10 +308,22 @@ def scenario_names() -> list[str]:
     return sorted(p.name[:-5] for p in d.iterdir() if p.name.endswith(".toml"))
 
 
+MAX_DEPTH = 50            # nesting a scenario never needs (its deepest value is events[i].set.key)
+_LONG_INT = re.compile(r"(?<![\w.\"'])[+-]?[0-9][0-9_]{4300,}(?![\w.])")
+
+
 def read_raw(source) -> dict:
-    """The raw (unvalidated) dict of a scenario name, a path, or a dict."""
+    """The raw (unvalidated) dict of a scenario name, a path, or a dict.
+
+    Files are UTF-8 (a leading byte order mark is accepted, as for programs); TOML unless the
+    name ends in .json.  Text that is not UTF-8, not TOML/JSON, nested more than MAX_DEPTH deep,
+    or holding an integer literal too long for Python to convert is a ScenarioError; such an
+    integer is kept as a stand-in that validation reports under its key."""
     if isinstance(source, dict):
-        return copy.deepcopy(source)
+        try:
+            return copy.deepcopy(source)
+        except RecursionError:
+            raise ScenarioError(f"the scenario is nested more than {MAX_DEPTH} levels deep (a scenario needs 5)") from None
     src = str(source)
     path = Path(src)
     if not path.suffix and not path.exists():
@@ -295,18 +332,67 @@ def read_raw(source) -> dict:
             names = scenario_names()
             raise ScenarioError(f"unknown scenario {src!r}; shipped scenarios: {', '.join(names)}"
                                 + _suggest(src, names))
-        text = f.read_text()
+        data = f.read_bytes()
     else:
         try:
-            text = path.read_text()
+            data = path.read_bytes()
         except OSError as e:
-            raise ScenarioError(f"cannot read scenario file {src}: {e.strerror}") from None
+            raise ScenarioError(f"cannot read scenario file {src}: {e.strerror or e}") from None
     try:
-        if src.endswith(".json"):
-            return json.loads(text)
-        return tomllib.loads(text)
-    except (tomllib.TOMLDecodeError, json.JSONDecodeError) as e:
-        raise ScenarioError(f"{src}: not valid TOML/JSON: {e}") from None
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as e:
+        line = data.count(b"\n", 0, e.start) + 1
+        raise ScenarioError(f"{src}: not UTF-8 text (line {line}, byte {e.start} is 0x{data[e.start]:02x}); "
+                            "save the file as UTF-8") from None
+    return parse_text(text, src, json_syntax=src.endswith(".json"))
+
+
+def parse_text(text: str, name: str = "<scenario>", json_syntax: bool = False) -> dict:
+    """Parse scenario text (TOML, or JSON when json_syntax) into a raw dict; see read_raw."""
+    huge: dict = {}
+    kind = "JSON" if json_syntax else "TOML"
+
+    def parse_int(digits):
+        return int(digits) if len(digits) <= 4300 else _HugeInt(len(digits.lstrip("+-")))
+
+    def stand_in(m):
+        token = f"__huge_integer_{len(huge)}__"
+        huge[token] = _HugeInt(len(m.group().lstrip("+-").replace("_", "")))
+        return f'"{token}"'
+
+    try:
+        try:
+            raw = json.loads(text, parse_int=parse_int) if json_syntax else tomllib.loads(text)
+        except (tomllib.TOMLDecodeError, json.JSONDecodeError):
+            raise
+        except ValueError:
+            if json_syntax:
+                raise
+            # an integer literal too long to convert: tomllib has no hook for integers, so such
+            # literals become unique strings before parsing and stand-ins after it
+            raw = tomllib.loads(_LONG_INT.sub(stand_in, text))
+    except RecursionError:
+        raise ScenarioError(f"{name}: nested more than {MAX_DEPTH} levels deep (a scenario needs 5)") from None
+    except ValueError as e:              # TOMLDecodeError, JSONDecodeError, or a conversion the pattern missed
+        raise ScenarioError(f"{name}: not valid {kind}: {e}") from None
+    _check_depth(raw, name, huge)
+    return raw
+
+
+def _check_depth(raw, name: str, huge: dict) -> None:
+    """Reject nesting deeper than MAX_DEPTH and put the huge-integer stand-ins in place (iteratively:
+    the value may be thousands of levels deep)."""
+    stack = [(raw, 1)] if isinstance(raw, (dict, list)) else []
+    while stack:
+        node, depth = stack.pop()
+        if depth > MAX_DEPTH:
+            raise ScenarioError(f"{name}: nested more than {MAX_DEPTH} levels deep (a scenario needs 5)")
+        items = node.items() if isinstance(node, dict) else enumerate(node)
+        for k, v in list(items):
+            if isinstance(v, (dict, list)):
+                stack.append((v, depth + 1))
+            elif huge and isinstance(v, str) and v in huge:
+                node[k] = huge[v]
 
 
 def load_config(source="default", **overrides) -> dict:

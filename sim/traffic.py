@@ -17,7 +17,7 @@ the target lane has room. Crashed cars stand still; `respawn` moves them elsewhe
 
 from __future__ import annotations
 
-from bisect import bisect_left
+from bisect import bisect_left, insort
 
 import numpy as np
 
@@ -86,21 +86,28 @@ class Traffic:
 
     # ------------------------------------------------------------------ spawning
     def place_random(self, idx: np.ndarray, avoid_xy, avoid_r: float, occupied_keys: np.ndarray) -> None:
-        """Put cars idx on random free lane positions at least avoid_r from avoid_xy."""
+        """Put cars idx on random free lane positions at least avoid_r from avoid_xy.
+
+        Each car tries up to 50 random spots (lane, s) and takes the first whose key lane*BIG + s is
+        at least 12 m from every occupied key and whose position is avoid_r from avoid_xy (else the
+        50th).  The occupied keys are kept sorted, so a try looks at two neighbours (bisect) rather
+        than every car placed so far: placing n cars is O(n log n), not O(n^2)."""
         city = self.city
-        keys = list(occupied_keys)
+        keys = sorted(float(k) for k in occupied_keys)
         for i in idx:
             for _ in range(50):
                 lane = int(self.rng_s.integers(city.n_lanes_total))
                 s = float(self.rng_s.uniform(5.0, city.stop_s - 5.0))
-                x, y, _h = city.path_pose(np.array([lane]), np.array([s]))
-                if avoid_xy is not None and np.hypot(x[0] - avoid_xy[0], y[0] - avoid_xy[1]) < avoid_r:
-                    continue
                 k = lane * BIG + s
-                if keys and np.min(np.abs(np.array(keys) - k)) < 12.0:
+                pos = bisect_left(keys, k)
+                if (pos < len(keys) and keys[pos] - k < 12.0) or (pos > 0 and k - keys[pos - 1] < 12.0):
                     continue
+                if avoid_xy is not None:
+                    x, y, _h = city.path_pose(np.array([lane]), np.array([s]))
+                    if np.hypot(x[0] - avoid_xy[0], y[0] - avoid_xy[1]) < avoid_r:
+                        continue
                 break
-            keys.append(lane * BIG + s)
+            insort(keys, lane * BIG + s)
             self.path[i], self.s[i] = lane, s
             self.v[i] = 0.0
             self.lat[i] = 0.0
@@ -142,10 +149,13 @@ class Traffic:
         self.hdg = h
 
     # ------------------------------------------------------------------ one tick
-    def step(self, t, dt, colors, obstacles, agent_int: int, agent_approach=None):
+    def step(self, t, dt, colors, obstacles, agent_int: int, agent_approach=None, agent_parked=None):
         """obstacles: (path, s, v, half_len, car_like) arrays of virtual leaders (agent, pedestrians);
         agent_int: the intersection the agent is in, else -1; agent_approach: (intersection, direction)
-        the agent is approaching within 35 m of its stop line, else None (left-turners yield to it)."""
+        the agent is approaching within 35 m of its stop line, else None (left-turners yield to it);
+        agent_parked: (x, y, heading) of the agent's car when it has stood still for PATIENCE s, else
+        None: it is then an obstacle, not traffic -- drones go round it (lane changes) and cross an
+        intersection it stands in when their movement passes clear of its body."""
         city = self.city
         self.t = t
         ev = []
@@ -182,7 +192,7 @@ class Traffic:
         lead_is_car = has & np.concatenate([self._true, ob_like])[lead]
 
         # ---------------------------------------------------- intersection permissions
-        stop_gap = self._permissions(on_lane, has, colors, agent_int, ev, agent_approach)
+        stop_gap = self._permissions(on_lane, has, colors, agent_int, ev, agent_approach, agent_parked)
         use_stop = stop_gap < gap
         gap = np.where(use_stop, stop_gap, gap)
         vl = np.where(use_stop, 0.0, vl)
@@ -202,11 +212,13 @@ class Traffic:
         self.lat = np.sign(self.lat) * np.maximum(np.abs(self.lat) - LAT_RATE * dt, 0.0)
         self.lc_cool -= dt
         if self.lane_changes:
-            self._lane_changes(key[order], order, all_s, all_v, n, gap, vl, lead_is_car, leader)
+            self._lane_changes(key[order], order, all_s, all_v, n, gap, vl, lead_is_car, leader,
+                               agent_parked is not None)
         self.update_pose()
         return ev
 
-    def _permissions(self, on_lane, has_same_lane_leader, colors, agent_int, ev, agent_approach=None):
+    def _permissions(self, on_lane, has_same_lane_leader, colors, agent_int, ev, agent_approach=None,
+                     agent_parked=None):
         city = self.city
         n = self.n
         inter = city.path_int[self.path]
@@ -223,8 +235,12 @@ class Traffic:
         ni = len(city.int_names)
         inside = (~on_lane) | self.granted
         occ = np.bincount((inter * 4 + d)[inside], minlength=4 * ni).reshape(ni, 4)
-        if agent_int >= 0:
+        if agent_int >= 0 and agent_parked is None:
             occ[agent_int] += 1
+        elif agent_int >= 0:
+            # a parked agent is an obstacle: a front car there whose movement would touch it waits
+            # (its lane is taken out of the loop); the others decide as if the box were empty
+            front = [i for i in front if int(inter[i]) != agent_int or self._clear_of(i, agent_parked)]
         # The decisions for these few cars run in plain Python: at small fleets that is cheaper than
         # ~40 numpy calls on whole arrays, and it does the same comparisons and IEEE +, -, *, / as
         # the array code it replaced (v * v is what numpy computes for v ** 2), so it is bit-identical.
@@ -272,6 +288,25 @@ class Traffic:
         self.granted[grant] = True
         must_stop = approaching & ~self.granted & (d_stop < 60.0)
         return np.where(must_stop, np.maximum(d_stop, 0.0), np.inf)
+
+    def _clear_of(self, i: int, body) -> bool:
+        """Whether car i's movement through its next intersection (the connector of its planned
+        turn) keeps its body clear of a car body at body = (x, y, heading): at each sample point of
+        the connector, along its heading, the drone's body grown by 0.4 m a side (and by the
+        spacing of the points along it) does not overlap that body."""
+        from .collisions import boxes_overlap
+        city = self.city
+        conn = int(city.lane_conn[self.path[i], self.turn[i]])
+        if conn < 0:
+            conn = int(city.lane_conn[self.path[i]].max())
+        pts = city.pts[conn]
+        hdg = np.append(city.path_hdg[conn], city.path_hdg[conn][-1])
+        k = len(pts)
+        step = float(city.path_len[conn]) / (k - 1)
+        bx, by, h = body
+        hit = boxes_overlap(pts[:, 0], pts[:, 1], hdg, 2 * HALF_LEN + 0.8 + step, 0.9 * 2 + 0.8,
+                            np.full(k, bx), np.full(k, by), np.full(k, h), 4.5, 1.8)
+        return not hit.any()
 
     def _cross_stop_line(self, on_lane, old_s, colors, ev):
         city = self.city
@@ -323,7 +358,7 @@ class Traffic:
             self.path[conn_end] = city.path_out[c]
             self._plan(conn_end)
 
-    def _lane_changes(self, skeys, order, all_s, all_v, n, gap, vl, lead_is_car, leader):
+    def _lane_changes(self, skeys, order, all_s, all_v, n, gap, vl, lead_is_car, leader, agent_parked=False):
         city = self.city
         on_lane = city.path_kind[self.path] == 0
         lane = city.path_lane[self.path]
@@ -349,8 +384,10 @@ class Traffic:
                 target = lane_left[path[i]] if lanes[i] < n_lanes and not violate[i] else -1
             else:
                 li, vli = leader[i], vl[i]
+                # a parked agent's car (obstacle 0, the first after the n drones) is passed like a crashed one
                 slow = (li >= 0 and gap[i] < 40.0 and lead_is_car[i] and (
-                    (li < n and crashed[li]) or (vli > 0.5 and vli < 0.7 * v0[i] and v0[i] > vli + 1.0)))
+                    (li < n and crashed[li]) or (li >= n and agent_parked)
+                    or (vli > 0.5 and vli < 0.7 * v0[i] and v0[i] > vli + 1.0)))
                 if not slow:
                     continue
                 target = lane_left[path[i]]

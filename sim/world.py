@@ -28,6 +28,8 @@ from .traffic import HALF_LEN, Traffic
 from .vocabulary import ACTIONS, vocabulary as _vocabulary
 
 CAR_W = 1.8
+STILL = 0.1              # m/s: a car slower than this stands still (it hits nobody; see _collisions)
+PATIENCE = 20.0          # s: the agent's car standing still this long is parked (traffic.step)
 
 
 class World:
@@ -59,6 +61,7 @@ class World:
         self.traffic._plan(np.arange(n_placed))
         self.traffic.stats["approaches"] = self.traffic.stats["violating_approaches"] = 0
         self.traffic.update_pose()
+        self._check_placements(n_placed)
         reserved = sum(ev["pedestrians"].get("count", 0) for ev in config["events"] if ev["pedestrians"])
         self.peds = Pedestrians(self.city, config, self.rng["pedestrians"], self.rng["spawn-pedestrians"], reserved)
         self._events_cfg = [dict(ev, fired=False, due=None) for ev in config["events"]]
@@ -77,6 +80,7 @@ class World:
         self._in_building = False
         self._bld_near = None
         self._min_v_approach = math.inf
+        self._still_since = None               # time the agent's car last came to a stand (speed < 0.3 m/s)
         self._prev_ctx = None
         self.ctx = perception.localise(self)
         self._wall0 = None
@@ -106,6 +110,22 @@ class World:
         x, y, h = city.path_pose(np.array([lane]), np.array([s]))
         self.agent.place(float(x[0]), float(y[0]), float(h[0]), a["speed"])
 
+    def _check_placements(self, n_placed: int) -> None:
+        """Placed drones must not overlap the agent's car or each other (ScenarioError naming the entry)."""
+        tr, car = self.traffic, self.agent
+        for i in range(n_placed):
+            xi, yi, hi = tr.x[i:i + 1], tr.y[i:i + 1], tr.hdg[i:i + 1]
+            if boxes_overlap(xi, yi, hi, 2 * HALF_LEN, CAR_W, np.array([car.cx]), np.array([car.cy]),
+                             np.array([car.theta]), A_LEN, A_WID)[0]:
+                raise ScenarioError(f"traffic.place[{i}] overlaps the agent's car (placed by agent.street, "
+                                    f"agent.block, agent.direction, agent.lane, agent.offset); cars are "
+                                    f"{2 * HALF_LEN:g} m long: place them at least that far apart along a lane")
+            for j in range(i):
+                if boxes_overlap(xi, yi, hi, 2 * HALF_LEN, CAR_W, tr.x[j:j + 1], tr.y[j:j + 1], tr.hdg[j:j + 1],
+                                 2 * HALF_LEN, CAR_W)[0]:
+                    raise ScenarioError(f"traffic.place[{i}] overlaps traffic.place[{j}]; cars are "
+                                        f"{2 * HALF_LEN:g} m long: place them at least that far apart along a lane")
+
     def _agent_lane_key(self):
         from .traffic import BIG
         ctx = perception.localise(self)
@@ -124,7 +144,8 @@ class World:
         return _vocabulary()
 
     def execute(self, name: str, args: tuple = ()) -> None:
-        self.agent.apply(name, tuple(args))
+        """Record one action for the next advance(); a bad one raises sim.ActionError (a ValueError)."""
+        self.agent.apply(name, args)
 
     def advance(self) -> None:
         dt = self.dt
@@ -143,10 +164,22 @@ class World:
         agent_int = ctx.where if ctx.kind == "int" else -1
         if ctx.kind == "seg" and ctx.next_int is not None and ctx.stop_dist < 0.0 and car.v > 1.0:
             agent_int = ctx.next_int         # moving over its stop line, in the crosswalk: crossing already
+        # standing at (or queued for) a light that is not green is waiting, not parking: the clock
+        # starts when the agent could go
+        at_light = (ctx.kind == "seg" and ctx.next_int is not None and self.city.control[ctx.next_int] == 2
+                    and self.colors[ctx.next_int, ctx.d % 2] != 0)
+        if car.v >= 0.3 or at_light:
+            self._still_since = None
+        elif self._still_since is None:
+            self._still_since = self.t
+        parked = None
+        if self._still_since is not None and self.t - self._still_since >= PATIENCE - 1e-9:
+            parked = (car.cx, car.cy, car.theta)
         approach = None
-        if ctx.kind == "seg" and ctx.next_int is not None and ctx.stop_dist < max(35.0, 4.0 * self.agent.v) and not self.agent.crashed:
+        if (ctx.kind == "seg" and ctx.next_int is not None and ctx.stop_dist < max(35.0, 4.0 * self.agent.v)
+                and not self.agent.crashed and parked is None):
             approach = (ctx.next_int, ctx.d)
-        ev += self.traffic.step(self.t, dt, self.colors, ob, agent_int, approach)
+        ev += self.traffic.step(self.t, dt, self.colors, ob, agent_int, approach, parked)
         t = self.t
         ev += self.peds.step(t, dt, lambda i, axis: self.signals.red_left(i, axis, t))
         self._collisions(ev)
@@ -196,7 +229,7 @@ class World:
 
     def _obstacles(self, ctx):
         city = self.city
-        paths, ss = [], []
+        paths, ss, vs = [], [], []
         if ctx.kind == "seg" and not self.agent.crashed:
             off = (city.n - ctx.lane + 0.5) * city.lw - ctx.right_off
             lanes = [ctx.lane]
@@ -205,11 +238,17 @@ class World:
             for ln in lanes:
                 if 1 <= ln <= city.n:
                     paths.append(int(city.lane_id[ctx.where, ctx.d, ln])); ss.append(ctx.along)
+                    vs.append(self.agent.v)
+                elif city.n < ln <= 2 * city.n:
+                    # over the centre line: an obstacle in the other direction's lane, standing for
+                    # the cars that come towards it (they stop short of it; it does not lead them)
+                    paths.append(int(city.lane_id[ctx.where, (ctx.d + 2) % 4, 2 * city.n + 1 - ln]))
+                    ss.append(float(city.seg_len - ctx.along)); vs.append(0.0)
         n_a = len(paths)
         pp, ps = self.peds.obstacle_lists()
         n_p = len(pp)
         return (np.array(paths + pp, dtype=np.int64), np.array(ss + ps, dtype=float),
-                np.array([self.agent.v] * n_a + [0.0] * n_p), np.array([A_LEN / 2] * n_a + [0.5] * n_p),
+                np.array(vs + [0.0] * n_p), np.array([A_LEN / 2] * n_a + [0.5] * n_p),
                 np.array([True] * n_a + [False] * n_p, dtype=bool))
 
     def _occupied_keys(self):
@@ -241,11 +280,13 @@ class World:
                             new = True
                     if q == n and new:
                         self.m_collisions += 1
-                        at_fault = self._agent_at_fault(p)
+                        standing = car.v < STILL
+                        at_fault = not standing and self._agent_at_fault(p)
                         self.m_caused += at_fault
                         car.v = 0.0
-                        why = "" if at_fault else (" (car{} ran a red light, rolled a stop sign or turned illegally)".format(p + 1)
-                                                    if tr.broke_rule[p] else f" (car{p + 1} ran into it from behind)")
+                        why = "" if at_fault else (f" (car{p + 1} ran into it standing still)" if standing else
+                                                   " (car{} ran a red light, rolled a stop sign or turned illegally)".format(p + 1)
+                                                   if tr.broke_rule[p] else f" (car{p + 1} ran into it from behind)")
                         ev.append({"kind": "crash", "objects": [f"car{p + 1}", "me"],
                                    "fault": "me" if at_fault else f"car{p + 1}",
                                    "text": f"the agent collided with car{p + 1}{why}"})
@@ -261,6 +302,8 @@ class World:
                     k = int(alive[q - n - 1])
                     if pd.mode[k] == DEAD:
                         continue
+                    if (car.v if p == n else tr.v[p]) < STILL:
+                        continue           # a pedestrian walking into a standing car is not hit by it
                     pd.kill(k, self.t)
                     who = "the agent" if p == n else f"car{p + 1}"
                     if p == n:

@@ -296,6 +296,7 @@ def test_rear_end_right_after_the_agent_entered_the_lane_is_the_agents():
     w = _one_drone()
     w.step(5)                                       # placed 0.5 s ago: as good as cutting in
     _put_drone_behind_agent(w, 4.0)
+    w.agent.v = 3.0                                 # moving (a standing car causes nothing)
     fault, m = _crash_fault(w)
     assert fault == "me" and m["collisions-caused"] == 1 and m["collisions-involved"] == 1
 
@@ -320,8 +321,30 @@ def _put_drone_across_agent(w, broke_rule):
 def test_side_impact_with_a_rule_breaker_is_not_the_agents_fault_otherwise_it_is():
     fault, m = _crash_fault(_put_drone_across_agent(_one_drone(), broke_rule=True))
     assert fault == "car1" and m["collisions-caused"] == 0
-    fault, m = _crash_fault(_put_drone_across_agent(_one_drone(), broke_rule=False))
+    w = _put_drone_across_agent(_one_drone(), broke_rule=False)
+    w.agent.v = 2.0                                 # the agent drives into it
+    fault, m = _crash_fault(w)
     assert fault == "me" and m["collisions-caused"] == 1
+
+
+def test_a_standing_agent_causes_no_crash_and_hits_no_pedestrian():
+    # the same side impact as above, but the agent stands still (speed 0 < STILL): the drone drove
+    # into it, so the crash is involved, not caused
+    fault, m = _crash_fault(_put_drone_across_agent(_one_drone(), broke_rule=False))
+    assert fault == "car1" and m["collisions-involved"] == 1 and m["collisions-caused"] == 0
+    # a pedestrian put inside the standing agent's body is not hit (and not killed)
+    w = sim.load_scenario("default", overrides={"traffic.cars": 0, "pedestrians.count": 1})
+    w.step(10)
+    pd = w.peds
+    pd.x[0], pd.y[0] = w.agent.cx + 1.0, w.agent.cy       # 1 m ahead of the centre: inside the 4.5 m body
+    w.peds.step = lambda *a, **k: []                       # hold it there for this tick
+    w.advance()
+    assert w.metrics()["pedestrians-hit"] == 0 and pd.mode[0] != sim.world.DEAD
+    # the same pedestrian against the agent moving at 2 m/s is hit
+    w.agent.v = 2.0
+    w.execute("*gas", (20,))
+    w.advance()
+    assert w.metrics()["pedestrians-hit"] == 1
 
 
 def _left_turner_towards_signal(granted):
@@ -359,7 +382,9 @@ def test_left_turner_yields_to_the_agent_as_oncoming_traffic():
 
 def test_trajectory_pinned_to_the_tuned_simulator():
     # the driving agent's safety results were tuned against these exact trajectories: speed work must
-    # keep them bit-identical (hash and counters recorded with the code of commit d0f1526)
+    # keep them bit-identical (hash and counters recorded with the code of commit d0f1526, re-pinned
+    # when pedestrians stopped dying by walking into a standing car -- issue 13: a standing car hits
+    # nobody; with that one rule switched off the d0f1526 values still come out)
     w = sim.load_scenario("default", overrides={
         "city.h_streets": 3, "city.v_streets": 3, "traffic.cars": 60, "pedestrians.count": 80,
         "traffic.illegal": 0.3, "pedestrians.jaywalk": 0.9, "city.lanes": 3, "seed": 5})
@@ -367,7 +392,7 @@ def test_trajectory_pinned_to_the_tuned_simulator():
         w.execute("*gas", (15,) if t % 200 < 120 else (0,))
         w.advance()
         w.percepts()
-    assert w.traffic.stats == {"approaches": 89, "violating_approaches": 21, "red_runs": 7, "stop_rolls": 8,
-                               "illegal_turns": 17}
-    assert w.peds.stats == {"jaywalk_decisions": 90, "jaywalks": 80, "crossings": 23}
-    assert w.state_hash() == "7b0d60d98f1eedaf3a5a89b2330d22a94bf23b357d3d88770faab65e62d6cb43"
+    assert w.traffic.stats == {"approaches": 86, "violating_approaches": 20, "red_runs": 9, "stop_rolls": 7,
+                               "illegal_turns": 18}
+    assert w.peds.stats == {"jaywalk_decisions": 99, "jaywalks": 90, "crossings": 26}
+    assert w.state_hash() == "8821d0580a395923d92b07f00628c51464d58d855732787303cb98085ffa9366"
