@@ -33,7 +33,8 @@ class ActionError(ValueError):
 
 def _show(x) -> str:
     if isinstance(x, int) and not isinstance(x, bool) and x.bit_length() > 200:
-        return f"an integer of about {int(x.bit_length() * 0.30103) + 1} digits"
+        d = int(x.bit_length() * 0.30102999566398) + 1          # digits, without str() (limited to 4300)
+        return f"an integer of {d - 1 if abs(x) < 10 ** (d - 1) else d} digits"
     r = repr(x)
     return r if len(r) <= 60 else r[:57] + "..."
 

@@ -158,8 +158,14 @@ def _show(value) -> str:
     """A bounded repr for messages: never deeper than 3 levels nor longer than about 60 characters
     per item (a scenario value can be nested thousands deep or be a huge integer)."""
     if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 200:
-        return f"an integer of about {int(value.bit_length() * 0.30103) + 1} digits"
+        return f"an integer of {_digits(value)} digits"
     return _REPR.repr(value)
+
+
+def _digits(value: int) -> int:
+    """Decimal digits of a (huge) integer, without str(), which refuses more than 4300."""
+    d = int(value.bit_length() * 0.30102999566398) + 1
+    return d - 1 if abs(value) < 10 ** (d - 1) else d
 
 
 def _suggest(key: str, options) -> str:

@@ -6,8 +6,9 @@ attribute: `path` (lane or turn connector), `s` (m along it), `v`, `v0` (desired
 (m left of the path, non-zero while changing lanes), `turn` (planned movement at the lane's end),
 `violate` (this approach ignores the control), `broke_rule` (this movement ran a red light, rolled a
 stop sign or turned from the wrong lane), `granted` (may cross the stop line), `crashed`,
-and the derived pose `x`, `y`, `hdg`. `step(t, dt, colors, obstacles, blocked)` advances one tick
-and returns event dicts. Each tick, in order: leaders are found by sorting every car and virtual
+and the derived pose `x`, `y`, `hdg`. `step(t, dt, colors, obstacles, agent_int, agent_approach,
+agent_parked)` advances one tick and returns event dicts; the agent's car is traffic, or once
+parked an obstacle (docs/sim.md, "Right of way and standoffs"). Each tick, in order: leaders are found by sorting every car and virtual
 obstacle (the agent, pedestrians crossing a lane) on (path, s); intersection permissions are
 granted; IDM accelerations include a stopped "leader" at the stop line when a car must stop; cars
 move and cross onto connectors and out lanes (choosing the next turn with the traffic stream and
