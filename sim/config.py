@@ -303,8 +303,8 @@ def parse_assignment(text: str) -> tuple[str, Any]:
                             f"e.g. traffic.jaywalk=0.1")
     value = value.strip()
     try:
-        return key, tomllib.loads(f"v = {value}")["v"]
-    except (tomllib.TOMLDecodeError, RecursionError):
+        return key, parse_text(f"v = {value}", f"override {key}")["v"]
+    except ScenarioError:
         return key, value
 
 
