@@ -115,7 +115,7 @@ def test_every_markdown_file_the_docs_name_exists() -> None:
 
 
 def test_the_complete_example_of_the_language_achieves_its_goals() -> None:
-    from icarus.inspect.worlds import open_world
+    from icarus.worlds import open_world
     text = (REPO / "docs" / "language.md").read_text(encoding="utf-8")
     example = re.search(r"A complete example: `([^`]+)`", text)[1]
     agent = icarus.Agent(icarus.load(REPO / example), open_world("blocks"))
