@@ -37,8 +37,19 @@ def _term(value):
 def infer(program: Program, percepts: Iterable, combiner: str | None = None,
           tolerance: float | None = None) -> list[Belief]:
     """Beliefs for one set of percepts, sorted by predicate (program order) then arguments."""
-    engine = Inference(program, combiner, tolerance)
-    return beliefs_of(engine.run(observe(percepts)), _pred_order(program))
+    key = (id(program), combiner, tolerance)
+    cached = _ENGINES.get(key)
+    if cached is None or cached[0] is not program:
+        if len(_ENGINES) >= 16:
+            _ENGINES.pop(next(iter(_ENGINES)))
+        cached = _ENGINES[key] = (program, Inference(program, combiner, tolerance), _pred_order(program))
+    _, engine, order = cached
+    return beliefs_of(engine.run(observe(percepts)), order)
+
+
+# Compiled programs ``infer`` reuses (the last 16, by identity; a program is immutable), with
+# the program itself kept so that a recycled id is never mistaken for it.
+_ENGINES: dict[tuple, tuple] = {}
 
 
 def _pred_order(program: Program) -> dict[str, int]:

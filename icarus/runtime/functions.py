@@ -234,8 +234,113 @@ def _fast_arith(op: str, fa, fb):
     return fast
 
 
-def compile_expr(expr: Expr, slots: dict[str, int]) -> Callable[[list], Any]:
-    """A closure evaluating ``expr`` against a slot list; raises :class:`EvalFailure` on failure."""
+FAILED = object()  # what a shared subexpression's slot holds when its evaluation failed
+
+# One-number functions with a direct path: the argument is checked once, then computed.
+_UNARY: dict[str, Callable[[Any], Any]] = {
+    "abs": abs,
+    "sin": lambda x: math.sin(math.radians(x)),
+    "cos": lambda x: math.cos(math.radians(x)),
+    "1+": lambda x: x + 1,
+    "1-": lambda x: x - 1,
+    "floor": math.floor,
+    "round": round,
+}
+_CHAINS: dict[str, Callable[[Any, Any, Any], bool]] = {
+    "<": lambda a, b, c: a < b < c, "<=": lambda a, b, c: a <= b <= c, ">": lambda a, b, c: a > b > c,
+    ">=": lambda a, b, c: a >= b >= c, "=": lambda a, b, c: a == b == c,
+}
+
+
+def _reader(expr: Expr, slots: dict[str, int], cache):
+    """``f(env)`` for an operand: a slot read for a variable (UNBOUND fails any number check)."""
+    if isinstance(expr, Var) and expr.name in slots:
+        i = slots[expr.name]
+        return lambda env: env[i]
+    return compile_expr(expr, slots, cache)
+
+
+def _direct_call(expr: Call, slots: dict[str, int], cache):
+    """A direct closure for the common functions (one-number math, equal/eq, three-way
+    comparisons, two-argument atan), or None for the generic path."""
+    fn, args = expr.fn, expr.args
+    if fn in _UNARY and len(args) == 1:
+        f = _UNARY[fn]
+        a0 = _reader(args[0], slots, cache)
+
+        def unary(env):
+            x = a0(env)
+            if type(x) is not int and type(x) is not float:
+                raise EvalFailure(f"{fn} of a non-number")
+            try:
+                return f(x)
+            except (ArithmeticError, ValueError) as error:
+                raise EvalFailure(str(error)) from None
+        return unary
+    if fn in ("equal", "eq") and len(args) == 2:
+        fa, fb = _reader(args[0], slots, cache), _reader(args[1], slots, cache)
+
+        def same(env):
+            a = fa(env)
+            b = fb(env)
+            if a is UNBOUND or b is UNBOUND:
+                raise EvalFailure("an unbound variable in equal")
+            if (type(a) is str) != (type(b) is str):
+                return None
+            return T if a == b else None
+        return same
+    if fn in ("null", "not") and len(args) == 1:
+        fa = _reader(args[0], slots, cache)
+
+        def null(env):
+            a = fa(env)
+            if a is UNBOUND:
+                raise EvalFailure("an unbound variable in null")
+            return T if a is None else None
+        return null
+    if fn in _CHAINS and len(args) == 3:
+        chain = _CHAINS[fn]
+        fa, fb, fc = (_reader(a, slots, cache) for a in args)
+
+        def three(env):
+            a = fa(env)
+            b = fb(env)
+            c = fc(env)
+            if type(a) not in _NUMBER_TYPES or type(b) not in _NUMBER_TYPES or type(c) not in _NUMBER_TYPES:
+                raise EvalFailure("comparison of a non-number")
+            return T if chain(a, b, c) else None
+        return three
+    if fn == "atan" and len(args) == 2:
+        fy, fx = _reader(args[0], slots, cache), _reader(args[1], slots, cache)
+
+        def atan2(env):
+            y = fy(env)
+            x = fx(env)
+            if type(y) not in _NUMBER_TYPES or type(x) not in _NUMBER_TYPES:
+                raise EvalFailure("atan of a non-number")
+            try:
+                return math.degrees(math.atan2(y, x))
+            except (ArithmeticError, ValueError) as error:
+                raise EvalFailure(str(error)) from None
+        return atan2
+    return None
+
+
+def compile_expr(expr: Expr, slots: dict[str, int], cache: dict | None = None) -> Callable[[list], Any]:
+    """A closure evaluating ``expr`` against a slot list; raises :class:`EvalFailure` on failure.
+
+    ``cache`` maps subexpressions computed once per binding (by a plan's ``let`` step), by
+    printed form (so ``1`` and ``1.0`` stay apart), to the slot holding their value
+    (:data:`FAILED` when that evaluation failed)."""
+    if cache and isinstance(expr, Call) and str(expr) in cache:
+        s = cache[str(expr)]
+
+        def shared(env):
+            value = env[s]
+            if value is FAILED:
+                raise EvalFailure("a shared subexpression failed")
+            return value
+        return shared
     if isinstance(expr, Const):
         value = const_value(expr)
         return lambda env: value
@@ -258,11 +363,15 @@ def compile_expr(expr: Expr, slots: dict[str, int]) -> Callable[[list], Any]:
             def unknown(env, name=expr.fn):
                 raise EvalFailure(f"unknown function {name}")
             return unknown
-        if len(expr.args) == 2 and expr.fn in ("=", "<", "<=", ">", ">=", "/=", "+", "-", "*"):
+        if len(expr.args) == 2 and expr.fn in ("=", "<", "<=", ">", ">=", "/=", "+", "-", "*") and not (
+                cache and (str(expr.args[0]) in cache or str(expr.args[1]) in cache)):
             direct = _direct(expr.fn, expr.args[0], expr.args[1], slots)
             if direct is not None:
                 return direct
-        args = [compile_expr(a, slots) for a in expr.args]
+        direct = _direct_call(expr, slots, cache)
+        if direct is not None:
+            return direct
+        args = [compile_expr(a, slots, cache) for a in expr.args]
         if len(args) == 2 and expr.fn in ("=", "<", "<=", ">", ">=", "/="):
             return _fast_compare(expr.fn, *args)
         if len(args) == 2 and expr.fn in ("+", "-", "*"):

@@ -13,23 +13,24 @@ combiner that is not a t-norm cannot lift a degree round a cycle in the data (se
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from ..lang.deps import strata
 from ..lang.ir import ConceptClause, Literal, Program, Var
 from .degrees import COMBINERS
 from .errors import RuntimeProblem, location
 from .functions import UNBOUND
-from .plan import Body, Context, Plan, compile_plan
+from .plan import Body, Context, Plan, compile_plan, size_class
 from .store import PerceptIndex, Relation
 from .values import const_value, sort_key
 
 MAX_ROUNDS = 100_000  # a safety net for fixpoints; real programs stop long before
 
 
-@dataclass(frozen=True, slots=True)
-class Belief:
-    """One inferred belief: ``literal`` such as ``("on", "a", "b")`` and its ``degree`` in (0, 1]."""
+class Belief(NamedTuple):
+    """One inferred belief: ``literal`` such as ``("on", "a", "b")`` and its ``degree`` in (0, 1].
+
+    A named tuple (no per-belief object beyond the tuple itself): ``Belief(literal, degree)``."""
 
     literal: tuple
     degree: float = 1.0
@@ -79,6 +80,8 @@ class Inference:
         self._sink: list | None = None  # in a recursive round, new facts wait here
         self.components: list[tuple[bool, list[_ClausePlans]]] = []
         self._by_clause: dict[int, _ClausePlans] = {}
+        self._component_preds: list[tuple[str, ...]] = []
+        self._last_classes: dict = {}  # size classes of percept types and relations, last cycle
         by_name: dict[str, list[ConceptClause]] = {}
         for clause in program.concepts:
             by_name.setdefault(clause.name, []).append(clause)
@@ -96,6 +99,7 @@ class Inference:
                     plans.append(_ClausePlans(clause, full, variants))
                     self._by_clause[id(clause)] = plans[-1]
             self.components.append((recursive, plans))
+            self._component_preds.append(tuple(names))
 
     def is_continuous(self, pred: str) -> bool:
         return pred in self.continuous
@@ -155,16 +159,31 @@ class Inference:
     def run(self, observed: list) -> dict[str, Relation]:
         """All beliefs for one cycle's percepts: ``{pred: Relation}``."""
         ctx = self.ctx
-        ctx.percepts = PerceptIndex(observed)
-        ctx.relations = {}
+        settled = ctx.settled
+        ctx.settled = None
+        ctx.percepts = index = PerceptIndex(observed)
+        ctx.relations = relations = {}
         ctx.delta = {}
-        for recursive, plans in self.components:
+        # While every size a plan reads is in the size class it was in last cycle, the plans keep
+        # their builds without each computing its sizes (see plan.Plan.prepare).
+        last = self._last_classes
+        classes = {("percept", t): size_class(len(ps)) for t, ps in index.by_type.items()}
+        steady = bool(last) and all(last.get(k) == c for k, c in classes.items()) and \
+            all(k in classes for k in last if k[0] == "percept")
+        for (recursive, plans), preds in zip(self.components, self._component_preds):
             if not recursive:
                 for p in plans:
-                    p.full.run()
+                    p.full.run(replan=not steady)
             else:
                 self._fixpoint(plans)
-        return ctx.relations
+            for pred in preds:
+                r = relations.get(pred)
+                c = classes[("relation", pred)] = size_class(len(r.facts)) if r is not None else 0
+                if steady and last.get(("relation", pred)) != c:
+                    steady = False
+        self._last_classes = classes
+        ctx.settled = (settled or 0) + 1
+        return relations
 
     def _fixpoint(self, plans: list[_ClausePlans]) -> None:
         ctx = self.ctx
@@ -212,14 +231,25 @@ class Inference:
         return delta
 
 
+def sorted_args(facts) -> list[tuple]:
+    """Argument tuples in the order of :func:`~icarus.runtime.values.sort_key`. Tuples of values
+    of one kind (all symbols, all numbers) compare natively in that same order, so the native sort
+    is tried first; values of mixed kinds (a symbol against a number or nil) fall back to the key."""
+    try:
+        return sorted(facts)
+    except TypeError:
+        return sorted(facts, key=sort_key)
+
+
 def beliefs_of(relations: dict[str, Relation], order: dict[str, int] | None = None) -> list[Belief]:
     """Every belief as a sorted list (by predicate in program order, then arguments)."""
     order = order or {}
     out = []
+    make = Belief._make
     for pred in sorted(relations, key=lambda p: (order.get(p, len(order)), p)):
         facts = relations[pred].facts
-        for args in sorted(facts, key=sort_key):
-            out.append(Belief((pred, *args), facts[args]))
+        get = facts.__getitem__
+        out += [make(((pred, *args), get(args))) for args in sorted_args(facts)]
     return out
 
 

@@ -40,7 +40,7 @@ from typing import Any, Callable
 
 from ..lang.ir import Call, Condition, Const, Expr, Literal, Negation, PerceptPattern, Var, expr_vars
 from .degrees import MIRROR, axis_merger, curve
-from .functions import UNBOUND, EvalFailure, compile_expr
+from .functions import FAILED, UNBOUND, EvalFailure, compile_expr
 from .store import NAME, Relation
 from .values import const_value
 
@@ -65,14 +65,19 @@ class Body:
 
 
 class Context:
-    """What plans read at run time: this cycle's percepts, beliefs and (in a fixpoint) the delta."""
+    """What plans read at run time: this cycle's percepts, beliefs and (in a fixpoint) the delta.
 
-    __slots__ = ("percepts", "relations", "delta")
+    ``settled`` is a number that changes whenever the percepts or beliefs may have changed size,
+    or None while they are changing (during inference); plans that run after inference (goals,
+    skills, explanations) reuse their size classes while it stays the same."""
+
+    __slots__ = ("percepts", "relations", "delta", "settled")
 
     def __init__(self) -> None:
         self.percepts = None
         self.relations: dict[str, Relation] = {}
         self.delta: dict[str, Relation] = {}
+        self.settled: int | None = None
 
     def relation(self, pred: str) -> Relation:
         return self.relations.get(pred, _EMPTY_RELATION)
@@ -107,7 +112,7 @@ class Op:
     """One step of a plan, for explanations: its kind, the IR node, its key parts and the tests
     the keys made redundant (``joined_tests``)."""
 
-    kind: str  # "percept", "relation", "delta", "negation", "test", "graded"
+    kind: str  # "percept", "relation", "delta", "negation", "test", "graded", "let"
     node: Any
     joined_tests: tuple = ()
     keys: tuple[KeyPart, ...] = ()
@@ -347,13 +352,48 @@ def _is_graded(test: Expr, pivot: frozenset[str]) -> bool:
     return isinstance(test, Call) and test.fn in GRADABLE and bool(_names(test) & pivot)
 
 
+def shared_subexpressions(tests) -> list[Call]:
+    """The subexpressions worth computing once per binding: calls (with a variable) that occur at
+    least twice in ``tests`` outside other such subexpressions; smallest first (a ``let`` step
+    for each, placed before the tests, in this order, so inner ones are ready for outer ones)."""
+    counts: dict[str, int] = {}
+    nodes: dict[str, Call] = {}
+
+    def walk(e) -> None:
+        if isinstance(e, Call):
+            if any(True for _ in expr_vars(e)):
+                key = str(e)
+                counts[key] = counts.get(key, 0) + 1
+                nodes.setdefault(key, e)
+            for a in e.args:
+                walk(a)
+    for t in tests:
+        if isinstance(t, Call):
+            for a in t.args:  # a whole test is evaluated once anyway
+                walk(a)
+    kept: set[str] = set()
+
+    def free(e, target: str) -> int:
+        key = str(e) if isinstance(e, Call) else None
+        if key == target:
+            return 1
+        if not isinstance(e, Call) or key in kept:
+            return 0
+        return sum(free(a, target) for a in e.args)
+    for key in sorted((k for k, c in counts.items() if c >= 2), key=lambda k: (-len(k), k)):
+        if sum(free(a, key) for t in tests if isinstance(t, Call) for a in t.args) >= 2:
+            kept.add(key)
+    return sorted((nodes[k] for k in kept), key=lambda e: (len(str(e)), str(e)))
+
+
 def order_ops(body: Body, inputs: tuple[str, ...], delta_at: int | None = None,
-              sequence: list[int] | None = None) -> list[Op]:
+              sequence: list[int] | None = None, shared: list[Call] = ()) -> list[Op]:
     """The steps of a body for one generator sequence (default: canonical order), with keys.
 
-    Tests and negations run as soon as their variables are bound (in canonical order); each
-    generator takes every key part :func:`lookup_keys` finds; an exact key taken from a test makes
-    that test redundant (``joined_tests``); a solved (inexact) one leaves it as a filter.
+    Tests and negations run as soon as their variables are bound (in canonical order), each
+    ``shared`` subexpression in a ``let`` step just before them; each generator takes every key
+    part :func:`lookup_keys` finds; an exact key taken from a test makes that test redundant
+    (``joined_tests``); a solved (inexact) one leaves it as a filter.
     """
     gens = _generators(body, delta_at)
     if sequence is None:
@@ -365,9 +405,14 @@ def order_ops(body: Body, inputs: tuple[str, ...], delta_at: int | None = None,
         bindable |= _gen_vars(kind, node)
     tests = sorted(body.tests, key=str)
     negs = list(negations)
+    lets = list(shared)
     ops: list[Op] = []
 
     def flush() -> None:
+        for e in list(lets):
+            if _names(e) <= bound:
+                lets.remove(e)
+                ops.append(Op("let", e))
         for t in list(tests):
             if _names(t) <= bound:
                 tests.remove(t)
@@ -418,6 +463,8 @@ class Plan:
         self.probe = probe
         self.sequence = sequence
         self.gens = _generators(body, delta_at)
+        self._sources = [(0, node.type) if kind == "percept" else (1 if kind == "relation" else 2, node.pred)
+                         for kind, node in self.gens]
         slots: dict[str, int] = {}
         for name in inputs:
             slots.setdefault(name, len(slots))
@@ -434,6 +481,11 @@ class Plan:
                 slots.setdefault(v.name, len(slots))
         for name in extra_vars:
             slots.setdefault(name, len(slots))
+        self.shared = shared_subexpressions(body.tests)
+        self.cache: dict[str, int] = {}
+        for k, e in enumerate(self.shared):
+            self.cache[str(e)] = len(slots)
+            slots[f"#e{k}"] = len(slots)
         # One slot per percept pattern (after every variable) holds the percept it matched, so that
         # two patterns of one clause never match the same percept and explanations can show it.
         self.pattern_slot: dict[int, int] = {}
@@ -463,6 +515,7 @@ class Plan:
         self.tail = finish(self)
         self._builds: dict = {}
         self._sig = None
+        self._settled: int | None = None
         self.ops: list[Op] = []
         self.entry: Callable | None = None
         self.sequence_used: list[int] = []
@@ -470,23 +523,30 @@ class Plan:
         self.counts: list[int] | None = None
 
     def _signature(self) -> tuple:
+        """The size class of every generator's source, in canonical generator order."""
         ctx = self.ctx
+        by_type = ctx.percepts.by_type if ctx.percepts is not None else {}
+        relations, delta = ctx.relations, ctx.delta
         out = []
-        for kind, node in self.gens:
-            if kind == "percept":
-                n = len(ctx.percepts.by_type.get(node.type, ())) if ctx.percepts is not None else 0
-            elif kind == "delta":
-                r = ctx.delta.get(node.pred)
-                n = len(r.facts) if r is not None else 0
+        for kind, name in self._sources:
+            if kind == 0:
+                items = by_type.get(name)
             else:
-                r = ctx.relations.get(node.pred)
-                n = len(r.facts) if r is not None else 0
-            out.append((n.bit_length() + 2) // 3)
+                r = (relations if kind == 1 else delta).get(name)
+                items = r.facts if r is not None else None
+            out.append((len(items).bit_length() + 2) // 3 if items else 0)
         return tuple(out)
 
     def prepare(self) -> None:
         """Choose (or fetch) the build for the current sizes; ``run`` does this itself."""
-        sig = self._signature() if self.sequence is None else ()
+        if self.sequence is not None:
+            sig = ()
+        else:
+            settled = self.ctx.settled
+            if settled is not None and settled == self._settled:
+                return
+            self._settled = settled
+            sig = self._signature()
         if sig == self._sig:
             return
         build = self._builds.get(sig)
@@ -499,8 +559,11 @@ class Plan:
         self._sig = sig
         self.sequence_used, self.ops, self.entry, self.percept_slots, self.counts = build
 
-    def run(self, inputs=()) -> None:
-        self.prepare()
+    def run(self, inputs=(), replan: bool = True) -> None:
+        """Enumerate the solutions; ``replan=False`` keeps the last build when there is one (the
+        caller knows no size class changed)."""
+        if replan or self.entry is None:
+            self.prepare()
         env = [UNBOUND] * len(self.slots)
         for name, value in zip(self.inputs, inputs):
             env[self.slots[name]] = value
@@ -516,7 +579,8 @@ class Plan:
 
     def _build(self, sequence: list[int]):
         body, slots, ctx, continuous = self.body, self.slots, self.ctx, self.continuous
-        ops = order_ops(body, self.inputs, self.delta_at, sequence)
+        ops = order_ops(body, self.inputs, self.delta_at, sequence, self.shared)
+        cache = self.cache
         bound_before: list[set[str]] = []
         bound = set(self.inputs)
         gen_index: list[int | None] = []
@@ -551,15 +615,17 @@ class Plan:
                 mine = self.pattern_slot[gen_index[i]]
                 earlier = [self.pattern_slot[gen_index[j]] for j in range(i)
                            if ops[j].kind == "percept" and ops[j].node.type == op.node.type]
-                step = _percept_step(op, before, slots, mine, earlier, ctx, step)
+                step = _percept_step(op, before, slots, mine, earlier, ctx, step, cache)
             elif op.kind in ("relation", "delta"):
-                step = _relation_step(op, before, slots, ctx, axis_of.get(i), axes, step)
+                step = _relation_step(op, before, slots, ctx, axis_of.get(i), axes, step, cache)
             elif op.kind == "negation":
                 step = _negation_step(op.node, before, slots, ctx, axis_of.get(i), axes, step)
             elif op.kind == "graded":
-                step = _graded_step(op.node, body.pivot, body.tolerance, slots, axis_of[i], axes, step)
+                step = _graded_step(op.node, body.pivot, body.tolerance, slots, axis_of[i], axes, step, cache)
+            elif op.kind == "let":
+                step = _let_step(op.node, slots, cache, step)
             else:
-                step = _test_step(op.node, slots, step)
+                step = _test_step(op.node, slots, step, cache)
             if counts is not None:
                 step = _counted(step, counts, i)
         return list(sequence), ops, step, percept_slots, counts
@@ -585,7 +651,7 @@ def _counted(step, counts, k):
     return counted
 
 
-def _getter(part: KeyPart, slots):
+def _getter(part: KeyPart, slots, cache=None):
     """``f(env) -> value`` for one key part (EvalFailure when it cannot be computed)."""
     expr = part.expr
     if isinstance(expr, Const):
@@ -594,14 +660,14 @@ def _getter(part: KeyPart, slots):
     if isinstance(expr, Var):
         s = slots[expr.name]
         return lambda env: env[s]
-    return compile_expr(expr, slots)
+    return compile_expr(expr, slots, cache)
 
 
-def _key_builder(parts: list[KeyPart], slots):
+def _key_builder(parts: list[KeyPart], slots, cache=None):
     """``f(env) -> key`` (a value for one part, a tuple for several); raises EvalFailure or
     returns _MISSING when a part's value cannot be a key (a non-number for ``=``, a non-integer
     for a solved part)."""
-    getters = [_getter(p, slots) for p in parts]
+    getters = [_getter(p, slots, cache) for p in parts]
     checks = [(k, p.exact) for k, p in enumerate(parts) if p.numeric or not p.exact]
     plain = [isinstance(p.expr, (Const, Var)) for p in parts]
     if len(parts) == 1 and not checks and plain[0]:
@@ -626,16 +692,16 @@ def _key_builder(parts: list[KeyPart], slots):
     return key
 
 
-def _percept_step(op: Op, bound: set[str], slots, pslot: int, earlier: list[int], ctx: Context, nxt):
+def _percept_step(op: Op, bound: set[str], slots, pslot: int, earlier: list[int], ctx: Context, nxt, cache=None):
     pattern: PerceptPattern = op.node
     type_ = pattern.type
     parts = list(op.keys)
     exact_parts = [p for p in parts if p.exact]
     inexact = len(exact_parts) != len(parts)
     key_attrs = tuple(p.at for p in parts)
-    key_fn = _key_builder(parts, slots) if parts else None
+    key_fn = _key_builder(parts, slots, cache) if parts else None
     fallback_attrs = tuple(p.at for p in exact_parts)
-    fallback_fn = _key_builder(exact_parts, slots) if exact_parts else None
+    fallback_fn = _key_builder(exact_parts, slots, cache) if exact_parts else None
     solved_attrs = frozenset(p.at for p in parts if not p.exact)
     raw_checks: list[tuple[str, Any]] = []
     binds: list[tuple[str, int]] = []
@@ -729,7 +795,7 @@ def _percept_step(op: Op, bound: set[str], slots, pslot: int, earlier: list[int]
     return step
 
 
-def _relation_step(op: Op, bound: set[str], slots, ctx: Context, axis: int | None, axes: list, nxt):
+def _relation_step(op: Op, bound: set[str], slots, ctx: Context, axis: int | None, axes: list, nxt, cache=None):
     literal: Literal = op.node
     pred = literal.pred
     parts = sorted(op.keys, key=lambda p: p.at)
@@ -749,7 +815,7 @@ def _relation_step(op: Op, bound: set[str], slots, ctx: Context, axis: int | Non
             seen.add(term.name)
     # A bound variable in the pattern is keyed; its first occurrence binds nothing.
     source = ctx.delta_relation if op.kind == "delta" else ctx.relation
-    key_fn = _key_builder(parts, slots) if parts else None
+    key_fn = _key_builder(parts, slots, cache) if parts else None
     graded = axis is not None
 
     if len(keyed) == len(literal.args):
@@ -883,8 +949,23 @@ def _negation_step(neg: Negation, bound: set[str], slots, ctx: Context, axis: in
     return graded_step
 
 
-def _test_step(test: Expr, slots, nxt):
-    fn = compile_expr(test, slots)
+def _let_step(expr: Call, slots, cache: dict, nxt):
+    """Compute a shared subexpression once for this binding into its slot (FAILED on failure)."""
+    key = str(expr)
+    slot = cache[key]
+    fn = compile_expr(expr, slots, {k: v for k, v in cache.items() if k != key})
+
+    def step(env):
+        try:
+            env[slot] = fn(env)
+        except EvalFailure:
+            env[slot] = FAILED
+        nxt(env)
+    return step
+
+
+def _test_step(test: Expr, slots, nxt, cache=None):
+    fn = compile_expr(test, slots, cache)
 
     def step(env):
         try:
@@ -896,12 +977,12 @@ def _test_step(test: Expr, slots, nxt):
     return step
 
 
-def _graded_step(test: Call, pivot: frozenset[str], tolerance: float, slots, axis: int, axes: list, nxt):
+def _graded_step(test: Call, pivot: frozenset[str], tolerance: float, slots, axis: int, axes: list, nxt, cache=None):
     op = test.fn
     left, right = test.args[0], test.args[-1]
     if len(test.args) != 2:
         pairs = list(zip(test.args, test.args[1:]))
-        inner = [_graded_pair(op, a, b, pivot, tolerance, slots) for a, b in pairs]
+        inner = [_graded_pair(op, a, b, pivot, tolerance, slots, cache) for a, b in pairs]
 
         def chain(env):
             try:
@@ -911,7 +992,7 @@ def _graded_step(test: Call, pivot: frozenset[str], tolerance: float, slots, axi
             axes[axis] = degree
             nxt(env)
         return chain
-    pair = _graded_pair(op, left, right, pivot, tolerance, slots)
+    pair = _graded_pair(op, left, right, pivot, tolerance, slots, cache)
 
     def step(env):
         try:
@@ -923,12 +1004,12 @@ def _graded_step(test: Call, pivot: frozenset[str], tolerance: float, slots, axi
     return step
 
 
-def _graded_pair(op: str, a: Expr, b: Expr, pivot, tolerance, slots):
+def _graded_pair(op: str, a: Expr, b: Expr, pivot, tolerance, slots, cache=None):
     """``f(env) -> degree`` for ``(op a b)`` with the pivot on the side that mentions it."""
     if _names(a) & pivot:
-        fx, fc, use = compile_expr(a, slots), compile_expr(b, slots), op
+        fx, fc, use = compile_expr(a, slots, cache), compile_expr(b, slots, cache), op
     else:
-        fx, fc, use = compile_expr(b, slots), compile_expr(a, slots), MIRROR[op]
+        fx, fc, use = compile_expr(b, slots, cache), compile_expr(a, slots, cache), MIRROR[op]
 
     def degree(env):
         x, c = fx(env), fc(env)
