@@ -13,6 +13,7 @@ paths fail the same way as the generic call: a float meeting an integer beyond t
 from __future__ import annotations
 
 import math
+import operator
 from typing import Any, Callable
 
 from ..lang.ir import Call, Const, Expr, Var
@@ -134,7 +135,7 @@ IMPLEMENTATIONS: dict[str, Callable] = {
 _NUMBER_TYPES = (int, float)
 
 
-def _operand(expr: Expr, slots: dict[str, int]):
+def _operand(expr: Expr, slots: dict[str, int], cache=None):
     """("slot", i) for a bound-slot variable, ("const", v) for a constant, else ("fn", None).
 
     Nothing is compiled here: compiling a nested call once for this look and again for the
@@ -142,96 +143,165 @@ def _operand(expr: Expr, slots: dict[str, int]):
     """
     if isinstance(expr, Var) and expr.name in slots:
         return "slot", slots[expr.name]
+    if cache and isinstance(expr, Call) and str(expr) in cache:
+        return "slot", cache[str(expr)]  # a shared subexpression: FAILED fails the number check
     if isinstance(expr, Const):
         return "const", const_value(expr)
     return "fn", None
 
 
-def _direct(op: str, a: Expr, b: Expr, slots: dict[str, int]):
+def _direct(op: str, a: Expr, b: Expr, slots: dict[str, int], cache=None):
     """A two-operand numeric function reading slots directly (no closure call per operand), or None."""
-    (ka, xa), (kb, xb) = _operand(a, slots), _operand(b, slots)
+    (ka, xa), (kb, xb) = _operand(a, slots, cache), _operand(b, slots, cache)
     if ka == "fn" or kb == "fn" or (ka == "const" and kb == "const"):
         return None
-    compute = {"=": lambda x, y: T if x == y else None, "<": lambda x, y: T if x < y else None,
-               "<=": lambda x, y: T if x <= y else None, ">": lambda x, y: T if x > y else None,
-               ">=": lambda x, y: T if x >= y else None, "/=": lambda x, y: T if x != y else None,
-               "+": lambda x, y: x + y, "-": lambda x, y: x - y, "*": lambda x, y: x * y}[op]
+    f = _OPERATORS[op]  # C functions: no Python frame per evaluation
+    if op in ("+", "-", "*"):
+        if ka == "slot" and kb == "slot":
+            def both(env):
+                x = env[xa]
+                y = env[xb]
+                if type(x) not in _NUMBER_TYPES or type(y) not in _NUMBER_TYPES:
+                    raise EvalFailure("a non-number (or unbound variable) in arithmetic")
+                try:
+                    return f(x, y)
+                except ArithmeticError as error:
+                    raise EvalFailure(str(error)) from None
+            return both
+        if ka == "slot":
+            if type(xb) not in _NUMBER_TYPES:
+                return None
+
+            def left(env):
+                x = env[xa]
+                if type(x) not in _NUMBER_TYPES:
+                    raise EvalFailure("a non-number (or unbound variable) in arithmetic")
+                try:
+                    return f(x, xb)
+                except ArithmeticError as error:
+                    raise EvalFailure(str(error)) from None
+            return left
+        if type(xa) not in _NUMBER_TYPES:
+            return None
+
+        def right(env):
+            y = env[xb]
+            if type(y) not in _NUMBER_TYPES:
+                raise EvalFailure("a non-number (or unbound variable) in arithmetic")
+            try:
+                return f(xa, y)
+            except ArithmeticError as error:
+                raise EvalFailure(str(error)) from None
+        return right
+    # comparisons never raise on numbers
     if ka == "slot" and kb == "slot":
-        def both(env):
+        def both_cmp(env):
             x = env[xa]
             y = env[xb]
             if type(x) not in _NUMBER_TYPES or type(y) not in _NUMBER_TYPES:
-                raise EvalFailure("a non-number (or unbound variable) in arithmetic or a comparison")
-            try:
-                return compute(x, y)
-            except ArithmeticError as error:
-                raise EvalFailure(str(error)) from None
-        return both
+                raise EvalFailure("a non-number (or unbound variable) in a comparison")
+            return T if f(x, y) else None
+        return both_cmp
     if ka == "slot":
         if type(xb) not in _NUMBER_TYPES:
             return None
 
-        def left(env):
+        def left_cmp(env):
             x = env[xa]
             if type(x) not in _NUMBER_TYPES:
-                raise EvalFailure("a non-number (or unbound variable) in arithmetic or a comparison")
-            try:
-                return compute(x, xb)
-            except ArithmeticError as error:
-                raise EvalFailure(str(error)) from None
-        return left
+                raise EvalFailure("a non-number (or unbound variable) in a comparison")
+            return T if f(x, xb) else None
+        return left_cmp
     if type(xa) not in _NUMBER_TYPES:
         return None
 
-    def right(env):
+    def right_cmp(env):
         y = env[xb]
         if type(y) not in _NUMBER_TYPES:
-            raise EvalFailure("a non-number (or unbound variable) in arithmetic or a comparison")
-        try:
-            return compute(xa, y)
-        except ArithmeticError as error:
-            raise EvalFailure(str(error)) from None
-    return right
+            raise EvalFailure("a non-number (or unbound variable) in a comparison")
+        return T if f(xa, y) else None
+    return right_cmp
+
+
+_OPERATORS = {"=": operator.eq, "<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge,
+              "/=": operator.ne, "+": operator.add, "-": operator.sub, "*": operator.mul}
+
+
+_COMPARE = {"=": lambda a, b: a == b, "<": lambda a, b: a < b, "<=": lambda a, b: a <= b,
+            ">": lambda a, b: a > b, ">=": lambda a, b: a >= b, "/=": lambda a, b: a != b}
 
 
 def _fast_compare(op: str, fa, fb):
-    """A two-argument comparison without the generic call's list building (the hot path)."""
-    compare = {"=": lambda a, b: a == b, "<": lambda a, b: a < b, "<=": lambda a, b: a <= b,
-               ">": lambda a, b: a > b, ">=": lambda a, b: a >= b, "/=": lambda a, b: a != b}[op]
-
-    def fast(env):
-        a = fa(env)
-        b = fb(env)
+    """A two-argument comparison without the generic call's list building (the hot path); the
+    common operators are written out so that no further call is made per evaluation."""
+    def check(a, b):
         if type(a) not in _NUMBER_TYPES or type(b) not in _NUMBER_TYPES:
             raise EvalFailure("comparison of a non-number")
-        return T if compare(a, b) else None
-    if op == "=":
-        def equal(env):
+
+    if op == "<":
+        def less(env):
             a = fa(env)
             b = fb(env)
             if type(a) not in _NUMBER_TYPES or type(b) not in _NUMBER_TYPES:
                 raise EvalFailure("comparison of a non-number")
-            return T if a == b else None
-        return equal
+            return T if a < b else None
+        return less
+    if op == ">":
+        def greater(env):
+            a = fa(env)
+            b = fb(env)
+            if type(a) not in _NUMBER_TYPES or type(b) not in _NUMBER_TYPES:
+                raise EvalFailure("comparison of a non-number")
+            return T if a > b else None
+        return greater
+    compare = _COMPARE[op]
+
+    def fast(env):
+        a = fa(env)
+        b = fb(env)
+        check(a, b)
+        return T if compare(a, b) else None
     return fast
 
 
 def _fast_arith(op: str, fa, fb):
-    """Two-argument ``+ - *`` without the generic call's list building."""
-    def fast(env):
+    """Two-argument ``+ - *`` without the generic call's list building, one closure per operator."""
+    def fail(error):
+        raise EvalFailure(str(error)) from None
+
+    if op == "+":
+        def plus(env):
+            a = fa(env)
+            b = fb(env)
+            if type(a) not in _NUMBER_TYPES or type(b) not in _NUMBER_TYPES:
+                raise EvalFailure("arithmetic on a non-number")
+            try:
+                return a + b
+            except ArithmeticError as error:
+                fail(error)
+        return plus
+    if op == "-":
+        def minus(env):
+            a = fa(env)
+            b = fb(env)
+            if type(a) not in _NUMBER_TYPES or type(b) not in _NUMBER_TYPES:
+                raise EvalFailure("arithmetic on a non-number")
+            try:
+                return a - b
+            except ArithmeticError as error:
+                fail(error)
+        return minus
+
+    def times(env):
         a = fa(env)
         b = fb(env)
         if type(a) not in _NUMBER_TYPES or type(b) not in _NUMBER_TYPES:
             raise EvalFailure("arithmetic on a non-number")
         try:
-            if op == "+":
-                return a + b
-            if op == "-":
-                return a - b
             return a * b
         except ArithmeticError as error:
-            raise EvalFailure(str(error)) from None
-    return fast
+            fail(error)
+    return times
 
 
 FAILED = object()  # what a shared subexpression's slot holds when its evaluation failed
@@ -252,10 +322,14 @@ _CHAINS: dict[str, Callable[[Any, Any, Any], bool]] = {
 }
 
 
-def _reader(expr: Expr, slots: dict[str, int], cache):
-    """``f(env)`` for an operand: a slot read for a variable (UNBOUND fails any number check)."""
+def _reader(expr: Expr, slots: dict[str, int], cache, numeric: bool = True):
+    """``f(env)`` for an operand: a slot read for a variable (UNBOUND fails any number check)
+    and, where a number is required, for a shared subexpression (so does FAILED)."""
     if isinstance(expr, Var) and expr.name in slots:
         i = slots[expr.name]
+        return lambda env: env[i]
+    if numeric and cache and isinstance(expr, Call) and str(expr) in cache:
+        i = cache[str(expr)]
         return lambda env: env[i]
     return compile_expr(expr, slots, cache)
 
@@ -264,6 +338,20 @@ def _direct_call(expr: Call, slots: dict[str, int], cache):
     """A direct closure for the common functions (one-number math, equal/eq, three-way
     comparisons, two-argument atan), or None for the generic path."""
     fn, args = expr.fn, expr.args
+    if fn in ("sin", "cos") and len(args) == 1:
+        trig = math.sin if fn == "sin" else math.cos
+        radians = math.radians
+        a0 = _reader(args[0], slots, cache)
+
+        def degrees_trig(env):
+            x = a0(env)
+            if type(x) is not int and type(x) is not float:
+                raise EvalFailure(f"{fn} of a non-number")
+            try:
+                return trig(radians(x))
+            except (ArithmeticError, ValueError) as error:
+                raise EvalFailure(str(error)) from None
+        return degrees_trig
     if fn in _UNARY and len(args) == 1:
         f = _UNARY[fn]
         a0 = _reader(args[0], slots, cache)
@@ -278,7 +366,7 @@ def _direct_call(expr: Call, slots: dict[str, int], cache):
                 raise EvalFailure(str(error)) from None
         return unary
     if fn in ("equal", "eq") and len(args) == 2:
-        fa, fb = _reader(args[0], slots, cache), _reader(args[1], slots, cache)
+        fa, fb = _reader(args[0], slots, cache, False), _reader(args[1], slots, cache, False)
 
         def same(env):
             a = fa(env)
@@ -290,7 +378,7 @@ def _direct_call(expr: Call, slots: dict[str, int], cache):
             return T if a == b else None
         return same
     if fn in ("null", "not") and len(args) == 1:
-        fa = _reader(args[0], slots, cache)
+        fa = _reader(args[0], slots, cache, False)
 
         def null(env):
             a = fa(env)
@@ -363,19 +451,18 @@ def compile_expr(expr: Expr, slots: dict[str, int], cache: dict | None = None) -
             def unknown(env, name=expr.fn):
                 raise EvalFailure(f"unknown function {name}")
             return unknown
-        if len(expr.args) == 2 and expr.fn in ("=", "<", "<=", ">", ">=", "/=", "+", "-", "*") and not (
-                cache and (str(expr.args[0]) in cache or str(expr.args[1]) in cache)):
-            direct = _direct(expr.fn, expr.args[0], expr.args[1], slots)
+        if len(expr.args) == 2 and expr.fn in ("=", "<", "<=", ">", ">=", "/=", "+", "-", "*"):
+            direct = _direct(expr.fn, expr.args[0], expr.args[1], slots, cache)
             if direct is not None:
                 return direct
         direct = _direct_call(expr, slots, cache)
         if direct is not None:
             return direct
+        if len(expr.args) == 2 and expr.fn in ("=", "<", "<=", ">", ">=", "/=", "+", "-", "*"):
+            # slot operands are read directly (an unbound slot fails the number check)
+            fa, fb = _reader(expr.args[0], slots, cache), _reader(expr.args[1], slots, cache)
+            return (_fast_compare if expr.fn not in ("+", "-", "*") else _fast_arith)(expr.fn, fa, fb)
         args = [compile_expr(a, slots, cache) for a in expr.args]
-        if len(args) == 2 and expr.fn in ("=", "<", "<=", ">", ">=", "/="):
-            return _fast_compare(expr.fn, *args)
-        if len(args) == 2 and expr.fn in ("+", "-", "*"):
-            return _fast_arith(expr.fn, *args)
 
         def call(env):
             try:

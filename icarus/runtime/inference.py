@@ -20,7 +20,7 @@ from ..lang.ir import ConceptClause, Literal, Program, Var
 from .degrees import COMBINERS
 from .errors import RuntimeProblem, location
 from .functions import UNBOUND
-from .plan import Body, Context, Plan, compile_plan, size_class
+from .plan import Body, Context, Plan, compile_plan
 from .store import PerceptIndex, Relation
 from .values import const_value, sort_key
 
@@ -81,6 +81,7 @@ class Inference:
         self.components: list[tuple[bool, list[_ClausePlans]]] = []
         self._by_clause: dict[int, _ClausePlans] = {}
         self._component_preds: list[tuple[str, ...]] = []
+        self._fulls: list[list] = []
         self._last_classes: dict = {}  # size classes of percept types and relations, last cycle
         by_name: dict[str, list[ConceptClause]] = {}
         for clause in program.concepts:
@@ -99,6 +100,7 @@ class Inference:
                     plans.append(_ClausePlans(clause, full, variants))
                     self._by_clause[id(clause)] = plans[-1]
             self.components.append((recursive, plans))
+            self._fulls.append([(p.full.run, p.full.source_keys) for p in plans])
             self._component_preds.append(tuple(names))
 
     def is_continuous(self, pred: str) -> bool:
@@ -164,23 +166,25 @@ class Inference:
         ctx.percepts = index = PerceptIndex(observed)
         ctx.relations = relations = {}
         ctx.delta = {}
-        # While every size a plan reads is in the size class it was in last cycle, the plans keep
-        # their builds without each computing its sizes (see plan.Plan.prepare).
+        # A plan whose sources (percept types, relations) are all in the size class they were in
+        # last cycle keeps its build without computing its sizes (see plan.Plan.prepare).
         last = self._last_classes
-        classes = {("percept", t): size_class(len(ps)) for t, ps in index.by_type.items()}
-        steady = bool(last) and all(last.get(k) == c for k, c in classes.items()) and \
-            all(k in classes for k in last if k[0] == "percept")
-        for (recursive, plans), preds in zip(self.components, self._component_preds):
+        classes = {(0, t): (len(ps).bit_length() + 2) // 3 for t, ps in index.by_type.items()}
+        changed = {k for k, c in classes.items() if last.get(k) != c}
+        changed.update(k for k in last if k[0] == 0 and k not in classes)
+        if not last:
+            changed.add(None)  # the first cycle: every plan plans
+        for (recursive, plans), fulls, preds in zip(self.components, self._fulls, self._component_preds):
             if not recursive:
-                for p in plans:
-                    p.full.run(replan=not steady)
+                for run, sources in fulls:
+                    run((), bool(changed) and (None in changed or not sources.isdisjoint(changed)))
             else:
                 self._fixpoint(plans)
             for pred in preds:
                 r = relations.get(pred)
-                c = classes[("relation", pred)] = size_class(len(r.facts)) if r is not None else 0
-                if steady and last.get(("relation", pred)) != c:
-                    steady = False
+                c = classes[(1, pred)] = (len(r.facts).bit_length() + 2) // 3 if r is not None else 0
+                if last.get((1, pred)) != c:
+                    changed.add((1, pred))
         self._last_classes = classes
         ctx.settled = (settled or 0) + 1
         return relations

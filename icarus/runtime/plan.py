@@ -348,6 +348,11 @@ def choose_order(body: Body, inputs: tuple[str, ...], sizes: list[float], delta_
     return list(table[(1 << n) - 1][3])
 
 
+def _size(expr: Expr) -> int:
+    """The number of nodes of an expression (what a test costs to evaluate, roughly)."""
+    return 1 + sum(_size(a) for a in expr.args) if isinstance(expr, Call) else 1
+
+
 def _is_graded(test: Expr, pivot: frozenset[str]) -> bool:
     return isinstance(test, Call) and test.fn in GRADABLE and bool(_names(test) & pivot)
 
@@ -390,7 +395,7 @@ def order_ops(body: Body, inputs: tuple[str, ...], delta_at: int | None = None,
               sequence: list[int] | None = None, shared: list[Call] = ()) -> list[Op]:
     """The steps of a body for one generator sequence (default: canonical order), with keys.
 
-    Tests and negations run as soon as their variables are bound (in canonical order), each
+    Tests and negations run as soon as their variables are bound (smaller tests first), each
     ``shared`` subexpression in a ``let`` step just before them; each generator takes every key
     part :func:`lookup_keys` finds; an exact key taken from a test makes that test redundant
     (``joined_tests``); a solved (inexact) one leaves it as a filter.
@@ -403,7 +408,7 @@ def order_ops(body: Body, inputs: tuple[str, ...], delta_at: int | None = None,
     bindable = set(bound)
     for kind, node in gens:
         bindable |= _gen_vars(kind, node)
-    tests = sorted(body.tests, key=str)
+    tests = sorted(body.tests, key=lambda t: (_size(t), str(t)))  # cheapest first
     negs = list(negations)
     lets = list(shared)
     ops: list[Op] = []
@@ -465,6 +470,7 @@ class Plan:
         self.gens = _generators(body, delta_at)
         self._sources = [(0, node.type) if kind == "percept" else (1 if kind == "relation" else 2, node.pred)
                          for kind, node in self.gens]
+        self.source_keys = frozenset(self._sources)  # (0, percept type) and (1, relation) it reads
         slots: dict[str, int] = {}
         for name in inputs:
             slots.setdefault(name, len(slots))

@@ -95,15 +95,11 @@ def observe(percepts) -> list[Observed]:
             if len(_PLAIN_KEYS) < 4096:
                 _PLAIN_KEYS[keys] = plain
         raw = attrs if plain else {str(k).lower(): v for k, v in attrs.items()}
-        values = {}
+        values = dict(raw)  # numbers stay as they are; everything else is canonicalised below
         for k, v in raw.items():
             kind = type(v)
-            if kind is int or kind is float:
-                values[k] = v
-            elif kind is str:
-                values[k] = v.lower()
-            else:
-                values[k] = canonical(v)
+            if kind is not float and kind is not int:
+                values[k] = v.lower() if kind is str else canonical(v)
         out.append(Observed(type_.lower(), canonical(name), values, raw, i))
     return out
 
