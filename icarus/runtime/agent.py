@@ -5,7 +5,10 @@ record_world=False, record_percepts=False)``; ``step()`` runs one cycle and retu
 :class:`~icarus.runtime.record.CycleRecord`: perceive -> infer -> nominate/retract goals ->
 prioritise -> for each unsatisfied goal in priority order find (or keep) a skill path and, if the
 resources its actions use are still free this cycle, execute it -> the environment advances ->
-record. The environment protocol is in docs/api.md. ``agent.beliefs``, ``agent.goals``,
+record. A goal with no teleoreactive path is given to an operator whose effects achieve it and
+whose conditions hold (skill retrieval; the intention is kept until done or failed, see
+:mod:`icarus.runtime.intentions`); so is the first unsatisfied problem of ``(create-problems
+...)``, one literal at a time. The environment protocol is in docs/api.md. ``agent.beliefs``, ``agent.goals``,
 ``agent.paths`` and ``agent.percepts`` describe the last cycle, before its actions took effect.
 ``agent.phase_seconds`` accumulates the seconds spent in each part of the cycle (perception,
 inference, goals, skills, recording; the environment's own calls included where they happen).
@@ -16,14 +19,16 @@ from __future__ import annotations
 from time import perf_counter
 from typing import Any, Callable, Iterable
 
-from ..lang.ir import Literal, Negation, Program
+from ..lang.ir import Literal, Negation, Program, Var
 from .errors import RuntimeProblem, location
 from .goals import Goal, GoalMemory, GoalRecord, Nominator
 from .inference import Belief, Inference, beliefs_of
+from .intentions import Intention, Operators
+from .plan import Body, compile_plan
 from .record import CycleRecord
-from .skills import Path, SkillRunner
+from .skills import Path, PathStep, SkillRunner
 from .store import Relation
-from .values import bind_terms, format_literal, observe, sort_key
+from .values import bind_terms, const_value, format_literal, observe, sort_key
 
 REQUIRED = ("percepts", "actions", "execute", "advance")
 
@@ -52,6 +57,13 @@ def infer(program: Program, percepts: Iterable, combiner: str | None = None,
 _ENGINES: dict[tuple, tuple] = {}
 
 
+def goal_key(condition) -> tuple:
+    """An IR literal or negation as a goal key ``(negated, (pred, *args))``, variables as ``"?x"``."""
+    negated = isinstance(condition, Negation)
+    literal = condition.literal if negated else condition
+    return negated, (literal.pred, *(t.name if isinstance(t, Var) else const_value(t) for t in literal.args))
+
+
 def _pred_order(program: Program) -> dict[str, int]:
     return {name: i for i, name in enumerate(program.concept_names())}
 
@@ -76,6 +88,9 @@ class Agent:
         ctx = self.inference.ctx
         self.nominator = Nominator(program, ctx, self.inference.combine, self.inference.is_continuous)
         self.skills = SkillRunner(program, ctx, self.inference.is_continuous)
+        self.operators = Operators(program, self.skills)
+        self.intentions: dict[tuple, Intention] = {}  # running intentions by goal key (or problem key)
+        self._problem_plans = [self._problem_plan(p) for p in program.problems]
         self.memory = GoalMemory()
         self.cycle = 0
         self.relations: dict[str, Relation] = {}
@@ -121,8 +136,15 @@ class Agent:
         self.paths = {}
         actions, paths, impasses, impasse_keys = [], [], [], []
         origins: list[Path | None] = []  # the skill path each action came from (None: the solver's)
+        intentions, self.intentions = self.intentions, {}
+        events: list[dict] = []
         for goal in goals:
             if goal.satisfied:
+                continue
+            running = intentions.get(goal.key)
+            if running is not None and self._operate(goal.key, goal.key, goal.text, running, events, resources, used,
+                                                     actions, paths):
+                origins += [self._origin(goal.key)] * (len(actions) - len(origins))
                 continue
             previous = previous_paths.get(goal.key)
             if previous is None:
@@ -130,6 +152,10 @@ class Agent:
                 previous = record.path if record is not None else None
             path = self.skills.path_for(goal.key, previous.steps if previous is not None else None)
             if path is None:
+                if running is None and self._operate(goal.key, goal.key, goal.text, None, events, resources, used,
+                                                     actions, paths):
+                    origins += [self._origin(goal.key)] * (len(actions) - len(origins))
+                    continue
                 impasses.append(goal.text)
                 impasse_keys.append(goal)
                 continue
@@ -152,6 +178,9 @@ class Agent:
                 actions.append({"action": name, "args": list(args), "goal": goal.text})
                 origins.append(path)
         solver_step = None
+        if self.solver is None:  # with the solver on, it works on the problems
+            self._problems(intentions, events, resources, used, actions, paths)
+            origins += [self._origin(k) for k in self.intentions if k[0] == "problem"] * (len(actions) - len(origins))
         if self.solver is not None:
             solver_step = self._solve(goals, impasse_keys, resources, used, actions)
         origins += [None] * (len(actions) - len(origins))
@@ -166,6 +195,8 @@ class Agent:
         t5 = perf_counter()
         record = CycleRecord(cycle, [g.as_dict() for g in listed], actions, paths, impasses, self._events())
         record.solver = solver_step
+        if events:
+            record.intentions = events
         if self.record_beliefs:
             record.beliefs = [{"literal": format_literal(b.literal), "degree": b.degree} for b in self.beliefs]
         if self.record_percepts:
@@ -221,6 +252,103 @@ class Agent:
         for name, args in chosen:
             actions.append({"action": name, "args": list(args), "goal": f"solver: {focus}" if focus else "solver"})
         return step
+
+    # ---------------------------------------------------------------- operators
+
+    def _operate(self, key: tuple, goal: tuple, text: str, intention: Intention | None, events: list,
+                 resources: dict, used: set, actions: list, paths: list, **extra) -> bool:
+        """Step ``intention`` (or retrieve one for ``goal``); True when it acts or waits on resources.
+
+        An intention that fails is reported and, once, a fresh one is retrieved in the same cycle;
+        one that is done is reported and dropped. An intention whose resources are taken is kept.
+        ``events`` collects what the trace records under ``intentions`` (started, done, failed).
+        """
+        ops = self.operators
+        retrieved = False
+        while True:
+            if intention is None:
+                if retrieved or not ops.by_effect:
+                    return False
+                retrieved = True
+                intention = ops.retrieve(goal)
+                if intention is None:
+                    return False
+                events.append({"goal": text, **extra, "status": "started", **ops.describe(intention)})
+            described = ops.describe(intention)
+            result = ops.step(intention)
+            if result.status == "running":
+                break
+            events.append({"goal": text, **extra, "status": result.status, "reason": result.reason, **described})
+            if result.status == "done":
+                return False
+            intention = None
+        needed: set[str] = set()
+        for name, _args in result.actions:
+            if name not in resources:
+                clause = self.program.skills[intention.frames[-1].clause]
+                raise RuntimeProblem(f"the environment offers no action `{name}` (operator for {text}); "
+                                     f"it offers {', '.join(sorted(resources)) or 'none'}",
+                                     location(self.program.path, clause.actions[0].span))
+            needed |= resources[name]
+        executed = not (needed & used)
+        paths.append({"goal": text, **extra, **ops.describe(intention), "executed": executed, "dialect": "operator"})
+        intention.goal = (goal, text)
+        self.intentions[key] = intention
+        if not executed:
+            intention.not_executed()
+            return True
+        used |= needed
+        for name, args in result.actions:
+            actions.append({"action": name, "args": list(args), "goal": text})
+        return True
+
+    def _origin(self, key: tuple) -> Path | None:
+        """The acting frame of the intention for ``key`` as a one-step path (for error messages)."""
+        intention = self.intentions.get(key)
+        if intention is None or not intention.frames:
+            return None
+        frame = intention.frames[-1]
+        return Path([PathStep(intention.goal[0], frame.clause, frame.bindings)], [])
+
+    def _problem_plan(self, problem):
+        found: list = []
+        plan = compile_plan(Body(relations=problem.goals), (), self.inference.ctx, lambda _plan: found.append,
+                            self.inference.is_continuous)
+        return plan, found
+
+    def problem_satisfied(self, index: int) -> bool:
+        """Whether problem ``index`` of the program holds now: one binding satisfies all its goals."""
+        plan, found = self._problem_plans[index]
+        found.clear()
+        plan.run()
+        return bool(found)
+
+    def _problems(self, intentions: dict, events: list, resources: dict, used: set, actions: list,
+                  paths: list) -> None:
+        """Skill retrieval for the first unsatisfied problem (as v3.1 works on one problem at a time):
+        its running intention continues; otherwise its first unsatisfied goal an operator can
+        achieve from here gets one. What the operators cannot reach is the problem solver's."""
+        for index, problem in enumerate(self.program.problems):
+            if self.problem_satisfied(index):
+                continue
+            key = ("problem", index)
+            running = intentions.get(key)
+            if running is not None and self._operate(key, *running.goal, running, events, resources, used, actions,
+                                                     paths, problem=str(problem)):
+                return
+            for condition in problem.goals:
+                goal = goal_key(condition)
+                if self._holds(goal):
+                    continue
+                if self._operate(key, goal, format_literal(goal[1], goal[0]), None, events, resources, used, actions,
+                                 paths, problem=str(problem)):
+                    return
+            return
+
+    def _holds(self, goal: tuple) -> bool:
+        from .goals import is_satisfied
+        negated, literal = goal
+        return is_satisfied(self.relations, literal[0], literal[1:], negated)
 
     def _resources(self) -> dict[str, frozenset[str]]:
         declared = self.environment.actions() or {}

@@ -25,6 +25,7 @@ class CycleRecord:
     percepts: list[dict] | None = None
     world: Any = None
     solver: dict | None = None  # the problem solver's step this cycle (docs/solving.md), when it took one
+    intentions: list[dict] | None = None  # operator intentions started, done or failed this cycle
 
     def as_dict(self) -> dict:
         out: dict[str, Any] = {"type": "cycle", "cycle": self.cycle, "goals": self.goals, "actions": self.actions,
@@ -35,6 +36,8 @@ class CycleRecord:
             out["percepts"] = self.percepts
         if self.solver is not None:
             out["solver"] = self.solver
+        if self.intentions is not None:
+            out["intentions"] = self.intentions
         if self.world is not None:
             out["world"] = self.world
         return out

@@ -115,6 +115,15 @@ class SkillRunner:
         found.sort(key=lambda b: sort_key(tuple((k, b[k]) for k in sorted(b))))
         return found
 
+    def match(self, index: int, bindings: dict[str, Any], entering: bool = True) -> list[dict[str, Any]]:
+        """Solutions (sorted) of clause ``index``'s percepts, tests and (``entering``: start) conditions
+        under ``bindings``; also how operators (:mod:`icarus.runtime.intentions`) match theirs."""
+        return self._match(index, bindings, entering)
+
+    def evaluate_action(self, clause: SkillClause, action, bindings: dict[str, Any]) -> tuple[str, tuple]:
+        """``(name, values)`` of one action of ``clause`` under fully binding ``bindings``."""
+        return self._action(clause, action, bindings)
+
     # ---------------------------------------------------------------- paths
 
     def path_for(self, goal: tuple, previous: list[PathStep] | None = None) -> Path | None:
