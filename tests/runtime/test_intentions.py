@@ -265,3 +265,19 @@ def test_the_agent_executes_a_problem_by_retrieval_without_the_solver() -> None:
     assert first.paths[0]["problem"] == "((ontable c) (clear a))"
     second = agent.step()
     assert second.actions == [] and agent.problem_satisfied(0)
+
+
+def test_an_action_the_world_refuses_names_the_operator_and_its_line() -> None:
+    class Refusing(Blocks):
+        def execute(self, name, args):
+            raise ValueError("no waving here")
+
+    program = icarus.loads(PROGRAM + "(create-goals (on a b))")
+    agent = Agent(program, Refusing({"a": "table", "b": "table"}))
+    try:
+        agent.step()
+    except icarus.RuntimeProblem as problem:
+        text = str(problem)
+    # move's first subskill, (pick-up a), is the clause on line 11 of PROGRAM; its `(*pick-up ?x)` starts at column 99
+    assert "the environment rejected the action (*pick-up a) of skill `(pick-up ?x)`" in text
+    assert text.startswith("<string>:11:99: ")
