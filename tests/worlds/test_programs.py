@@ -8,14 +8,18 @@ import pytest
 
 import icarus
 from icarus.lang.loader import check_file
-from icarus.worlds import make_world
+from icarus.worlds import format_literal, make_world
 
 CLASSIC = Path(__file__).resolve().parents[2] / "programs" / "classic"
 
 
-def solve(program: str, world, max_cycles: int, goals: str = "", check=None):
-    """Run the program (with extra top-level goals appended) until the world's goals (or ``check``) hold."""
-    text = (CLASSIC / program).read_text() + goals
+def solve(program: str, world, max_cycles: int, goals: str = "", check=None, own_goals=True):
+    """Run the program (with extra top-level goals appended; without its own when ``own_goals`` is
+    false) until the world's goals (or ``check``) hold."""
+    text = (CLASSIC / program).read_text()
+    if not own_goals:
+        text = text[:text.index("(create-goals")]
+    text += goals
     agent = icarus.Agent(icarus.loads(text, name=program), world)
     records = agent.run(max_cycles=max_cycles, until=lambda a: world.satisfied(check))
     return agent, records
@@ -74,3 +78,64 @@ def test_gripper_generated_problems(spec, most):
     world = make_world("gripper", spec)
     _, records = solve("gripper.icr", world, 40)
     assert world.satisfied() and not world.refusals and len(records) <= most
+
+
+def world_goals(world) -> str:
+    return "(create-goals " + " ".join(format_literal(g) for g in world.goals) + ")"
+
+
+@pytest.mark.parametrize("spec", ["cities=1,packages=2", "cities=2,packages=2", "cities=3,packages=3",
+                                  "cities=4,packages=4,goals=3"])
+def test_logistics_generated_problems_are_delivered(spec):
+    for seed in range(5):
+        world = make_world("logistics", f"{spec},seed={seed}")
+        solve("logistics.icr", world, 60, goals=world_goals(world), own_goals=False)
+        assert world.satisfied() and not world.refusals, (spec, seed)
+
+
+def test_logistics_default_problem_with_the_programs_own_goals():
+    world = make_world("logistics")
+    # package02 from loc02 (city02) to loc03, the airport of city01; package01 from loc01 to loc04:
+    # each needs a truck to its city's airport, the one airplane, and (for package01) no truck at the end
+    _, records = solve("logistics.icr", world, 30)
+    assert world.satisfied() and len(world.history) == len(records) == 13
+
+
+def test_depots_single_goal_generated_problems():
+    for seed in range(10):
+        world = make_world("depots", f"crates=4,goals=1,seed={seed}")
+        solve("depots.icr", world, 40, goals=world_goals(world), own_goals=False)
+        assert world.satisfied() and not world.refusals, seed
+
+
+def test_depots_default_problem_clears_the_crate_then_trucks_it_over():
+    world = make_world("depots")                    # (on crate01 crate04); crate02 sits on crate01
+    solve("depots.icr", world, 20)
+    assert world.satisfied()
+    assert [name for name, _ in world.history] == ["*grasp-and-lift", "*put-down-at-x-y", "*grasp-and-lift",
+                                                    "*load-crate", "*drive", "*unload-crate", "*put-down-at-x-y"]
+
+
+@pytest.mark.parametrize("layout, moves", [("bc_a", 5), ("ca_b", 3), ("_cba", 4), ("abc_", 0)])
+def test_tiles_in_letter_order(layout, moves):
+    world = make_world("tiles", layout)
+    solve("tiles.icr", world, 12)
+    assert world.satisfied() and len(world.history) == moves and not world.refusals
+
+
+def test_blocksworld_step_takes_the_top_block_down_in_steps():
+    world = make_world("blocksworld-step")
+    done = [("ontable", "d", "t1"), ("hand-empty",), ("on", "c", "b")]
+    solve("blocksworld-step.icr", world, 30, check=done)
+    # 5 steps down from y 20 to d's top at 10, grasp, one step right, 3 down to the table, let go
+    assert [n for n, _ in world.history] == ["*hand-step-down"] * 5 + ["*grasp", "*hand-step-right"] + \
+        ["*hand-step-down"] * 3 + ["*ungrasp"]
+    assert world.satisfied(done) and not world.refusals
+
+
+@pytest.mark.parametrize("program, world_name, goal", [("peg-solitaire.icr", "peg-solitaire", ("peg", "c12")),
+                                                       ("tile-sliding.icr", "tile-sliding", ("on", "t2", "c11"))])
+def test_one_move_goals_of_the_search_domains(program, world_name, goal):
+    world = make_world(world_name)
+    solve(program, world, 5, check=[goal])
+    assert world.satisfied([goal]) and len(world.history) == 1
