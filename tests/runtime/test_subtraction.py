@@ -44,4 +44,4 @@ def test_borrowing_across_many_zeros_has_no_small_depth_cap():
     env, _agent, records = solve(10 ** 15, 1, max_cycles=200)
     assert env.answer() == 10 ** 15 - 1
     deepest = max(len(p["skills"]) for r in records for p in r["paths"])
-    assert deepest == 3 + 14  # all-processed, processed c1, greater-or-equal c1, then c2..c15 borrow in turn
+    assert deepest == 3 + 14  # all-processed, processed c1, top-greater c1, then c2..c15 borrow in turn
