@@ -130,9 +130,14 @@ class Drive:
         return self.cycles / self.seconds if self.seconds > 0 else 0.0
 
 
-def open_world(scenario: str, seed: int | None) -> "sim.World":
-    """Build the world of a shipped scenario name or a scenario file; raise ``sim.ScenarioError``."""
-    overrides = {} if seed is None else {"seed": seed}
+def open_world(scenario: str, seed: int | None, overrides: dict | None = None) -> "sim.World":
+    """Build the world of a shipped scenario name or a scenario file, with dotted-key overrides
+    (``{"pedestrians.jaywalk": 0.1}``); raise ``sim.ScenarioError`` naming a bad key."""
+    overrides = dict(overrides or {})
+    if "seed" in overrides and seed is not None:
+        raise sim.ScenarioError("give the seed with --seed or --set seed=..., not both")
+    if seed is not None:
+        overrides["seed"] = seed
     return sim.load_scenario(scenario, overrides=overrides)
 
 

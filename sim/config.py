@@ -290,7 +290,7 @@ def _set_dotted(raw: dict, key: str, value: Any) -> None:
 
 
 def parse_assignment(text: str) -> tuple[str, Any]:
-    """One ``KEY=VALUE`` override as written on a command line (``traffic.jaywalk=0.1``).
+    """One ``KEY=VALUE`` override as written on a command line (``pedestrians.jaywalk=0.1``).
 
     VALUE is read as a TOML value (numbers, booleans, quoted strings, arrays); anything TOML cannot
     read is taken as a bare string (``agent.street=oak-street``). The key is checked later, by
@@ -300,7 +300,7 @@ def parse_assignment(text: str) -> tuple[str, Any]:
     key = key.strip()
     if not sep or not key:
         raise ScenarioError(f"override {text!r} must be KEY=VALUE with a dotted scenario key, "
-                            f"e.g. traffic.jaywalk=0.1")
+                            f"e.g. pedestrians.jaywalk=0.1")
     value = value.strip()
     try:
         return key, parse_text(f"v = {value}", f"override {key}")["v"]

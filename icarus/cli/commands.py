@@ -5,3 +5,4 @@ from . import repl  # noqa: F401
 from . import run  # noqa: F401
 from . import catalog  # noqa: F401
 from . import worlds  # noqa: F401
+from . import sweep  # noqa: F401

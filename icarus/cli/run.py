@@ -48,6 +48,8 @@ TIMINGS = ("cycles-per-second", "agent-seconds", "sim-seconds")  # kept out of t
               help="Start the --world from this JSON list of percepts.")
 @click.option("--seed", type=click.IntRange(min=0), default=None,
               help="Random seed (default: the scenario's; also a generated world's unless its ARGS give one).")
+@click.option("--set", "settings", multiple=True, metavar="KEY=VALUE",
+              help="Override a scenario key, e.g. --set pedestrians.jaywalk=0.1 (repeatable).")
 @click.option("--cycles", type=click.IntRange(min=1, max=MAX_CYCLES), default=DEFAULT_CYCLES, show_default=True,
               help="How many cycles (0.1 s ticks) to run.")
 @click.option("--trace-json", "trace_path", type=click.Path(dir_okay=False), default=None,
@@ -58,7 +60,8 @@ TIMINGS = ("cycles-per-second", "agent-seconds", "sim-seconds")  # kept out of t
 @click.option("-q", "--quiet", is_flag=True, help="Only the summary (and a progress bar on a terminal).")
 @click.option("-v", "--verbose", count=True,
               help="Every cycle's goals and actions (-vv: also the number of beliefs and each goal's skill path).")
-def run(program: str, scenario: str, world_spec: str | None, state_path: str | None, seed: int | None, cycles: int,
+def run(program: str, scenario: str, world_spec: str | None, state_path: str | None, seed: int | None, settings: tuple[str, ...],
+        cycles: int,
         trace_path: str | None, trace_beliefs: bool, force: bool, quiet: bool, verbose: int) -> None:
     """Run PROGRAM in the city simulator (or a classic --world) and narrate the run."""
     import sim
@@ -77,10 +80,13 @@ def run(program: str, scenario: str, world_spec: str | None, state_path: str | N
         if scenario != "default":
             click.echo("icarus run: --world and --scenario exclude each other (a world replaces the city)", err=True)
             sys.exit(2)
+        if settings:
+            click.echo("icarus run: --set overrides the city's scenario keys; a --world takes its ARGS instead", err=True)
+            sys.exit(2)
         world, _ = open_or_exit("run", world_spec, state_path, seed)
     else:
         try:
-            world = driving.open_world(scenario, seed)
+            world = driving.open_world(scenario, seed, dict(sim.config.parse_assignment(s) for s in settings))
         except sim.ScenarioError as error:
             click.echo(f"icarus run: scenario error: {error}", err=True)
             sys.exit(1)

@@ -2,7 +2,7 @@
 
     pip install -e '.[gym]'
     import gymnasium, sim.gym
-    env = gymnasium.make("icarus/City-v0", scenario="cruiser", overrides=["traffic.jaywalk=0.1"])
+    env = gymnasium.make("icarus/City-v0", scenario="cruiser", overrides=["pedestrians.jaywalk=0.1"])
     observation, info = env.reset(seed=3)
 
 Importing this package registers ``icarus/City-v0`` (continuous actions) and

@@ -1,0 +1,139 @@
+"""A sweep's grid: which runs it is made of, in a fixed order.
+
+Contract: `parse_seeds("0:20")` gives the seeds 0..19 (`A:B` is half-open like Python's range;
+`3`, `1,4,9` and `0:10,50:60` work too); `parse_setting("pedestrians.jaywalk=0,0.05,0.1")` gives the
+key and its values (each read as `sim.config.parse_assignment` reads one `KEY=VALUE`). `Grid`
+holds the program, scenario, settings, seeds and cycles; `Grid.runs()` lists the `RunSpec`s in a
+deterministic order (settings in the order given, each key's values in the order written, seeds
+innermost), each with an `index` and the `key` a resumed sweep uses to recognise a row it already
+has. `Grid.validate()` resolves every combination of settings once, so a bad key or value fails
+before anything runs, with the scenario file's own message naming the key.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from sim.config import ScenarioError, dumps_toml, load_config, parse_assignment
+
+
+class GridError(ValueError):
+    """A --seeds or --set argument is malformed; the message says what is expected."""
+
+
+def parse_seeds(text: str) -> tuple[int, ...]:
+    seeds: list[int] = []
+    for part in text.split(","):
+        part = part.strip()
+        try:
+            if ":" in part:
+                lo, hi = part.split(":", 1)
+                a, b = int(lo), int(hi)
+                if b <= a:
+                    raise GridError(f"seeds {part!r}: A:B needs B > A (A:B means A, A+1, ..., B-1)")
+                if b - a > 10_000_000:
+                    raise GridError(f"seeds {part!r}: more than 10,000,000 seeds")
+                seeds.extend(range(a, b))
+            else:
+                seeds.append(int(part))
+        except ValueError as e:
+            if isinstance(e, GridError):
+                raise
+            raise GridError(f"seeds must be A:B, N or a comma-separated list of them (e.g. 0:20 or 1,4,9); "
+                            f"got {text!r}") from None
+    if any(s < 0 for s in seeds):
+        raise GridError(f"seeds must be non-negative; got {text!r}")
+    if len(set(seeds)) != len(seeds):
+        raise GridError(f"seeds {text!r} name a seed twice")
+    return tuple(seeds)
+
+
+def parse_setting(text: str) -> tuple[str, tuple[Any, ...]]:
+    key, sep, values = text.partition("=")
+    key = key.strip()
+    if not sep or not key or not values.strip():
+        raise GridError(f"--set needs KEY=V1,V2,... with a dotted scenario key (e.g. pedestrians.jaywalk=0,0.05); "
+                        f"got {text!r}")
+    parsed = tuple(parse_assignment(f"{key}={v}")[1] for v in values.split(","))
+    if len(set(map(repr, parsed))) != len(parsed):
+        raise GridError(f"--set {key}: a value is listed twice in {values!r}")
+    return key, parsed
+
+
+def _digest(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()[:16]
+
+
+def program_hash(paths: list[str]) -> str:
+    """A short hash of the program files' bytes, in order (what a resumed sweep compares)."""
+    h = hashlib.sha256()
+    for p in paths:
+        h.update(Path(p).read_bytes())
+        h.update(b"\0")
+    return h.hexdigest()[:16]
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run of a sweep: everything a worker needs, as plain data (it crosses process boundaries)."""
+
+    index: int
+    program: str
+    scenario: str
+    settings: tuple[tuple[str, Any], ...]
+    seed: int
+    cycles: int
+    program_hash: str
+    scenario_hash: str
+
+    @property
+    def key(self) -> str:
+        """What identifies the run's row: its parameters, seed, cycles and both hashes."""
+        return json.dumps([dict(self.settings), self.seed, self.cycles, self.program_hash, self.scenario_hash],
+                          sort_keys=True)
+
+
+@dataclass
+class Grid:
+    program: str
+    scenario: str = "default"
+    settings: list[tuple[str, tuple[Any, ...]]] = field(default_factory=list)
+    seeds: tuple[int, ...] = (0,)
+    cycles: int = 1000
+
+    def combinations(self) -> list[tuple[tuple[str, Any], ...]]:
+        keys = [k for k, _ in self.settings]
+        if len(set(keys)) != len(keys):
+            raise GridError("--set names the same key twice; give all its values in one --set")
+        return [tuple(zip(keys, values)) for values in itertools.product(*(v for _, v in self.settings))]
+
+    def _scenario_hash(self, combo) -> str:
+        config = load_config(self.scenario, **{k.replace(".", "__"): v for k, v in combo}, seed=0)
+        return _digest(dumps_toml(config).encode())
+
+    def validate(self) -> dict:
+        """Resolve every combination once; raise ScenarioError (naming the key) or GridError."""
+        hashes = {}
+        for combo in self.combinations():
+            if any(k == "seed" for k, _ in combo):
+                raise GridError("sweep seeds with --seeds, not --set seed=...")
+            hashes[combo] = self._scenario_hash(combo)
+        return hashes
+
+    def runs(self) -> list[RunSpec]:
+        hashes = self.validate()
+        phash = program_hash([self.program])
+        out = []
+        for combo in self.combinations():
+            for seed in self.seeds:
+                out.append(RunSpec(len(out), self.program, self.scenario, combo, seed, self.cycles, phash,
+                                   hashes[combo]))
+        return out
+
+
+__all__ = ["Grid", "GridError", "RunSpec", "ScenarioError", "parse_seeds", "parse_setting", "program_hash"]
