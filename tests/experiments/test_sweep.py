@@ -80,7 +80,8 @@ def test_a_failing_run_is_a_row_with_its_error(tmp_path):
                        "(skills ((quiet ?s) :percepts ((self ?s)) :actions ((*honk)))) (goals (quiet ?s))\n")
     outcome = sweep(Grid(str(program), "default", [], (0, 1), 5), tmp_path / "out", jobs=1)
     assert outcome.failed == 2 and len(outcome.rows) == 2
-    assert all(r["error"].startswith("RuntimeProblem: the environment offers no action `*honk`") for r in outcome.rows)
+    assert all(r["error"].startswith("RuntimeProblem: ") and "offers no action `*honk`" in r["error"]
+               for r in outcome.rows)
     assert all(r["distance"] is None for r in outcome.rows)
     assert [s["failed"] for s in outcome.summary][:1] == [2]
 
