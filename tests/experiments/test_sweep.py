@@ -18,7 +18,7 @@ from icarus.experiments import (TIMING_COLUMNS, EngineUnavailable, Grid, GridErr
                                 parse_setting, sweep)
 from icarus.experiments import summary as summ
 
-DRIVING = "programs/driving.icr"
+DRIVING = str(Path(__file__).resolve().parents[2] / "programs" / "driving.icr")
 
 
 def _grid(cycles=100):
