@@ -170,6 +170,7 @@ class SkillClause:
     span: Span = field(default=UNKNOWN_SPAN, compare=False)
     dialect: str = TELEOREACTIVE
     subskills: tuple[Literal, ...] = ()
+    primitive: bool = False  # it has an :actions field, perhaps empty: `:actions ()` waits
 
     @property
     def name(self) -> str:
@@ -177,7 +178,8 @@ class SkillClause:
 
     @property
     def is_primitive(self) -> bool:
-        return bool(self.actions)
+        """An ``:actions`` clause; with ``:actions ()`` it ends a path with nothing to do now."""
+        return self.primitive or bool(self.actions)
 
     @property
     def is_operator(self) -> bool:
@@ -256,6 +258,10 @@ class Constraint:
 COMBINERS = ("l2", "mean", "min", "product")
 
 
+MAX_PATH_DEPTH = 100_000
+"""The default limit on a skill path's depth, ``(options :max-path-depth N)``."""
+
+
 @dataclass(frozen=True, slots=True)
 class Options:
     """Program-wide settings from an ``(options ...)`` form."""
@@ -265,6 +271,7 @@ class Options:
     threshold: float = 0.0
     environment: str | None = None  # the environment the program is written for (`city`), if it says
     environment_span: Span | None = field(default=None, compare=False)
+    max_path_depth: int = MAX_PATH_DEPTH  # deeper skill paths are a runtime error
 
 
 @dataclass(frozen=True, slots=True)

@@ -21,7 +21,7 @@ OPERATOR_ONLY = (":conditions", ":subskills", ":action")
 OPERATOR_SPELLING = {":start": ":conditions", ":requires": ":conditions", ":subgoals": ":subskills", ":actions": ":action"}
 CONSTRAINT_FIELDS = (":type", ":goal-conditions", ":belief-conditions", ":delete", ":add")
 GOAL_FIELDS = (":nominate", ":priority")
-OPTION_FIELDS = (":tolerance", ":combiner", ":threshold", ":environment")
+OPTION_FIELDS = (":tolerance", ":combiner", ":threshold", ":environment", ":max-path-depth")
 
 CONCEPT_BLOCKS = ("create-concepts", "concepts")
 SKILL_BLOCKS = ("create-skills", "skills")
@@ -203,6 +203,7 @@ class _Lowerer:
             actions=self.list_of(f.get(":actions"), self.action, "actions"),
             effects=self.list_of(f.get(":effects"), self.condition, "concept references"),
             span=clause.span,
+            primitive=has_act and not has_sub,
         )
 
     def operator(self, clause: SList, keywords: list[Symbol]) -> SkillClause:
@@ -332,6 +333,12 @@ class _Lowerer:
                     self.fail("E0209", f"`:combiner` must be one of {', '.join(COMBINERS)}, found `{describe(value)}`", value,
                               did_you_mean(str(name), COMBINERS, "a combiner") if name else "")
                 options = _replace(options, combiner=name)
+            if ":max-path-depth" in f:
+                value = f[":max-path-depth"]
+                depth = self.number(value, positive=True)
+                if depth != int(depth):
+                    self.fail("E0209", f"`:max-path-depth` must be a whole number of levels, found `{describe(value)}`", value)
+                options = _replace(options, max_path_depth=int(depth))
             if ":environment" in f:
                 value = f[":environment"]
                 if isinstance(value, Quote):

@@ -1,15 +1,19 @@
 """The ICARUS cycle over any environment (semantics.md §6), and one-shot inference.
 
 Contract: ``Agent(program, environment, combiner=None, tolerance=None, record_beliefs=False,
-record_world=False, record_percepts=False)``; ``step()`` runs one cycle and returns its
-:class:`~icarus.runtime.record.CycleRecord`: perceive -> infer -> nominate/retract goals ->
-prioritise -> for each unsatisfied goal in priority order find (or keep) a skill path and, if the
-resources its actions use are still free this cycle, execute it -> the environment advances ->
-record. A goal with no teleoreactive path is given to an operator whose effects achieve it and
-whose conditions hold (skill retrieval; the intention is kept until done or failed, see
-:mod:`icarus.runtime.intentions`); so is the first unsatisfied problem of ``(create-problems
-...)``, one literal at a time. The environment protocol is in docs/api.md. ``agent.beliefs``, ``agent.goals``,
-``agent.paths`` and ``agent.percepts`` describe the last cycle, before its actions took effect.
+record_world=False, record_percepts=False, max_path_depth=None)``; ``step()`` runs one cycle and
+returns its :class:`~icarus.runtime.record.CycleRecord`: perceive -> infer -> nominate/retract
+goals -> prioritise -> for each unsatisfied goal in priority order find (or keep) a skill path
+and, if the resources its actions use are still free this cycle, execute it -> the environment
+advances -> record. Last cycle's executed path is kept (its ``:start`` not checked again); a goal
+with none (it returns after a retraction, or its path was blocked by resources, or it was
+satisfied) prefers its record's path, entered with ``:start`` checked. A goal whose path ends in
+``:actions ()`` is waiting (nothing to do now). A goal with no teleoreactive path is given to an
+operator whose effects achieve it and whose conditions hold (skill retrieval; the intention is
+kept until done or failed, see :mod:`icarus.runtime.intentions`); so is the first unsatisfied
+problem of ``(create-problems ...)``, one literal at a time. The environment protocol is in
+docs/api.md. ``agent.beliefs``, ``agent.goals``, ``agent.paths`` and ``agent.percepts`` describe
+the last cycle, before its actions took effect.
 ``agent.phase_seconds`` accumulates the seconds spent in each part of the cycle (perception,
 inference, goals, skills, recording; the environment's own calls included where they happen).
 """
@@ -74,7 +78,7 @@ class Agent:
     def __init__(self, program: Program, environment: Any, *, combiner: str | None = None,
                  tolerance: float | None = None, record_beliefs: bool = False, record_world: bool = False,
                  record_percepts: bool = False, solve: bool = False, problems: Iterable = (),
-                 solver_options: dict | None = None) -> None:
+                 solver_options: dict | None = None, max_path_depth: int | None = None) -> None:
         missing = [m for m in REQUIRED if not callable(getattr(environment, m, None))]
         if missing:
             raise TypeError("an environment needs the methods percepts(), actions(), execute(name, args) and "
@@ -87,7 +91,7 @@ class Agent:
         self.inference = Inference(program, combiner, tolerance)
         ctx = self.inference.ctx
         self.nominator = Nominator(program, ctx, self.inference.combine, self.inference.is_continuous)
-        self.skills = SkillRunner(program, ctx, self.inference.is_continuous)
+        self.skills = SkillRunner(program, ctx, self.inference.is_continuous, max_path_depth)
         self.operators = Operators(program, self.skills)
         self.intentions: dict[tuple, Intention] = {}  # running intentions by goal key (or problem key)
         self._problem_plans = [self._problem_plan(p) for p in program.problems]
@@ -134,7 +138,7 @@ class Agent:
         used: set[str] = set()
         previous_paths = self.paths
         self.paths = {}
-        actions, paths, impasses, impasse_keys = [], [], [], []
+        actions, paths, impasses, impasse_keys, waiting = [], [], [], [], []
         origins: list[Path | None] = []  # the skill path each action came from (None: the solver's)
         intentions, self.intentions = self.intentions, {}
         events: list[dict] = []
@@ -147,10 +151,11 @@ class Agent:
                 origins += [self._origin(goal.key)] * (len(actions) - len(origins))
                 continue
             previous = previous_paths.get(goal.key)
-            if previous is None:
+            keep = previous is not None
+            if not keep:  # a record's path is a preference, its clauses entered with :start checked
                 record = self.memory.history.get(goal.key)
                 previous = record.path if record is not None else None
-            path = self.skills.path_for(goal.key, previous.steps if previous is not None else None)
+            path = self.skills.path_for(goal.key, previous.steps if previous is not None else None, keep)
             if path is None:
                 if running is None and self._operate(goal.key, goal.key, goal.text, None, events, resources, used,
                                                      actions, paths):
@@ -159,6 +164,8 @@ class Agent:
                 impasses.append(goal.text)
                 impasse_keys.append(goal)
                 continue
+            if not path.actions:
+                waiting.append(goal.text)
             needed: set[str] = set()
             for name, _args in path.actions:
                 if name not in resources:
@@ -167,7 +174,8 @@ class Agent:
                                          self._action_location(path, name))
                 needed |= resources[name]
             executed = not (needed & used)
-            description = {"goal": goal.text, **self.skills.describe(path), "executed": executed}
+            description = {"goal": goal.text, **self.skills.describe(path), "executed": executed,
+                           "waiting": not path.actions}
             paths.append(description)
             if not executed:
                 continue  # a blocked path was never entered: it is not kept for next cycle
@@ -193,7 +201,7 @@ class Agent:
         phases["skills"] += t4 - t3
         env.advance()
         t5 = perf_counter()
-        record = CycleRecord(cycle, [g.as_dict() for g in listed], actions, paths, impasses, self._events())
+        record = CycleRecord(cycle, [g.as_dict() for g in listed], actions, paths, impasses, self._events(), waiting)
         record.solver = solver_step
         if events:
             record.intentions = events

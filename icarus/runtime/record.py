@@ -21,6 +21,7 @@ class CycleRecord:
     paths: list[dict] = field(default_factory=list)
     impasses: list[str] = field(default_factory=list)
     events: list[Any] = field(default_factory=list)
+    waiting: list[str] = field(default_factory=list)
     beliefs: list[dict] | None = None
     percepts: list[dict] | None = None
     world: Any = None
@@ -29,7 +30,8 @@ class CycleRecord:
 
     def as_dict(self) -> dict:
         out: dict[str, Any] = {"type": "cycle", "cycle": self.cycle, "goals": self.goals, "actions": self.actions,
-                               "paths": self.paths, "impasses": self.impasses, "events": self.events}
+                               "paths": self.paths, "impasses": self.impasses, "waiting": self.waiting,
+                               "events": self.events}
         if self.beliefs is not None:
             out["beliefs"] = self.beliefs
         if self.percepts is not None:

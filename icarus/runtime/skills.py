@@ -1,13 +1,19 @@
 """Teleoreactive execution: finding, keeping and describing skill paths (semantics.md §5).
 
-Contract: :class:`SkillRunner` ``path_for(goal, previous)`` returns an executable :class:`Path`
-for an unsatisfied goal, or None. A path is a list of :class:`PathStep` from the goal's clause
-down to a primitive clause, whose actions (evaluated, fully bound) end it. ``previous`` (last
-cycle's path, or the retained record's) is kept level by level while it stays executable:
-clauses are not re-entered, so their start conditions are not checked again, but their percepts
-and ``:requires`` are, with the object bindings kept and attribute values read afresh. Where the
-old path no longer works, the search starts afresh from that level: clauses in program order,
-bindings in a deterministic order, satisfied subgoals skipped, no instantiated goal twice.
+Contract: :class:`SkillRunner` ``path_for(goal, previous, keep)`` returns an executable
+:class:`Path` for an unsatisfied goal, or None (an impasse). A path is a list of
+:class:`PathStep` from the goal's clause down to a primitive clause, whose actions (evaluated,
+fully bound) end it; a primitive clause with ``:actions ()`` ends it with no action (the goal
+waits). With ``keep``, ``previous`` (last cycle's executed path) is kept level by level while it
+stays executable: clauses are not re-entered, so their start conditions are not checked again,
+but their percepts and ``:requires`` are, with the object bindings kept and attribute values read
+afresh. Without ``keep`` (a goal's record, when last cycle executed no path for it) ``previous``
+is a preference: its clauses are tried first and entered with their start conditions checked.
+Where the old path no longer works, the search goes on from that level: clauses in program order,
+bindings in a deterministic order, satisfied subgoals skipped, no instantiated goal twice. The
+search is iterative (no Python recursion); a path deeper than ``max_depth`` levels (the program's
+``:max-path-depth``, default :data:`~icarus.lang.ir.MAX_PATH_DEPTH`) is a :class:`RuntimeProblem`
+at the clause where it went too deep, naming the goal.
 """
 
 from __future__ import annotations
@@ -51,8 +57,9 @@ def _lit(cond: Condition) -> Literal:
 class SkillRunner:
     """The compiled skill memory of one program."""
 
-    def __init__(self, program: Program, ctx: Context, is_continuous) -> None:
+    def __init__(self, program: Program, ctx: Context, is_continuous, max_depth: int | None = None) -> None:
         self.program = program
+        self.max_depth = max_depth or program.options.max_path_depth
         self.ctx = ctx
         self.is_continuous = is_continuous
         self.by_head: dict[tuple[bool, str], list[int]] = {}
@@ -112,7 +119,8 @@ class SkillRunner:
         self._solutions.clear()
         plan.run([bindings[n] for n in names])
         found = list(self._solutions)
-        found.sort(key=lambda b: sort_key(tuple((k, b[k]) for k in sorted(b))))
+        if len(found) > 1:
+            found.sort(key=lambda b: sort_key(tuple((k, b[k]) for k in sorted(b))))
         return found
 
     def match(self, index: int, bindings: dict[str, Any], entering: bool = True) -> list[dict[str, Any]]:
@@ -126,15 +134,75 @@ class SkillRunner:
 
     # ---------------------------------------------------------------- paths
 
-    def path_for(self, goal: tuple, previous: list[PathStep] | None = None) -> Path | None:
-        """An executable path for ``goal`` (``(negated, literal)``), keeping ``previous`` where it holds."""
-        if previous and previous[0].goal == goal:
-            kept = self._continue(goal, previous, ())
-            if kept is not None:
-                return kept
-        return self._search(goal, ())
+    def path_for(self, goal: tuple, previous: list[PathStep] | None = None, keep: bool = True) -> Path | None:
+        """An executable path for ``goal`` (``(negated, literal)``), or None (an impasse).
 
-    def _search(self, goal: tuple, above: tuple) -> Path | None:
+        ``previous`` is tried first, level by level: with ``keep`` (last cycle's executed path)
+        its clauses are not re-entered, so ``:start`` is not checked again; without (a record's
+        path, for a goal that returns) it is only a preference, each clause entered with its
+        ``:start`` checked. Where it fails the search goes on in program order.
+        """
+        if not (previous and previous[0].goal == goal):
+            previous = None
+        return self._walk(goal, previous, keep)
+
+    def _walk(self, goal: tuple, previous: list[PathStep] | None, keep: bool) -> Path | None:
+        """The one place where path search steps happen: a depth-first search over an explicit
+        stack of frames (goal, its candidate clauses and bindings), so that no path depth depends
+        on Python's recursion limit. A frame's candidates are generated lazily; taking one either
+        ends the path (a primitive clause), pushes the first unsatisfied subgoal, or is dropped
+        (all subgoals hold, or the subgoal is already on the path); an exhausted frame is popped
+        and its parent's next candidate is taken."""
+        old = previous or []  # the previous path, followed by level (no copies: paths may be deep)
+        frames = [(goal, self._candidates(goal, old, 0 if old else None, keep))]
+        on_path = {goal}
+        steps: list[PathStep] = []
+        relations = self.ctx.relations
+        skills = self.program.skills
+        while frames:
+            here, candidates = frames[-1]
+            taken = next(candidates, None)
+            del steps[len(frames) - 1:]
+            if taken is None:
+                frames.pop()
+                on_path.discard(here)
+                continue
+            index, bindings, below = taken
+            clause = skills[index]
+            steps.append(PathStep(here, index, bindings))
+            if clause.is_primitive:
+                return Path(steps, [self._action(clause, a, bindings) for a in clause.actions])
+            subgoal = None
+            for sub in clause.subgoals:
+                literal = _lit(sub)
+                args = tuple(bindings.get(t.name, t.name) if isinstance(t, Var) else const_value(t) for t in literal.args)
+                if not is_satisfied(relations, literal.pred, args, isinstance(sub, Negation)):
+                    subgoal = (isinstance(sub, Negation), (literal.pred, *args))
+                    break
+            if subgoal is None or subgoal in on_path:
+                continue  # nothing left to do here, or the goal is already on the path: not executable
+            if len(frames) >= self.max_depth:
+                raise RuntimeProblem(f"the skill path for {format_literal(goal[1], goal[0])} is deeper than "
+                                     f"{self.max_depth} levels (here at subgoal {format_literal(subgoal[1], subgoal[0])}); "
+                                     "raise the limit with (options :max-path-depth N) if the program means it",
+                                     location(self.program.path, clause.span))
+            if below is not None and not (below < len(old) and old[below].goal == subgoal):
+                below = None
+            frames.append((subgoal, self._candidates(subgoal, old, below, keep)))
+            on_path.add(subgoal)
+        return None
+
+    def _candidates(self, goal: tuple, previous: list[PathStep], level: int | None, keep: bool):
+        """``(clause index, bindings, level of the previous path below)`` for ``goal``: first, when
+        ``level`` is given, ``previous[level]``'s clause with its object bindings (kept, or entered
+        afresh when not ``keep``), then every clause in program order, entered with its start
+        conditions checked (level None: the previous path is left behind)."""
+        if level is not None:
+            step = previous[level]
+            clause = self.program.skills[step.clause]
+            if self._unify_head(clause, goal) is not None:
+                for bindings in self._match(step.clause, self._kept(clause, step.bindings), entering=not keep):
+                    yield step.clause, bindings, level + 1
         negated, literal = goal
         for index in self.by_head.get((negated, literal[0]), ()):
             clause = self.program.skills[index]
@@ -142,22 +210,7 @@ class SkillRunner:
             if head is None:
                 continue
             for bindings in self._match(index, head, entering=True):
-                path = self._descend(goal, index, bindings, above, None)
-                if path is not None:
-                    return path
-        return None
-
-    def _continue(self, goal: tuple, previous: list[PathStep], above: tuple) -> Path | None:
-        step = previous[0]
-        clause = self.program.skills[step.clause]
-        if self._unify_head(clause, goal) is None:
-            return None
-        kept = self._kept(clause, step.bindings)
-        for bindings in self._match(step.clause, kept, entering=False):
-            path = self._descend(goal, step.clause, bindings, above, previous[1:])
-            if path is not None:
-                return path
-        return None
+                yield index, bindings, None
 
     def _kept(self, clause: SkillClause, bindings: dict[str, Any]) -> dict[str, Any]:
         """The object bindings a kept path holds on to: head, percept names and start conditions."""
@@ -166,32 +219,6 @@ class SkillRunner:
         for cond in clause.start:
             names |= {v.name for v in condition_vars(cond)}
         return {n: v for n, v in bindings.items() if n in names}
-
-    def _descend(self, goal: tuple, index: int, bindings: dict[str, Any], above: tuple,
-                 previous: list[PathStep] | None) -> Path | None:
-        clause = self.program.skills[index]
-        here = PathStep(goal, index, bindings)
-        chain = above + (goal,)
-        if clause.is_primitive:
-            return Path([here], [self._action(clause, a, bindings) for a in clause.actions])
-        relations = self.ctx.relations
-        for sub in clause.subgoals:
-            literal = _lit(sub)
-            args = tuple(bindings.get(t.name, t.name) if isinstance(t, Var) else const_value(t) for t in literal.args)
-            subgoal = (isinstance(sub, Negation), (literal.pred, *args))
-            if is_satisfied(relations, literal.pred, args, subgoal[0]):
-                continue
-            if subgoal in chain:
-                return None
-            below = None
-            if previous and previous[0].goal == subgoal:
-                below = self._continue(subgoal, previous, chain)
-            if below is None:
-                below = self._search(subgoal, chain)
-            if below is None:
-                return None
-            return Path([here] + below.steps, below.actions)
-        return None  # every subgoal holds but the head does not: nothing left to do here
 
     def _action(self, clause: SkillClause, action, bindings: dict[str, Any]) -> tuple[str, tuple]:
         names = tuple(sorted(bindings))

@@ -18,7 +18,7 @@ def test_trace_lines_have_types_fixed_order_and_rounded_floats():
     lines = out.getvalue().splitlines()
     assert lines[0] == '{"config":{"a":2,"b":1},"program":"p.icr","seed":3,"type":"header","version":1}'
     cycle = json.loads(lines[1])
-    assert list(cycle) == ["type", "cycle", "goals", "actions", "paths", "impasses", "events"]
+    assert list(cycle) == ["type", "cycle", "goals", "actions", "paths", "impasses", "waiting", "events"]
     assert cycle["goals"][0]["priority"] == 0.666667
     assert json.loads(lines[2]) == {"type": "summary", "cycles": 1, "score": None}
     assert record.to_json() == lines[1]
