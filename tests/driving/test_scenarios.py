@@ -125,3 +125,22 @@ def test_ambulance_waits_then_runs_the_red_then_stops_again(ambulance):
     clear = [g for r in cycles for g in goals_of(r) if g.startswith("(clear me car")]
     assert clear, "it meets the slower car on the way"
     assert ambulance[-1]["collisions"] == 0 and ambulance[-1]["pedestrians-hit"] == 0
+
+
+@pytest.fixture(scope="module")
+def city(tmp_path_factory):
+    return run_trace(tmp_path_factory, "default", 1000)
+
+
+@pytest.mark.parametrize("trace", ["cruiser", "ambulance", "city"])
+def test_waiting_is_not_an_impasse_in_the_shipped_scenarios(trace, request):
+    # issue 9 point 5: okay-to-go has nothing to do until it is time to brake; driving.icr says so
+    # with `:actions ()` clauses, so its goal is listed under `waiting` and no cycle has an impasse
+    cycles = request.getfixturevalue(trace)[1:-1]
+    assert [r["cycle"] for r in cycles if r["impasses"]] == []
+    waiting = [r for r in cycles if any(g.startswith("(okay-to-go me") for g in r["waiting"])]
+    assert waiting, "the signal goal should wait at some point before it brakes"
+    for r in waiting:  # a waiting goal has an executed path with no actions, and produced none
+        for goal in r["waiting"]:
+            assert [p["waiting"] for p in r["paths"] if p["goal"] == goal] == [True]
+            assert not [a for a in r["actions"] if a["goal"] == goal]
