@@ -11,7 +11,11 @@ Run: ``python benchmarks/inference.py`` (``--quick`` for fewer repetitions; ``pi
    timed as ``icarus.infer``, beside CLIPS, and with the conditions of every clause shuffled
    (5 seeds): the worst and best median and their spread;
 3. the driving agent's cycle in the default city split into perception, inference, goals,
-   skills and recording (``Agent.phase_seconds``).
+   skills and recording (``Agent.phase_seconds``), and the agent's own time per cycle as
+   ``icarus run`` counts it, alternately with another checkout's (``--baseline DIR``).
+
+Times are CPU time of the process (``time.process_time``), so that other work on a shared
+machine does not count; CLIPS runs in the same process.
 
 The workloads' concepts are written in ICARUS syntax below or in benchmarks/programs/.
 """
@@ -70,13 +74,16 @@ def driving_percepts(cars: int, rng: random.Random) -> list:
     return out
 
 
+CLOCK = time.process_time  # CPU seconds of this process (CLIPS runs in it too): the machine may be shared
+
+
 def timings_ms(fn, runs: int) -> tuple[float, float]:
-    """(median, fastest) milliseconds over ``runs`` calls; the fastest shows the cost without machine noise."""
+    """(median, fastest) CPU milliseconds over ``runs`` calls; the fastest shows the cost without machine noise."""
     times = []
     for _ in range(runs):
-        start = time.perf_counter()
+        start = CLOCK()
         fn()
-        times.append(time.perf_counter() - start)
+        times.append(CLOCK() - start)
     return statistics.median(times) * 1000, min(times) * 1000
 
 
@@ -289,22 +296,52 @@ def classic_rows(runs: int) -> list:
     return rows
 
 
+AGENT_SCRIPT = """
+import sys, time
+sys.path.insert(0, sys.argv[1])
+time.perf_counter = time.process_time  # the agent's and the CLI's clocks count CPU time
+import icarus, sim
+from icarus.drive import Drive
+drive = Drive(icarus.load(sys.argv[1] + "/programs/driving.icr"), sim.load_scenario("default"))
+cycles = int(sys.argv[2])
+for _ in range(cycles):
+    drive.cycle()
+print(1e6 * drive.agent_seconds / cycles, 1e6 * drive.sim_seconds / cycles)
+"""
+
+
+def agent_us(root: Path, cycles: int) -> tuple[float, float]:
+    """(agent, simulator) CPU microseconds per cycle of driving.icr in the default city, run by the
+    icarus and sim found in ``root`` (another checkout too), as `icarus run` counts them."""
+    import subprocess
+    out = subprocess.run([sys.executable, "-c", AGENT_SCRIPT, str(root), str(cycles)], capture_output=True,
+                         text=True, check=True).stdout.split()
+    return float(out[0]), float(out[1])
+
+
 def driving_phases(cycles: int) -> dict[str, float]:
-    """Microseconds per cycle of each phase of the driving agent in the default city."""
+    """CPU microseconds per cycle of each phase of the driving agent in the default city."""
     import sim
+    import icarus.runtime.agent as agent_module
     from icarus.drive import Drive
-    program = icarus.load(Path(__file__).resolve().parents[1] / "programs" / "driving.icr")
-    drive = Drive(program, sim.load_scenario("default"))
-    for _ in range(cycles):
-        drive.cycle()
+    agent_module.perf_counter = CLOCK
+    try:
+        program = icarus.load(Path(__file__).resolve().parents[1] / "programs" / "driving.icr")
+        drive = Drive(program, sim.load_scenario("default"))
+        for _ in range(cycles):
+            drive.cycle()
+    finally:
+        agent_module.perf_counter = time.perf_counter
     phases = dict(drive.agent.phase_seconds)
-    phases["agent (CLI)"] = drive.agent_seconds
     return {k: 1e6 * v / cycles for k, v in phases.items()}
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer repetitions")
+    parser.add_argument("--baseline", type=Path, metavar="CHECKOUT",
+                        help="another checkout (e.g. git worktree add /tmp/base 22a2b5c) whose driving agent "
+                             "is timed alternately with this one")
     args = parser.parse_args()
     runs = 5 if args.quick else 21
     rows = []
@@ -326,7 +363,7 @@ def main() -> None:
         clips_run = clips_runner(CLIPS_DRIVING, ticks[0])
         clips_ms = median_ms(clips_run, runs) if clips_run else None
         rows.append((f"driving, C={cars} cars + {cars // 2} pedestrians", count, ms, best, clips_ms))
-    print(f"median (and fastest) of {runs} runs, one full recomputation of beliefs from percepts (observe + infer); "
+    print(f"CPU time: median (and fastest) of {runs} runs, one full recomputation of beliefs from percepts (observe + infer); "
           "CLIPS: reset + assert + run, median\n")
     header = (f"| {'workload':<42} | {'beliefs':>7} | {'icarus ms':>9} | {'fastest':>7} | {'us/belief':>9} "
               f"| {'CLIPS ms':>8} | {'CLIPS/icarus':>12} |")
@@ -354,11 +391,29 @@ def main() -> None:
 
     cycles = 100 if args.quick else 400
     phases = driving_phases(cycles)
-    print(f"\ndriving agent (programs/driving.icr) in the default city, {cycles} cycles: microseconds per cycle\n")
+    print(f"\ndriving agent (programs/driving.icr) in the default city, {cycles} cycles: CPU microseconds per cycle\n")
     print("| phase        | us/cycle |")
     print("|--------------|----------|")
     for name, us in phases.items():
         print(f"| {name:<12} | {us:8.1f} |")
+    rounds = 3 if args.quick else 5
+    here = Path(__file__).resolve().parents[1]
+    ours, theirs = [], []
+    for _ in range(rounds):  # alternating, so that machine noise hits both alike
+        ours.append(agent_us(here, cycles))
+        if args.baseline:
+            theirs.append(agent_us(args.baseline, cycles))
+    print(f"\nthe agent's own time per cycle as `icarus run` counts it (CPU us, {cycles} cycles, median of {rounds} "
+          "alternating runs; the simulator's time beside it)\n")
+    print("| checkout                       | agent us | sim us |")
+    print("|--------------------------------|----------|--------|")
+    rows = [("this one", ours)] + ([(str(args.baseline), theirs)] if args.baseline else [])
+    for name, values in rows:
+        print(f"| {name[-30:]:<30} | {statistics.median(v[0] for v in values):8.0f} "
+              f"| {statistics.median(v[1] for v in values):6.0f} |")
+    if args.baseline:
+        ratio = statistics.median(v[0] for v in theirs) / statistics.median(v[0] for v in ours)
+        print(f"\nbaseline agent time / this agent time: {ratio:.2f}")
 
 
 if __name__ == "__main__":
