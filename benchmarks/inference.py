@@ -9,7 +9,7 @@ Run: ``python benchmarks/inference.py`` (``--quick`` for fewer repetitions; ``pi
 2. the classic-style programs (benchmarks/programs/blocks-classic.icr and hanoi-classic.icr,
    written the way the Lisp ICARUS domains are: objects with positions, relations from tests)
    timed as ``icarus.infer``, beside CLIPS, and with the conditions of every clause shuffled
-   (5 seeds): the worst and best median and their spread;
+   (5 seeds): the worst and best of each seed's fastest run, and their spread;
 3. the driving agent's cycle in the default city split into perception, inference, goals,
    skills and recording (``Agent.phase_seconds``), and the agent's own time per cycle as
    ``icarus run`` counts it, alternately with another checkout's (``--baseline DIR``).
@@ -286,9 +286,9 @@ def classic_rows(runs: int) -> list:
             beliefs = icarus.infer(program, percepts)
             ms = median_ms(lambda: icarus.infer(program, percepts), runs)
             others = []
-            for variant in shuffled:
+            for variant in shuffled:  # each seed's fastest run: the order's cost, not the machine's noise
                 assert icarus.infer(variant, percepts) == beliefs, "shuffling conditions changed the beliefs"
-                others.append(median_ms(lambda: icarus.infer(variant, percepts), runs))
+                others.append(timings_ms(lambda: icarus.infer(variant, percepts), runs)[1])
             clips_run = clips_runner(clips_rules, percepts)
             clips_ms = median_ms(clips_run, runs) if clips_run else None
             unit = "blocks" if "blocks" in file else "disks"
@@ -378,7 +378,7 @@ def main() -> None:
         print("\nCLIPS column: clipspy is not installed (pip install clipspy) so no comparison was run.")
 
     print(f"\nclassic-style programs, icarus.infer (observe + infer + sorted beliefs), median of {runs} runs; "
-          "shuffled: the conditions of every clause shuffled, 5 seeds, worst and best median\n")
+          "shuffled: the conditions of every clause shuffled, 5 seeds, the worst and best of their fastest runs\n")
     header = (f"| {'workload':<28} | {'beliefs':>7} | {'icarus ms':>9} | {'CLIPS ms':>8} | {'CLIPS/icarus':>12} "
               f"| {'shuffled worst':>14} | {'shuffled best':>13} | {'spread':>6} |")
     print(header)

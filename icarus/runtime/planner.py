@@ -1,0 +1,406 @@
+"""Choosing a join plan: the order of a clause body's conditions and the keys each lookup uses,
+from cost estimates, never from the order the conditions are written in (docs/architecture.md,
+"The planner").
+
+Contract: :func:`choose_order` gives the cheapest generator sequence for a :class:`Body` under
+the cost model, given the estimated size of each generator (:func:`sources` numbers them);
+:func:`order_ops` turns one sequence into the list of :class:`Op` steps -- generators with their
+:class:`KeyPart` keys, tests, negations and ``let`` steps for :func:`shared_subexpressions` --
+that :mod:`icarus.runtime.plan` compiles into closures. Everything is decided on the body's
+conditions sorted by their printed form (:func:`canonical_key`), so the order the program
+writes them in cannot change the plan, and ties break the same way.
+
+Keys (:func:`lookup_keys`): a generator is looked up in a hash index on all of its key parts at
+once (composite keys): constants, variables already bound, and crisp equality tests -- ``=``,
+``equal``, ``eq`` -- whose other side is bound. An arithmetic equality is solved for the one
+variable the generator binds (``(= ?y1 (+ ?y2 ?h))`` gives ``ypos = ?y1 - ?h`` once ``?y1 ?h`` are
+bound); such a solved key is exact only over integers, so it is used when the key and the
+indexed column are integers, and otherwise the step falls back to its exact keys, and the test
+also stays as a filter. Graded tests (a pivot variable) are never keys: they must see near misses.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from ..lang.ir import Call, Condition, Const, Expr, Literal, Negation, PerceptPattern, Var, expr_vars
+from .degrees import MIRROR
+from .store import NAME
+
+GRADABLE = frozenset(MIRROR)
+EQUALITIES = frozenset(("=", "equal", "eq"))
+KEY_SELECTIVITY = 0.1  # the fraction of a generator's rows one key part is estimated to keep
+FILTER_SELECTIVITY = 0.5  # the fraction of partial solutions one test or negation keeps
+EXHAUSTIVE_LIMIT = 8  # up to this many generators the order is the cheapest of all orders
+
+
+@dataclass(frozen=True)
+class Body:
+    """What a plan matches: the matching part of a concept clause, skill clause or goal."""
+
+    percepts: tuple[PerceptPattern, ...] = ()
+    relations: tuple[Condition, ...] = ()
+    tests: tuple[Expr, ...] = ()
+    pivot: frozenset[str] = frozenset()
+    tolerance: float = 1.0
+
+
+
+@dataclass(frozen=True)
+class KeyPart:
+    """One part of a generator's hash key: the attribute (``NAME`` for the name) or argument
+    position it looks up, the expression giving the value, and where it came from.
+
+    ``test`` is the equality test it was taken from (None for a constant or a bound variable
+    written in the pattern); ``numeric`` asks that the value be a number (``=`` compares numbers
+    only); ``exact`` is False for an arithmetic equality solved for the variable (exact over
+    integers only, see the module docstring)."""
+
+    at: Any
+    expr: Expr
+    test: Expr | None = None
+    numeric: bool = False
+    exact: bool = True
+
+    def __str__(self) -> str:
+        where = "name" if self.at == NAME else str(self.at)
+        return f"{where}={self.expr}"
+
+
+@dataclass
+class Op:
+    """One step of a plan, for explanations: its kind, the IR node, its key parts and the tests
+    the keys made redundant (``joined_tests``)."""
+
+    kind: str  # "percept", "relation", "delta", "negation", "test", "graded", "let"
+    node: Any
+    joined_tests: tuple = ()
+    keys: tuple[KeyPart, ...] = ()
+
+    def describe(self) -> str:
+        """One line for people: ``lookup (block ?y ...) by xpos=?x1`` or ``scan ...`` or ``test ...``."""
+        if self.kind in ("percept", "relation", "delta"):
+            what = {"percept": "", "relation": "", "delta": "new "}[self.kind] + str(self.node)
+            if self.keys:
+                return f"lookup {what} by " + ", ".join(map(str, self.keys))
+            return f"scan {what}"
+        return f"{self.kind} {self.node}"
+
+
+def _lit(cond: Condition) -> Literal:
+    return cond.literal if isinstance(cond, Negation) else cond
+
+
+def _term_vars(terms) -> set[str]:
+    return {t.name for t in terms if isinstance(t, Var)}
+
+
+def _pattern_terms(p: PerceptPattern) -> list:
+    return ([p.name] if p.name is not None else []) + [v for _, v in p.attrs]
+
+
+def _names(expr: Expr) -> set[str]:
+    return {v.name for v in expr_vars(expr)}
+
+
+def _is_index_const(term) -> bool:
+    """A constant usable as a hash key (quoted strings compare with raw values instead)."""
+    return isinstance(term, Const) and not term.is_string
+
+
+def _gen_vars(kind: str, node) -> set[str]:
+    return _term_vars(_pattern_terms(node)) if kind == "percept" else _term_vars(node.args)
+
+
+# ----------------------------------------------------------------------------- keys
+
+
+def _solve(expr: Expr, target: Expr, var: str) -> Expr | None:
+    """An expression for ``var`` given ``expr == target``, when ``var`` occurs once in ``expr``
+    under ``+``, ``-``, ``1+`` and ``1-`` only (exact over integers); else None."""
+    if isinstance(expr, Var):
+        return target if expr.name == var else None
+    if not isinstance(expr, Call):
+        return None
+    fn, args = expr.fn, expr.args
+    holders = [i for i, a in enumerate(args) if var in _names(a)]
+    if len(holders) != 1 or sum(v.name == var for v in expr_vars(expr)) != 1:
+        return None
+    i = holders[0]
+    others = args[:i] + args[i + 1:]
+    if fn == "+" and args:
+        return _solve(args[i], Call("-", (target, *others)) if others else target, var)
+    if fn == "-" and len(args) == 1:
+        return _solve(args[0], Call("-", (target,)), var)
+    if fn == "-" and len(args) >= 2:
+        if i == 0:  # a - b - c = t  ->  a = t + b + c
+            return _solve(args[0], Call("+", (target, *others)), var)
+        # a - b - c = t  ->  b = a - c - t
+        return _solve(args[i], Call("-", (args[0], *args[1:i], *args[i + 1:], target)), var)
+    if fn == "1+" and len(args) == 1:
+        return _solve(args[0], Call("1-", (target,)), var)
+    if fn == "1-" and len(args) == 1:
+        return _solve(args[0], Call("1+", (target,)), var)
+    return None
+
+
+def _equality_key(test: Expr, var: str, bound: set[str], pivot: frozenset[str]) -> KeyPart | None:
+    """A key part giving ``var`` from a crisp equality test whose other variables are bound."""
+    if not (isinstance(test, Call) and test.fn in EQUALITIES and len(test.args) == 2):
+        return None
+    names = _names(test)
+    if var not in names or not (names - {var}) <= bound:
+        return None
+    numeric = test.fn == "="
+    if numeric and names & pivot:
+        return None  # a graded test: it must see near misses
+    for side, other in ((test.args[0], test.args[1]), (test.args[1], test.args[0])):
+        if var in _names(other):
+            continue
+        if isinstance(side, Var) and side.name == var:
+            return KeyPart(None, other, test, numeric, True)
+        if numeric:
+            solved = _solve(side, other, var)
+            if solved is not None:
+                return KeyPart(None, solved, test, True, False)
+    return None
+
+
+def lookup_keys(kind: str, node, bound: set[str], tests, pivot: frozenset[str]) -> tuple[KeyPart, ...]:
+    """Every key part a generator can be looked up by, given the variables ``bound`` before it
+    and the tests not yet placed (see the module docstring); in attribute order."""
+    parts: list[KeyPart] = []
+    seen: set[str] = set()
+    if kind == "percept":
+        terms = ([(NAME, node.name)] if node.name is not None else []) + list(node.attrs)
+    else:
+        terms = list(enumerate(node.args))
+    for at, term in terms:
+        if isinstance(term, Const):
+            if _is_index_const(term):
+                parts.append(KeyPart(at, term))
+            continue
+        if term.name in bound:
+            parts.append(KeyPart(at, term))
+            continue
+        if term.name in seen:
+            continue
+        seen.add(term.name)
+        for test in tests:
+            part = _equality_key(test, term.name, bound, pivot)
+            if part is not None and (part.exact or kind == "percept"):
+                parts.append(KeyPart(at, part.expr, part.test, part.numeric, part.exact))
+                break
+    return tuple(parts)
+
+
+# ----------------------------------------------------------------------------- ordering
+
+
+def size_class(n: int) -> int:
+    """0 for nothing, then one class per factor of 8 (1-7, 8-63, 64-511, ...)."""
+    return (n.bit_length() + 2) // 3
+
+
+def _class_size(c: int) -> float:
+    """A representative size for a size class (the plan depends on the class, not the count)."""
+    return 0.0 if c == 0 else 2.8 * 8.0 ** (c - 1)
+
+
+def canonical_key(node) -> tuple:
+    """How conditions are sorted before planning: by kind, then printed form."""
+    rank = 0 if isinstance(node, PerceptPattern) else 1 if isinstance(node, Literal) else \
+        2 if isinstance(node, Negation) else 3
+    return rank, str(node)
+
+
+def _generators(body: Body, delta_at: int | None) -> list[tuple[str, Any]]:
+    gens: list[tuple[str, Any]] = [("percept", p) for p in body.percepts]
+    positives = [r for r in body.relations if isinstance(r, Literal)]
+    gens += [("delta" if i == delta_at else "relation", r) for i, r in enumerate(positives)]
+    return sorted(gens, key=lambda g: (canonical_key(g[1]), g[0]))
+
+
+def sources(body: Body, delta_at: int | None = None) -> list[tuple[str, Any]]:
+    """The generators of a body in canonical order (what :func:`order_ops` sequences)."""
+    return _generators(body, delta_at)
+
+
+def choose_order(body: Body, inputs: tuple[str, ...], sizes: list[float], delta_at: int | None = None) -> list[int]:
+    """The cheapest sequence (indexes into :func:`sources`) under the cost model.
+
+    ``sizes[i]`` is the estimated size of generator ``i``. A step looked up by ``k`` key parts
+    yields ``size * KEY_SELECTIVITY ** k`` candidates (at most 1 when a percept's name is a key,
+    or when a relation is fully bound); each test or negation that becomes runnable keeps
+    ``FILTER_SELECTIVITY`` of the rows. The cost of an order is the sum over its steps of
+    rows-before x (1 + candidates). Up to ``EXHAUSTIVE_LIMIT`` generators every order is weighed
+    (dynamic programming over subsets), beyond that a greedy choice; ties go to the earlier
+    generator in canonical order. A semi-naive delta always goes first.
+    """
+    gens = _generators(body, delta_at)
+    n = len(gens)
+    if n == 0:
+        return []
+    tests = sorted(body.tests, key=lambda t: str(t))
+    crisp = [t for t in tests if not _is_graded(t, body.pivot)]
+    filters = [frozenset(_names(t)) for t in tests]
+    filters += [frozenset(_term_vars(r.literal.args)) for r in body.relations if isinstance(r, Negation)]
+    gvars = [frozenset(_gen_vars(k, g)) for k, g in gens]
+    bindable = set(inputs).union(*gvars)
+    filters = [f & bindable for f in filters]
+    inputs_set = frozenset(inputs)
+    memo: dict[tuple, float] = {}
+
+    def candidates(i: int, bound: frozenset) -> float:
+        key = (i, bound)
+        hit = memo.get(key)
+        if hit is not None:
+            return hit
+        kind, node = gens[i]
+        size = sizes[i]
+        parts = lookup_keys(kind, node, set(bound), crisp, body.pivot)
+        if kind == "percept" and any(p.at == NAME for p in parts):
+            est = min(size, 1.0)
+        elif kind != "percept" and len({p.at for p in parts}) == len(node.args):
+            est = min(size, 1.0) * FILTER_SELECTIVITY
+        else:
+            est = size * KEY_SELECTIVITY ** len(parts)
+        memo[key] = est
+        return est
+
+    def step(i: int, bound: frozenset, rows: float) -> tuple[float, float, frozenset]:
+        cand = candidates(i, bound)
+        after = bound | gvars[i]
+        kept = sum(1 for f in filters if f <= after and not f <= bound)
+        return rows * (1.0 + cand), rows * cand * FILTER_SELECTIVITY ** kept, after
+
+    first = [i for i, g in enumerate(gens) if g[0] == "delta"]
+    start_rows = FILTER_SELECTIVITY ** sum(1 for f in filters if f <= inputs_set)
+    if n > EXHAUSTIVE_LIMIT:
+        order, bound, rows = [], inputs_set, start_rows
+        left = list(range(n))
+        while left:
+            pool = [i for i in left if i in first] or left
+            best = None
+            for i in pool:
+                cost, new_rows, after = step(i, bound, rows)
+                if best is None or cost < best[0]:
+                    best = (cost, i, new_rows, after)
+            _, i, rows, bound = best
+            order.append(i)
+            left.remove(i)
+        return order
+    table: dict[int, tuple[float, float, frozenset, tuple[int, ...]]] = {0: (0.0, start_rows, inputs_set, ())}
+    for mask in range(1 << n):
+        entry = table.get(mask)
+        if entry is None:
+            continue
+        cost, rows, bound, seq = entry
+        for i in range(n):
+            bit = 1 << i
+            if mask & bit or (mask == 0 and first and i not in first):
+                continue
+            extra, new_rows, after = step(i, bound, rows)
+            total = cost + extra
+            old = table.get(mask | bit)
+            if old is None or total < old[0]:
+                table[mask | bit] = (total, new_rows, after, seq + (i,))
+    return list(table[(1 << n) - 1][3])
+
+
+def _size(expr: Expr) -> int:
+    """The number of nodes of an expression (what a test costs to evaluate, roughly)."""
+    return 1 + sum(_size(a) for a in expr.args) if isinstance(expr, Call) else 1
+
+
+def _is_graded(test: Expr, pivot: frozenset[str]) -> bool:
+    return isinstance(test, Call) and test.fn in GRADABLE and bool(_names(test) & pivot)
+
+
+def shared_subexpressions(tests) -> list[Call]:
+    """The subexpressions worth computing once per binding: calls (with a variable) that occur at
+    least twice in ``tests`` outside other such subexpressions; smallest first (a ``let`` step
+    for each, placed before the tests, in this order, so inner ones are ready for outer ones)."""
+    counts: dict[str, int] = {}
+    nodes: dict[str, Call] = {}
+
+    def walk(e) -> None:
+        if isinstance(e, Call):
+            if any(True for _ in expr_vars(e)):
+                key = str(e)
+                counts[key] = counts.get(key, 0) + 1
+                nodes.setdefault(key, e)
+            for a in e.args:
+                walk(a)
+    for t in tests:
+        if isinstance(t, Call):
+            for a in t.args:  # a whole test is evaluated once anyway
+                walk(a)
+    kept: set[str] = set()
+
+    def free(e, target: str) -> int:
+        key = str(e) if isinstance(e, Call) else None
+        if key == target:
+            return 1
+        if not isinstance(e, Call) or key in kept:
+            return 0
+        return sum(free(a, target) for a in e.args)
+    for key in sorted((k for k, c in counts.items() if c >= 2), key=lambda k: (-len(k), k)):
+        if sum(free(a, key) for t in tests if isinstance(t, Call) for a in t.args) >= 2:
+            kept.add(key)
+    return sorted((nodes[k] for k in kept), key=lambda e: (len(str(e)), str(e)))
+
+
+def order_ops(body: Body, inputs: tuple[str, ...], delta_at: int | None = None,
+              sequence: list[int] | None = None, shared: list[Call] = ()) -> list[Op]:
+    """The steps of a body for one generator sequence (default: canonical order), with keys.
+
+    Tests and negations run as soon as their variables are bound (smaller tests first), each
+    ``shared`` subexpression in a ``let`` step just before them; each generator takes every key
+    part :func:`lookup_keys` finds; an exact key taken from a test makes that test redundant
+    (``joined_tests``); a solved (inexact) one leaves it as a filter.
+    """
+    gens = _generators(body, delta_at)
+    if sequence is None:
+        sequence = list(range(len(gens)))
+    bound = set(inputs)
+    negations = sorted((r for r in body.relations if isinstance(r, Negation)), key=str)
+    bindable = set(bound)
+    for kind, node in gens:
+        bindable |= _gen_vars(kind, node)
+    tests = sorted(body.tests, key=lambda t: (_size(t), str(t)))  # cheapest first
+    negs = list(negations)
+    lets = list(shared)
+    ops: list[Op] = []
+
+    def flush() -> None:
+        for e in list(lets):
+            if _names(e) <= bound:
+                lets.remove(e)
+                ops.append(Op("let", e))
+        for t in list(tests):
+            if _names(t) <= bound:
+                tests.remove(t)
+                ops.append(Op("graded" if _is_graded(t, body.pivot) else "test", t))
+        for n in list(negs):
+            if (_term_vars(n.literal.args) & bindable) <= bound:
+                negs.remove(n)
+                ops.append(Op("negation", n))
+
+    flush()
+    for i in sequence:
+        kind, node = gens[i]
+        crisp = [t for t in tests if not _is_graded(t, body.pivot)]
+        keys = lookup_keys(kind, node, bound, crisp, body.pivot)
+        joined = tuple(dict.fromkeys(p.test for p in keys if p.test is not None and p.exact))
+        for t in joined:
+            tests.remove(t)
+        bound |= _gen_vars(kind, node)
+        ops.append(Op(kind, node, joined, keys))
+        flush()
+    for t in tests:  # variables never bound: the test fails at run time
+        ops.append(Op("test", t))
+    for n in negs:
+        ops.append(Op("negation", n))
+    return ops
