@@ -2,8 +2,8 @@
 tests of concepts; skill and goal conditions too) changes neither the beliefs, nor their degrees,
 nor their order, nor what an agent does.
 
-The programs: every shipped program (programs/*.icr, programs/examples/*.icr) and the benchmark
-programs (benchmarks/programs/*.icr, classic-style Blocks World and Tower of Hanoi). The expected
+The programs: every shipped program (programs/**/*.icr, the classic ones in their worlds) and the
+benchmark programs (benchmarks/programs/*.icr, classic-style Blocks World and Tower of Hanoi). The expected
 values are the unshuffled program's own results, so what is checked is independence of the
 written order, whatever the planner chooses; a few independent counts pin that the results are
 not trivially empty.
@@ -28,7 +28,7 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "benchmarks"))
 from inference import classic_blocks_percepts, hanoi_percepts  # noqa: E402
 
-SHIPPED = sorted((ROOT / "programs").glob("*.icr")) + sorted((ROOT / "programs" / "examples").glob("*.icr"))
+SHIPPED = sorted((ROOT / "programs").glob("**/*.icr"))
 BENCH = sorted((ROOT / "benchmarks" / "programs").glob("*.icr"))
 
 
@@ -111,3 +111,20 @@ def test_the_driving_agent_does_the_same_whatever_the_clause_order():
         drive = Drive(variant, sim.load_scenario("default"), record_world=False, record_beliefs=True)
         traces.append([json.dumps(drive.cycle().record, sort_keys=True) for _ in range(60)])
     assert traces[0] == traces[1]
+
+
+CLASSIC = sorted((ROOT / "programs" / "classic").glob("*.icr"))
+
+
+@pytest.mark.parametrize("path", CLASSIC, ids=lambda p: p.name)
+def test_classic_programs_do_the_same_whatever_the_clause_order(path):
+    """Each programs/classic/ program in its own world (icarus.worlds): the cycle records of the
+    program and of a shuffled copy are identical, beliefs included."""
+    from icarus.worlds import make_world
+    program = icarus.load(path)
+    runs = []
+    for variant in (program, shuffle_conditions(program, random.Random(path.name))):
+        agent = icarus.Agent(variant, make_world(path.stem), record_beliefs=True)
+        runs.append([json.dumps(r.as_dict(), sort_keys=True) for r in agent.run(max_cycles=12)])
+    assert runs[0] == runs[1]
+    assert any(json.loads(line)["beliefs"] for line in runs[0])
