@@ -31,14 +31,15 @@ PAGE_DIRS = (Path(__file__).resolve().parents[2] / "docs" / "diagnostics",
 @click.option("--format", "output_format", type=click.Choice(["text", "concise", "json"]), default="text",
               show_default=True, help="How to print the diagnostics.")
 @click.option("--strict", is_flag=True, help="Fail (exit 1) on warnings too.")
-@click.option("--env", "env", type=click.Choice(ENVIRONMENT_NAMES), default=None,
-              help="Check percept types, attributes and actions against this environment's vocabulary "
+@click.option("--env", "env", default=None, metavar="NAME|MODULE:FACTORY[:ARGS]",
+              help="Check percept types, attributes and actions against this environment's vocabulary: "
+                   f"{', '.join(ENVIRONMENT_NAMES)}, or your own environment (module:factory[:key=value,...]) "
                    "(default: the one the program's (options :environment ...) names, if any).")
 def check(files: tuple[str, ...], output_format: str, strict: bool, env: str | None) -> None:
     """Check ICARUS programs and report every problem found (use `-` for standard input; a shipped
     program's name, such as `driving`, is checked from where icarus is installed)."""
     environments = ENVIRONMENTS
-    vocabulary = environments[env] if env else None
+    vocabulary = _vocabulary(env) if env else None
     results = [_check_one(name, vocabulary, environments) for name in files]
     diagnostics = [d for r in results for d in r.diagnostics]
     # a file that cannot be read (E0001) is reported like any other problem, and makes the exit code 2
@@ -52,6 +53,26 @@ def check(files: tuple[str, ...], output_format: str, strict: bool, env: str | N
     else:
         click.echo(render_all_text(diagnostics, sources, len(files)), nl=False)
     sys.exit(2 if io_failed else 1 if failed else 0)
+
+
+def _vocabulary(env: str) -> Vocabulary | None:
+    """The vocabulary ``--env`` names: a built-in environment's, or a user environment's own."""
+    from .userenv import EnvSpecError, is_env_spec, load_env, vocabulary_of
+
+    if not is_env_spec(env):
+        if env not in ENVIRONMENT_NAMES:
+            raise click.BadParameter(f"{env!r} is not one of {', '.join(ENVIRONMENT_NAMES)}, nor module:factory",
+                                     param_hint="--env")
+        return ENVIRONMENTS[env]
+    try:
+        vocabulary = vocabulary_of(load_env(env), env)
+    except EnvSpecError as error:
+        click.echo(f"icarus check: {error}", err=True)
+        sys.exit(2)
+    if vocabulary is None:
+        click.echo(f"icarus check: note: --env {env} offers no vocabulary(); percept types and actions are not checked",
+                   err=True)
+    return vocabulary
 
 
 def _check_one(name: str, vocabulary: Vocabulary | None, environments: Mapping[str, Vocabulary]) -> CheckResult:

@@ -73,9 +73,10 @@ def echo_diagnostics(result: CheckResult) -> None:
     click.echo(render_all_text(list(result.diagnostics), sources, 1).rstrip("\n"), err=True)
 
 
-def load_or_exit(command: str, path: str) -> Program:
-    """The checked program, or print why not and exit (2: cannot read the file; 1: errors in it)."""
-    result = check_program(path)
+def load_or_exit(command: str, path: str, vocabulary: Vocabulary | None = None) -> Program:
+    """The checked program (against ``vocabulary`` when given), or print why not and exit (2: cannot
+    read the file; 1: errors in it)."""
+    result = check_program(path, vocabulary)
     io_errors = [d for d in result.diagnostics if d.code in IO_CODES]
     if io_errors:
         hint = not_found_hint(path) if resolve(path) is None else ""

@@ -31,13 +31,19 @@ def history_path() -> Path:
 
 
 def _factories(program: str, scenario: str, seed: int | None, world: str | None = None,
-               state: list | None = None) -> Factories:
+               state: list | None = None, env_spec: str | None = None) -> Factories:
     from .programs import check_program
 
     def load():
+        if env_spec is not None:
+            from .userenv import load_env, vocabulary_of
+            return check_program(program, vocabulary_of(load_env(env_spec), env_spec))
         return check_program(program)
 
     def environment():
+        if env_spec is not None:
+            from .userenv import load_env
+            return load_env(env_spec)
         if world is not None:
             from ..worlds import open_world
             return open_world(world, state=state, seed=seed)
@@ -63,17 +69,28 @@ def _factories(program: str, scenario: str, seed: int | None, world: str | None 
                    "subtraction:805-237 (`icarus worlds` lists them; docs/worlds.md).")
 @click.option("--state", "state_path", default=None, metavar="FILE", type=click.Path(dir_okay=False),
               help="Start the --world from this JSON list of percepts, e.g. [[\"block\", \"a\", \"xpos\", 0, ...], ...].")
+@click.option("--env", "env_spec", default=None, metavar="MODULE:FACTORY[:ARGS]",
+              help="Instead of the city, your own environment: factory(**ARGS) from module (docs/api.md).")
 @click.option("--seed", type=click.IntRange(min=0), default=None,
               help="Random seed (default: the scenario's, as for `icarus run`; also a generated world's, "
                    "unless its ARGS give one).")
-def repl(program: str, scenario: str | None, world: str | None, state_path: str | None, seed: int | None) -> None:
+def repl(program: str, scenario: str | None, world: str | None, state_path: str | None, env_spec: str | None,
+         seed: int | None) -> None:
     """Explore a program interactively: query beliefs, step cycles, ask why (and why not)."""
     from .programs import not_found_hint, program_path
     if not Path(program_path(program)).is_file():
         click.echo(f"icarus repl: cannot read {program}: no such file{not_found_hint(program)}", err=True)
         sys.exit(2)
     state = None
-    if world is not None or state_path is not None:
+    if env_spec is not None:
+        from .userenv import user_world_or_exit
+        if world is not None or state_path is not None or scenario is not None:
+            click.echo("icarus repl: --env replaces the city and the worlds: it excludes --world, --state and --scenario",
+                       err=True)
+            sys.exit(2)
+        user_world_or_exit("repl", env_spec)       # a bad spec is reported before the session opens
+        scenario = "none"
+    elif world is not None or state_path is not None:
         from .worlds import open_or_exit
         if scenario is not None:
             click.echo("icarus repl: --world and --scenario exclude each other (a world replaces the city)", err=True)
@@ -87,7 +104,7 @@ def repl(program: str, scenario: str | None, world: str | None, state_path: str 
         except sim.ScenarioError as error:
             click.echo(f"icarus repl: scenario error: {error}", err=True)
             sys.exit(1)
-    session = Session(_factories(program, scenario, seed, world, state))
+    session = Session(_factories(program, scenario, seed, world, state, env_spec))
     interactive = sys.stdin is not None and sys.stdin.isatty() and sys.stdout.isatty()
     if interactive:
         _interactive(session)

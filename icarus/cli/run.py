@@ -44,6 +44,9 @@ TIMINGS = ("cycles-per-second", "agent-seconds", "sim-seconds")  # kept out of t
 @click.option("--world", "world_spec", default=None, metavar="NAME[:ARGS]",
               help="Instead of the city, a classic world, e.g. tower-of-hanoi:disks=4 or gripper:balls=4,seed=2 "
                    "(`icarus worlds` lists them; docs/worlds.md).")
+@click.option("--env", "env_spec", default=None, metavar="MODULE:FACTORY[:ARGS]",
+              help="Instead of the city, your own environment: factory(**ARGS) from module (docs/api.md), "
+                   "e.g. mylab.robots:make_arm:joints=3.")
 @click.option("--state", "state_path", default=None, metavar="FILE", type=click.Path(dir_okay=False),
               help="Start the --world from this JSON list of percepts.")
 @click.option("--seed", type=click.IntRange(min=0), default=None,
@@ -60,7 +63,7 @@ TIMINGS = ("cycles-per-second", "agent-seconds", "sim-seconds")  # kept out of t
 @click.option("-q", "--quiet", is_flag=True, help="Only the summary (and a progress bar on a terminal).")
 @click.option("-v", "--verbose", count=True,
               help="Every cycle's goals and actions (-vv: also the number of beliefs and each goal's skill path).")
-def run(program: str, scenario: str, world_spec: str | None, state_path: str | None, seed: int | None, settings: tuple[str, ...],
+def run(program: str, scenario: str, world_spec: str | None, env_spec: str | None, state_path: str | None, seed: int | None, settings: tuple[str, ...],
         cycles: int,
         trace_path: str | None, trace_beliefs: bool, force: bool, quiet: bool, verbose: int) -> None:
     """Run PROGRAM in the city simulator (or a classic --world) and narrate the run."""
@@ -73,9 +76,21 @@ def run(program: str, scenario: str, world_spec: str | None, state_path: str | N
 
     if quiet and verbose:
         raise click.UsageError("-q/--quiet and -v/--verbose exclude each other")
-    loaded = load_or_exit("run", program)
-    classic = world_spec is not None or state_path is not None
-    if classic:
+    if env_spec is not None:
+        from .userenv import user_world_or_exit
+        if world_spec is not None or state_path is not None or scenario != "default" or settings:
+            click.echo("icarus run: --env replaces the city and the worlds: it excludes --world, --state, "
+                       "--scenario and --set", err=True)
+            sys.exit(2)
+        world, vocabulary = user_world_or_exit("run", env_spec)
+        loaded = load_or_exit("run", program, vocabulary)
+        classic = True
+    else:
+        loaded = load_or_exit("run", program)
+        classic = world_spec is not None or state_path is not None
+    if env_spec is not None:
+        from .worlds import trace_header
+    elif classic:
         from .worlds import open_or_exit, trace_header
         if scenario != "default":
             click.echo("icarus run: --world and --scenario exclude each other (a world replaces the city)", err=True)

@@ -1,0 +1,94 @@
+"""`--env module:factory[:ARGS]`: a user's own environment under run, repl and check (issue 16)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from icarus.cli import cli
+from icarus.cli.userenv import EnvSpecError, load_env, parse_spec
+
+HERE = Path(__file__).parent / "userenv"
+WORLD = str(HERE / "counter_world.py")
+PROGRAM = str(HERE / "count.icr")
+
+
+def test_run_drives_a_user_environment_to_its_end(tmp_path):
+    trace = tmp_path / "t.jsonl"
+    r = CliRunner().invoke(cli, ["run", PROGRAM, "--env", f"{WORLD}:make:limit=4", "--cycles", "10",
+                                 "--trace-json", str(trace)])
+    assert r.exit_code == 0, r.output
+    # limit 4 from 0, one *inc per cycle: the counter reads 4 after cycle 4, and the run stops there
+    assert "the world's goals hold after cycle 4" in r.output
+    assert "4 done, 0 refused" in r.output
+    lines = [json.loads(x) for x in trace.read_text().splitlines()]
+    assert lines[0]["type"] == "header" and lines[0]["args"] == {"limit": 4}
+    cycles = [x for x in lines if x["type"] == "cycle"]
+    assert [c["actions"][0]["action"] for c in cycles] == ["*inc"] * 4
+
+
+def test_a_dotted_module_from_the_current_directory(tmp_path, monkeypatch):
+    (tmp_path / "mylab_env.py").write_text((HERE / "counter_world.py").read_text())
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    env = load_env("mylab_env:make:limit=2,start=1")
+    assert env.percepts() == [("counter", "c", {"value": 1, "limit": 2})]
+
+
+def test_check_uses_the_environments_vocabulary(tmp_path):
+    program = tmp_path / "lamp.icr"
+    program.write_text("(concepts ((done ?c) :percepts ((counter ?c value ?v limit ?l)) :tests ((>= ?v ?l)))\n"
+                       "          ((lit ?l) :percepts ((lamp ?l))))\n"
+                       "(skills ((done ?c) :percepts ((counter ?c)) :actions ((*inc))))\n"
+                       "(goals (done ?c) (lit ?l))\n")
+    r = CliRunner().invoke(cli, ["check", "--env", f"{WORLD}:make", str(program)])
+    assert r.exit_code == 1
+    # line 2: 10 spaces, "((lit ?l)" (cols 11-19), " :percepts " (20-30), "(" 31, then "(lamp" at col 32
+    assert "lamp.icr:2:32: error[E0310]: unknown percept type `lamp`" in r.output
+    assert CliRunner().invoke(cli, ["check", "--env", f"{WORLD}:make", PROGRAM]).exit_code == 0
+    assert CliRunner().invoke(cli, ["check", "--env", "city", PROGRAM]).exit_code == 1   # no `counter` in the city
+
+
+@pytest.mark.parametrize("factory, message", [
+    ("nope", "has no 'nope'; it defines Counter, broken, lacking, make"),
+    ("broken", "broken() raised RuntimeError: no counter today (limit 3)"),
+    ("lacking", "lacks advance(); an environment needs percepts(), actions(), execute(name, args) and advance()"),
+    ("make:limit", "argument 'limit' must be key=value"),
+])
+def test_a_bad_spec_is_a_message_and_exit_2(factory, message):
+    for command in (["run", PROGRAM], ["check", PROGRAM], ["repl", PROGRAM]):
+        r = CliRunner().invoke(cli, [*command, "--env", f"{WORLD}:{factory}"], input="")
+        assert r.exit_code == 2, (command, r.output)
+        assert message in r.output
+        assert "Traceback" not in r.output
+
+
+def test_missing_module_and_malformed_specs():
+    with pytest.raises(EnvSpecError, match="no module named 'no_such_env_module'"):
+        load_env("no_such_env_module:make")
+    with pytest.raises(EnvSpecError, match="expected module:factory"):
+        parse_spec("justamodule:")
+    with pytest.raises(EnvSpecError, match="no such file"):
+        load_env("missing/file.py:make")
+    r = CliRunner().invoke(cli, ["check", "--env", "mars", PROGRAM])
+    assert r.exit_code == 2 and "not one of city" in r.output
+
+
+def test_run_refuses_env_with_the_city_or_a_world():
+    r = CliRunner().invoke(cli, ["run", PROGRAM, "--env", f"{WORLD}:make", "--world", "tower-of-hanoi"])
+    assert r.exit_code == 2 and "--env replaces the city and the worlds" in r.output
+
+
+def test_repl_on_a_user_environment():
+    script = "(done ?c)\n:step 3\n(done ?c)\n"
+    out = subprocess.run([sys.executable, "-m", "icarus", "repl", PROGRAM, "--env", f"{WORLD}:make:limit=2,start=1"],
+                         input=script, capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    # start 1, limit 2: cycle 1 perceives 1 (not done) and increments; the environment is then
+    # finished, so :step stops after that cycle; (done c) is not believed in cycle 1's beliefs
+    assert "nothing matches (done ?c)" in out.stdout
