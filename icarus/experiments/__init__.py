@@ -19,7 +19,7 @@ from pathlib import Path
 from .engines import ENGINES, EngineUnavailable, default_jobs, execute
 from .grid import Grid, GridError, RunSpec, parse_seeds, parse_setting
 from .results import Results, ResultsExist
-from .runner import METRICS, TIMING_COLUMNS, columns, run_one
+from .runner import METRICS, TIMING_COLUMNS, WORLD_METRICS, columns, metrics_of, run_one
 from .summary import markdown, summarise
 
 
@@ -38,7 +38,8 @@ def sweep(grid: Grid, out_dir: str | Path, *, engine: str = "local", jobs: int |
           on_row: Callable[[dict, int, int], None] | None = None, flush_seconds: float = 5.0) -> SweepOutcome:
     specs = grid.runs()
     keys = [k for k, _ in grid.settings]
-    results = Results(out_dir, columns(keys), keys, resume=resume, flush_seconds=flush_seconds)
+    in_world = grid.world is not None
+    results = Results(out_dir, columns(keys, in_world), keys, resume=resume, flush_seconds=flush_seconds)
     try:
         todo = results.pending(specs)
         failed = 0
@@ -51,7 +52,7 @@ def sweep(grid: Grid, out_dir: str | Path, *, engine: str = "local", jobs: int |
     finally:
         results.close()
     rows = results.rows()
-    summary = summarise(rows, keys, METRICS)
+    summary = summarise(rows, keys, metrics_of(in_world))
     target = Path(out_dir) / "summary.md"
     target.write_text(markdown(summary, keys), encoding="utf-8")
     files = [Path(out_dir) / "rows.jsonl", *files, target]
@@ -60,10 +61,10 @@ def sweep(grid: Grid, out_dir: str | Path, *, engine: str = "local", jobs: int |
     if plot and keys:
         from .plots import plot as draw
 
-        files += draw(rows, keys, METRICS, out_dir)
+        files += draw(rows, keys, metrics_of(in_world), out_dir)
     return SweepOutcome(rows, summary, len(specs) - len(todo), len(todo), failed, files)
 
 
 __all__ = ["ENGINES", "EngineUnavailable", "Grid", "GridError", "METRICS", "Results", "ResultsExist", "RunSpec",
-           "SweepOutcome", "TIMING_COLUMNS", "columns", "default_jobs", "markdown", "parse_seeds",
+           "SweepOutcome", "TIMING_COLUMNS", "WORLD_METRICS", "columns", "default_jobs", "markdown", "parse_seeds",
            "parse_setting", "run_one", "summarise", "sweep"]

@@ -84,12 +84,13 @@ class RunSpec:
 
     index: int
     program: str
-    scenario: str
+    scenario: str            # the city's scenario, or the world's name when `world` is true
     settings: tuple[tuple[str, Any], ...]
     seed: int
     cycles: int
     program_hash: str
     scenario_hash: str
+    world: bool = False      # a classic world (icarus.worlds): settings are its ARGS, the seed its seed
 
     @property
     def key(self) -> str:
@@ -100,11 +101,16 @@ class RunSpec:
 
 @dataclass
 class Grid:
+    """The runs of a sweep. With ``world`` (a ``NAME[:ARGS]`` spec of icarus.worlds) the runs are in
+    that classic world instead of the city: the settings are further world ARGS and each seed is the
+    world's seed (what a generated world -- Gripper, Logistics, Depots -- draws its problem from)."""
+
     program: str
     scenario: str = "default"
     settings: list[tuple[str, tuple[Any, ...]]] = field(default_factory=list)
     seeds: tuple[int, ...] = (0,)
     cycles: int = 1000
+    world: str | None = None
 
     def combinations(self) -> list[tuple[tuple[str, Any], ...]]:
         keys = [k for k, _ in self.settings]
@@ -112,7 +118,24 @@ class Grid:
             raise GridError("--set names the same key twice; give all its values in one --set")
         return [tuple(zip(keys, values)) for values in itertools.product(*(v for _, v in self.settings))]
 
+    def world_spec(self, combo) -> str:
+        """The ``NAME:ARGS`` spec of one combination's world: the --world spec's ARGS plus the settings."""
+        from ..worlds import parse_spec
+
+        name, args = parse_spec(self.world)
+        for key, value in combo:
+            if key.lower() in args:
+                raise GridError(f"--set {key}: the --world spec {self.world!r} gives it already")
+            args[key.lower()] = str(value)
+        return name + (":" + ",".join(f"{k}={v}" for k, v in args.items()) if args else "")
+
     def _scenario_hash(self, combo) -> str:
+        if self.world is not None:
+            from ..worlds import open_world
+
+            spec = self.world_spec(combo)
+            open_world(spec, seed=self.seeds[0] if self.seeds else 0)   # WorldError names a bad name, key or value
+            return _digest(spec.encode())
         config = load_config(self.scenario, **{k.replace(".", "__"): v for k, v in combo}, seed=0)
         return _digest(dumps_toml(config).encode())
 
@@ -131,8 +154,9 @@ class Grid:
         out = []
         for combo in self.combinations():
             for seed in self.seeds:
-                out.append(RunSpec(len(out), self.program, self.scenario, combo, seed, self.cycles, phash,
-                                   hashes[combo]))
+                where = self.world_spec(combo) if self.world is not None else self.scenario
+                out.append(RunSpec(len(out), self.program, where, combo, seed, self.cycles, phash,
+                                   hashes[combo], self.world is not None))
         return out
 
 

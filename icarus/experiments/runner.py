@@ -18,6 +18,10 @@ from .grid import RunSpec
 
 METRICS = ("collisions-caused", "collisions-involved", "pedestrians-hit", "red-lights-run", "stop-signs-run",
            "distance", "average-speed")
+WORLD_METRICS = ("goals-hold", "cycles-run", "actions", "refused")
+"""A classic world's run: whether the world's goals hold at the end (True/False; its mean is the
+share of runs solved), the cycles it took (a run stops once the world's goals hold), the actions
+the world carried out and those it refused."""
 TIMING_COLUMNS = ("cycles-per-second", "wall-seconds")
 HEAD = ("index", "program", "scenario")
 IDENTITY = ("seed", "cycles", "program-hash", "scenario-hash")
@@ -25,8 +29,12 @@ IDENTITY = ("seed", "cycles", "program-hash", "scenario-hash")
 _programs: dict[tuple[str, str], Any] = {}
 
 
-def columns(setting_keys: list[str]) -> list[str]:
-    return [*HEAD, *setting_keys, *IDENTITY, *METRICS, *TIMING_COLUMNS, "error"]
+def metrics_of(world: bool) -> tuple[str, ...]:
+    return WORLD_METRICS if world else METRICS
+
+
+def columns(setting_keys: list[str], world: bool = False) -> list[str]:
+    return [*HEAD, *setting_keys, *IDENTITY, *metrics_of(world), *TIMING_COLUMNS, "error"]
 
 
 def _program(spec: RunSpec):
@@ -46,19 +54,32 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
     row.update(dict(spec.settings))
     row.update({"seed": spec.seed, "cycles": spec.cycles, "program-hash": spec.program_hash,
                 "scenario-hash": spec.scenario_hash})
-    row.update({m: None for m in METRICS})
+    names = metrics_of(spec.world)
+    row.update({m: None for m in names})
     row.update({t: None for t in TIMING_COLUMNS})
     row["error"] = None
     t0 = time.perf_counter()
     try:
-        world = sim.load_scenario(spec.scenario, overrides={**dict(spec.settings), "seed": spec.seed})
+        if spec.world:
+            from ..worlds import open_world
+
+            world = open_world(spec.scenario, seed=spec.seed)
+        else:
+            world = sim.load_scenario(spec.scenario, overrides={**dict(spec.settings), "seed": spec.seed})
         agent = icarus.Agent(_program(spec), world)
+        ran = 0
         for _ in range(spec.cycles):
             agent.step()
+            ran += 1
+            if spec.world and world.finished():
+                break
         metrics = world.metrics()
-        row.update({m: metrics[m] for m in METRICS})
+        if spec.world:
+            metrics = {"goals-hold": bool(metrics.get("goals-hold", False)), "cycles-run": ran,
+                       "actions": metrics.get("actions"), "refused": metrics.get("refused")}
+        row.update({m: metrics[m] for m in names})
         elapsed = time.perf_counter() - t0
-        row["cycles-per-second"] = spec.cycles / elapsed if elapsed > 0 else None
+        row["cycles-per-second"] = ran / elapsed if elapsed > 0 else None
     except Exception as error:  # a failing run is a row, never the end of the sweep
         row["error"] = f"{type(error).__name__}: {error}"
     row["wall-seconds"] = time.perf_counter() - t0

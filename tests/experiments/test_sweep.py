@@ -179,3 +179,21 @@ def test_run_accepts_set_overrides(tmp_path):
     assert header["config"]["pedestrians"]["jaywalk"] == 0.25 and header["config"]["traffic"]["cars"] == 4
     r = CliRunner().invoke(cli, ["run", DRIVING, "--cycles", "3", "--set", "pedestrians.jaywalk=7"])
     assert r.exit_code == 1 and "pedestrians.jaywalk" in r.output
+
+
+def test_a_sweep_in_a_classic_world_sweeps_its_args(tmp_path):
+    program = str(Path(DRIVING).parent / "classic" / "tower-of-hanoi.icr")
+    grid = Grid(program, "default", [parse_setting("disks=2,3,4")], (0, 1), 100, "tower-of-hanoi")
+    outcome = sweep(grid, tmp_path, jobs=1)
+    # the optimal Tower of Hanoi solution takes 2^n - 1 moves; the program's skills make exactly those
+    assert [(r["disks"], r["goals-hold"], r["cycles-run"], r["actions"]) for r in outcome.rows if r["seed"] == 0] == [
+        (2, True, 3, 3), (3, True, 7, 7), (4, True, 15, 15)]
+    assert outcome.rows[0]["scenario"] == "tower-of-hanoi:disks=2"
+    held = [s for s in outcome.summary if s["metric"] == "goals-hold"]
+    assert [s["mean"] for s in held] == [1.0, 1.0, 1.0]
+
+
+def test_a_bad_world_argument_is_named(tmp_path):
+    r = CliRunner().invoke(cli, ["sweep", DRIVING, "--world", "tower-of-hanoi", "--set", "pegs=3,4",
+                                 "--out", str(tmp_path / "w")])
+    assert r.exit_code == 2 and "--world:" in r.output and "pegs" in r.output
