@@ -25,7 +25,7 @@ def solve(program: str, world, max_cycles: int, goals: str = "", check=None, own
     return agent, records
 
 
-@pytest.mark.parametrize("path", sorted(CLASSIC.glob("*.icr")), ids=lambda p: p.name)
+@pytest.mark.parametrize("path", sorted(CLASSIC.glob("**/*.icr")), ids=lambda p: p.relative_to(CLASSIC).as_posix())
 def test_every_classic_program_checks_without_a_diagnostic(path):
     result = check_file(str(path))
     assert result.ok and not result.diagnostics, [d.message for d in result.diagnostics]
@@ -33,7 +33,7 @@ def test_every_classic_program_checks_without_a_diagnostic(path):
 
 def test_every_classic_program_is_named_after_a_world_and_uses_only_its_vocabulary():
     from icarus.worlds import WORLDS
-    programs = sorted(CLASSIC.glob("*.icr"))
+    programs = sorted(CLASSIC.glob("**/*.icr"))
     assert {p.stem for p in programs} <= set(WORLDS)
     for path in programs:       # percept types, attributes, action names and arities (E0310-E0313)
         icarus.load(path, environment=make_world(path.stem))
@@ -139,3 +139,27 @@ def test_one_move_goals_of_the_search_domains(program, world_name, goal):
     world = make_world(world_name)
     solve(program, world, 5, check=[goal])
     assert world.satisfied([goal]) and len(world.history) == 1
+
+
+# ---------------------------------------------------------------------------- the operator dialect
+
+
+def solve_problems(program: str, world, max_cycles: int):
+    """Run an operator program with the problem solver until its problems -- the world's goals -- hold."""
+    agent = icarus.Agent(icarus.load(CLASSIC / "operators" / program), world, solve=True)
+    records = agent.run(max_cycles=max_cycles, until=lambda a: world.satisfied())
+    return agent, records
+
+
+def test_operator_hanoi_is_solved_by_means_ends_analysis_within_its_budget():
+    world = make_world("tower-of-hanoi", "3")
+    _, records = solve_problems("tower-of-hanoi.icr", world, 60)
+    # the program's problem is the world's; the solver needs more moves than the 7 of the recursion
+    assert world.satisfied() and not world.refusals and len(records) <= 60 and len(world.history) >= 7
+
+
+def test_operator_blocksworld_solves_the_sussman_anomaly():
+    world = make_world("blocksworld", "task=1")        # c on a; a, b on the table; ((on a b) (on b c))
+    _, records = solve_problems("blocksworld.icr", world, 40)
+    assert world.satisfied() and not world.refusals and len(records) <= 40
+    assert world.holds(("ontable", "c", "t1")) and world.holds(("hand-empty",))
