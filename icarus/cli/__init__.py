@@ -17,9 +17,14 @@ from .. import __version__
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="icarus")
 @click.option("--debug", is_flag=True, help="Show full tracebacks for internal errors.")
+@click.option("--color", type=click.Choice(("auto", "always", "never")), default=None,
+              help="Colour diagnostics and the run's account: auto (on a terminal, unless NO_COLOR is set), "
+                   "always, never.")
 @click.pass_context
-def cli(ctx: click.Context, debug: bool) -> None:
+def cli(ctx: click.Context, debug: bool, color: str | None) -> None:
     """ICARUS: run, check and inspect agent programs."""
+    from .style import set_mode
+    set_mode(color)
     ctx.ensure_object(dict)
     ctx.obj["debug"] = debug
 

@@ -17,8 +17,12 @@ from ..lang.analyze import Vocabulary
 from ..lang.codes import CODES
 from ..lang.diagnostics import Diagnostic, did_you_mean
 from ..lang.loader import CheckResult, check_file, check_text
+from ..lang.annotations import render_github, render_sarif
 from ..lang.render import render_all_concise, render_all_text, render_json, render_text
+from .. import __version__
 from . import cli
+from .settings import FORMATS, SettingsError, find_settings
+from .style import color_option, colour_wanted, paint_diagnostics
 from .programs import ENVIRONMENT_NAMES, ENVIRONMENTS, IO_CODES, program_path
 
 # Where the diagnostic pages are: the checkout's docs/ (editable installs), else where the wheel put them.
@@ -26,32 +30,56 @@ PAGE_DIRS = (Path(__file__).resolve().parents[2] / "docs" / "diagnostics",
              Path(sys.prefix) / "share" / "icarus" / "diagnostics")
 
 
+PROGRAM_SUFFIXES = (".icr", ".lisp")
+
+
 @cli.command()
+@color_option
 @click.argument("files", nargs=-1, required=True, type=click.Path(dir_okay=True, allow_dash=True))
-@click.option("--format", "output_format", type=click.Choice(["text", "concise", "json"]), default="text",
-              show_default=True, help="How to print the diagnostics.")
-@click.option("--strict", is_flag=True, help="Fail (exit 1) on warnings too.")
+@click.option("--format", "output_format", type=click.Choice(FORMATS), default=None,
+              help="How to print the diagnostics: text (default), concise, json, github (workflow "
+                   "annotations) or sarif (SARIF 2.1.0).")
+@click.option("--strict", is_flag=True, default=None, help="Fail (exit 1) on warnings too.")
+@click.option("--ignore", "ignored", metavar="CODE[,CODE...]", multiple=True,
+              help="Do not report these warning codes (repeatable; errors cannot be ignored).")
 @click.option("--env", "env", default=None, metavar="NAME|MODULE:FACTORY[:ARGS]",
               help="Check percept types, attributes and actions against this environment's vocabulary: "
                    f"{', '.join(ENVIRONMENT_NAMES)}, or your own environment (module:factory[:key=value,...]) "
                    "(default: the one the program's (options :environment ...) names, if any).")
-def check(files: tuple[str, ...], output_format: str, strict: bool, env: str | None) -> None:
-    """Check ICARUS programs and report every problem found (use `-` for standard input; a shipped
-    program's name, such as `driving`, is checked from where icarus is installed)."""
+def check(files: tuple[str, ...], output_format: str | None, strict: bool | None, ignored: tuple[str, ...],
+          env: str | None) -> None:
+    """Check ICARUS programs and report every problem found (use `-` for standard input; a directory
+    is checked recursively, every .icr and .lisp file in it; a shipped program's name, such as
+    `driving`, is checked from where icarus is installed). Settings: [tool.icarus] in pyproject.toml."""
+    try:
+        settings = find_settings()
+    except SettingsError as error:
+        click.echo(f"icarus check: {error}", err=True)
+        sys.exit(2)
+    output_format = output_format or settings.format or "text"
+    strict = settings.strict if strict is None else strict
+    env = env or settings.env
+    ignore = _ignored_codes([*settings.ignore, *ignored])
     environments = ENVIRONMENTS
     vocabulary = _vocabulary(env) if env else None
-    results = [_check_one(name, vocabulary, environments) for name in files]
-    diagnostics = [d for r in results for d in r.diagnostics]
+    names = [n for name in files for n in _expand(name)]
+    results = [_check_one(name, vocabulary, environments) for name in names]
+    diagnostics = [d for r in results for d in r.diagnostics if d.code not in ignore]
     # a file that cannot be read (E0001) is reported like any other problem, and makes the exit code 2
     io_failed = any(d.code in IO_CODES for d in diagnostics)
     failed = any(d.is_error for d in diagnostics) or (strict and bool(diagnostics))
     sources = {r.source.name: r.source for r in results if r.source is not None}
     if output_format == "json":
-        click.echo(render_json(diagnostics, list(files), failed or io_failed), nl=False)
+        click.echo(render_json(diagnostics, names, failed or io_failed), nl=False)
     elif output_format == "concise":
-        click.echo(render_all_concise(diagnostics, len(files)), nl=False)
+        click.echo(render_all_concise(diagnostics, len(names)), nl=False)
+    elif output_format == "github":
+        click.echo(render_github(diagnostics, len(names)), nl=False)
+    elif output_format == "sarif":
+        click.echo(render_sarif(diagnostics, __version__, failed or io_failed), nl=False)
     else:
-        click.echo(render_all_text(diagnostics, sources, len(files)), nl=False)
+        click.echo(paint_diagnostics(render_all_text(diagnostics, sources, len(names))), nl=False,
+                   color=colour_wanted())
     sys.exit(2 if io_failed else 1 if failed else 0)
 
 
@@ -75,6 +103,34 @@ def _vocabulary(env: str) -> Vocabulary | None:
     return vocabulary
 
 
+def _ignored_codes(given: list[str]) -> set[str]:
+    """The codes of ``--ignore`` and ``[tool.icarus] ignore`` (comma lists allowed); exit 2 for an
+    unknown code or an error code (a program with errors does not run, so hiding one helps nobody)."""
+    codes = {c.strip().upper() for item in given for c in item.split(",") if c.strip()}
+    for code in sorted(codes):
+        if code not in CODES:
+            hint = did_you_mean(code, CODES, "a code")
+            click.echo(f"icarus check: --ignore: unknown code `{code}`" + (f" ({hint})" if hint else ""), err=True)
+            sys.exit(2)
+        if CODES[code][0] == "error":
+            click.echo(f"icarus check: --ignore: `{code}` is an error, and errors cannot be ignored "
+                       "(a program with errors does not run); only warning codes can", err=True)
+            sys.exit(2)
+    return codes
+
+
+def _expand(name: str) -> list[str]:
+    """A directory stands for every program file below it (sorted; hidden directories skipped);
+    one without any is reported as itself (E0001). Anything else is itself."""
+    path = Path(name)
+    if name == "-" or not path.is_dir():
+        return [name]
+    found = sorted(str(p) for p in path.rglob("*")
+                   if p.suffix in PROGRAM_SUFFIXES and p.is_file()
+                   and not any(part.startswith(".") for part in p.relative_to(path).parts))
+    return found or [name]
+
+
 def _check_one(name: str, vocabulary: Vocabulary | None, environments: Mapping[str, Vocabulary]) -> CheckResult:
     if name == "-":
         try:
@@ -93,9 +149,18 @@ def _check_one(name: str, vocabulary: Vocabulary | None, environments: Mapping[s
 
 
 @cli.command()
-@click.argument("code")
-def explain(code: str) -> None:
-    """Print the explanation page of a diagnostic code (e.g. `icarus explain E0301`)."""
+@click.argument("code", required=False)
+@click.option("--list", "list_codes", is_flag=True, help="List every code with its severity and title.")
+def explain(code: str | None, list_codes: bool) -> None:
+    """Print the explanation page of a diagnostic code (e.g. `icarus explain E0301`), or list them all."""
+    if list_codes or code is None:
+        if code is not None:
+            raise click.UsageError("give a CODE or --list, not both")
+        if not list_codes:
+            raise click.UsageError("give a CODE (e.g. E0301), or --list for every code")
+        for name, (severity, title) in sorted(CODES.items()):
+            click.echo(f"{name}  {severity:<7}  {title}")
+        return
     code = code.strip().upper()
     if code not in CODES:
         hint = did_you_mean(code, CODES, "a code")

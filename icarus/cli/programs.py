@@ -70,7 +70,9 @@ def check_program(path: str, vocabulary: Vocabulary | None = None) -> CheckResul
 def echo_diagnostics(result: CheckResult) -> None:
     """Print a result's diagnostics in the text form, with the summary, on stderr."""
     sources = {result.source.name: result.source} if result.source is not None else {}
-    click.echo(render_all_text(list(result.diagnostics), sources, 1).rstrip("\n"), err=True)
+    from .style import colour_wanted, paint_diagnostics
+    text = render_all_text(list(result.diagnostics), sources, 1).rstrip("\n")
+    click.echo(paint_diagnostics(text, sys.stderr), err=True, color=colour_wanted(sys.stderr))
 
 
 def load_or_exit(command: str, path: str, vocabulary: Vocabulary | None = None) -> Program:

@@ -31,6 +31,7 @@ import click
 from . import cli
 from ..runtime.trace import LineFile, TraceWriteError
 from .programs import load_or_exit
+from .style import color_option, colour_wanted, paint_account
 
 DEFAULT_CYCLES = 1000
 MAX_CYCLES = 10 ** 9  # about 3 years of simulated time; more is a typo (Ctrl-C stops any run cleanly)
@@ -38,6 +39,7 @@ TIMINGS = ("cycles-per-second", "agent-seconds", "sim-seconds")  # kept out of t
 
 
 @cli.command()
+@color_option
 @click.argument("program", type=click.Path(dir_okay=False))
 @click.option("--scenario", default="default", show_default=True, metavar="NAME|FILE",
               help="A shipped scenario (default, cruiser, ambulance) or a scenario .toml file.")
@@ -330,9 +332,10 @@ class _Narrator:
             agent = record.get("world", {}).get("agent", {})
             speed = agent.get("speed")
             head = f"cycle {record['cycle']}" + (f"  (speed {speed:.1f} m/s)" if isinstance(speed, (int, float)) else "")
-            click.echo(head)
+            colour = colour_wanted()
+            click.echo(paint_account(head), color=colour)
             for line in lines:
-                click.echo(line)
+                click.echo(paint_account(line), color=colour)
 
     def finished(self, world, cycle: int) -> None:
         if not self.quiet:
