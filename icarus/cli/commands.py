@@ -6,3 +6,4 @@ from . import run  # noqa: F401
 from . import catalog  # noqa: F401
 from . import worlds  # noqa: F401
 from . import sweep  # noqa: F401
+from . import schema  # noqa: F401

@@ -31,6 +31,7 @@ HELP = """\
 (pred arg ...)      query the current beliefs: each binding with its degree; (not ...) works too
 :step [n]           run n cycles (default 1)
 :run [n]            run n cycles (default: until Ctrl-C or %d cycles); Ctrl-C stops cleanly
+:run until LITERAL  run until a belief or a goal matching LITERAL appears, e.g. :run until (clear me ?car)
 :goals              short-term goals: priority, degree, satisfied, since which cycle
 :beliefs [pattern]  all beliefs, those of one predicate (a name), or those matching (pred ...)
 :percepts [type]    this cycle's percepts, optionally of one type
@@ -204,7 +205,37 @@ class Session:
         return self._advance(self._count(rest, 1))
 
     def _run(self, rest: str) -> str:
+        if rest.split(None, 1)[:1] == ["until"]:
+            return self._run_until(rest.split(None, 1)[1] if len(rest.split(None, 1)) > 1 else "")
         return self._advance(self._count(rest, None))
+
+    def _run_until(self, literal: str) -> str:
+        """Run cycles until a belief or a short-term goal matches ``literal`` (at most RUN_LIMIT)."""
+        if not literal.strip():
+            raise UsageError(":run until takes a literal, e.g. :run until (clear me ?car)")
+        unreadable = syntax_errors(literal)
+        if unreadable:
+            return unreadable
+        if self.agent is None:
+            return "error: no agent (the program has errors); fix the file and :reload"
+        wanted = _literal_tokens(literal)
+        self.stop_requested = False
+        for done in range(1, RUN_LIMIT + 1):
+            if self.stop_requested:
+                return f"stopped by Ctrl-C after {done - 1} cycles; now at cycle {self.cycle}"
+            self.agent.step()
+            self.cycles_run += 1
+            goals = [g.text for g in self.agent.goals if _tokens_match(wanted, _literal_tokens(g.text))]
+            if goals:
+                return (f"cycle {self.cycle} (after {done} cycle{'s' if done != 1 else ''}): the goal "
+                        f"{goals[0]} is nominated")
+            answers = list(self.agent.query(literal))
+            if answers:
+                return (f"cycle {self.cycle} (after {done} cycle{'s' if done != 1 else ''}): believed\n"
+                        + present.answers_text(literal, answers))
+            if _finished(self.agent):
+                return f"the world is finished at cycle {self.cycle}, and nothing matches {literal.strip()}"
+        return f"nothing matches {literal.strip()} after {RUN_LIMIT} cycles; now at cycle {self.cycle}"
 
     def request_stop(self) -> None:
         """Ask a running :step/:run to stop after the cycle in progress (the CLI's Ctrl-C handler)."""
@@ -316,6 +347,26 @@ class Session:
         if unreadable:
             return unreadable
         return present.why_not_text(self.agent.why_not(literal))
+
+
+def _literal_tokens(text: str) -> list[str]:
+    """A printed literal as lower-case tokens, parentheses included: ``(on ?x b)`` -> ``( on ?x b )``."""
+    return text.lower().replace("(", " ( ").replace(")", " ) ").split()
+
+
+def _tokens_match(pattern: list[str], tokens: list[str]) -> bool:
+    """Whether a flat printed literal matches a pattern whose ``?variables`` match any one token
+    (the same variable the same token each time)."""
+    if len(pattern) != len(tokens):
+        return False
+    bound: dict[str, str] = {}
+    for want, have in zip(pattern, tokens):
+        if want.startswith("?") and len(want) > 1 and want not in ("(", ")"):
+            if bound.setdefault(want, have) != have or have in ("(", ")"):
+                return False
+        elif want != have:
+            return False
+    return True
 
 
 class EmptyEnvironment:

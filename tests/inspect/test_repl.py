@@ -227,3 +227,26 @@ def test_whynot_shows_the_values_a_failed_test_saw_and_graded_distances(tmp_path
     # level 8 against (<= ?level 2), tolerance 5: 1 - 6/5 < 0, so degree 0, not above the threshold 0
     assert calm[1].endswith("degree 0 is not above the threshold 0.0")
     assert calm[2] == "    axis (<= ?level 2)  degree 0.0: value 8.0, bound 2, off by 6.0 (tolerance 5)"
+
+
+def test_run_until_stops_when_a_goal_or_a_belief_appears(tmp_path):
+    # (fast me) is a goal nominated at cycle 1 (see test_goals_after_stepping_show_priority_degree_and_since)
+    out = answers(":run until (fast ?who)\n")
+    assert out[0] == "cycle 1 (after 1 cycle): the goal (fast me) is nominated"
+    # a belief in the subtraction world: the first cycle (processed c2) is believed, found by stepping
+    # a separate agent on a fresh world and querying after each cycle
+    import icarus
+    from icarus.worlds import open_world
+    program = Path(__file__).resolve().parents[2] / "programs" / "subtraction.icr"
+    agent, first = icarus.Agent(icarus.load(program), open_world("subtraction:805-237")), None
+    for cycle in range(1, 50):
+        agent.step()
+        if agent.query("(processed c2)"):
+            first = cycle
+            break
+    assert first is not None and first > 1
+    result = CliRunner().invoke(cli, ["repl", str(program), "--world", "subtraction:805-237"],
+                                input=":run until (processed c2)\n:run until\n")
+    lines = result.output.splitlines()[1:]
+    assert lines[0] == f"cycle {first} (after {first} cycles): believed"
+    assert "takes a literal" in result.output
