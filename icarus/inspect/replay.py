@@ -16,7 +16,7 @@ from importlib import resources
 from typing import Any
 
 from .goalseries import goal_series
-from .scene import dynamic_scene, signal_positions, static_scene
+from .scene import _rows, dynamic_scene, signal_positions, static_scene
 from .tracefile import Trace
 
 SIGNAL_CODE = {"green": "g", "yellow": "y", "red": "r"}
@@ -46,6 +46,7 @@ def replay_data(trace: Trace) -> dict[str, Any]:
             "act": [[_action_text(a), goal_index.get(str(a.get("goal")), -1) if isinstance(a, dict) else -1]
                     for a in cycle.get("actions", [])],
             "ev": [_event_text(e) for e in cycle.get("events", []) or []],
+            "lab": goal_labels(cycle, signal_at),
         })
     return {
         "meta": {"program": str(header.get("program", "")), "scenario": str(header.get("scenario", "")),
@@ -73,6 +74,28 @@ def replay_html(trace: Trace, title: str | None = None) -> str:
     page = page.replace("/*__STYLE__*/", (assets / "replay.css").read_text(encoding="utf-8"))
     page = page.replace("/*__SCRIPT__*/", (assets / "replay.js").read_text(encoding="utf-8"))
     return page.replace("__DATA__", payload)
+
+
+def goal_labels(cycle: dict[str, Any], signal_at: dict[str, tuple[float, float]]) -> list[list]:
+    """``[x, y, name]`` of each object of the cycle's world that a current goal names (see the module
+    docstring), in the order cars, pedestrians, signals."""
+    words = {w for g in cycle.get("goals", []) if g.get("status") != "retracted"
+             for w in str(g.get("goal", "")).replace("(", " ").replace(")", " ").split()}
+    if not words:
+        return []
+    world = cycle.get("world") if isinstance(cycle.get("world"), dict) else {}
+    out = []
+    for key, prefix in (("cars", "car"), ("pedestrians", "ped")):
+        for i, row in enumerate(_rows(world.get(key))):
+            name = str(row.get("name", f"{prefix}{i + 1}"))
+            if name in words and isinstance(row.get("x"), (int, float)) and isinstance(row.get("y"), (int, float)):
+                out.append([round(float(row["x"]), 1), round(float(row["y"]), 1), name])
+    for word in sorted(words):
+        if word.startswith("sig-") and word.endswith("bound"):
+            position = signal_at.get("i-" + word[4:-5].rsplit("-", 1)[0] + "/" + word[4:-5].rsplit("-", 1)[1])
+            if position is not None:
+                out.append([round(position[0], 1), round(position[1], 1), word])
+    return out
 
 
 def _num(value: Any) -> float | None:

@@ -103,3 +103,24 @@ def test_render_draws_each_stop_sign_as_an_octagon():
 
 def test_replay_data_carries_the_stop_signs(trace_file):
     assert replay_data(read_trace(trace_file))["map"]["stops"] == [[189.0, -8.5, "i-2-0/east"]]
+
+
+def test_frames_label_the_objects_the_current_goals_name(trace_file):
+    from icarus.inspect.replay import replay_data
+    trace = read_trace(trace_file)
+    # tracebuilder: (okay-to-go me sig-1-0-eastbound) is a goal at cycles 3..8; that signal stands at
+    # signal_positions' "i-1-0/east"; car0 is named by no goal
+    from icarus.inspect.scene import signal_positions
+    x, y = signal_positions(trace.map)["i-1-0/east"]
+    frames = {f["c"]: f for f in replay_data(trace)["frames"]}
+    assert frames[4]["lab"] == [[round(x, 1), round(y, 1), "sig-1-0-eastbound"]]
+    assert frames[0]["lab"] == []
+    # a goal naming the car labels the car at its position in that cycle's world
+    cycle = dict(trace.cycles[2])
+    cycle["goals"] = [*cycle["goals"], {"goal": "(clear me car0)", "priority": 5.0, "status": "nominated"}]
+    from icarus.inspect.replay import goal_labels
+    car = cycle["world"]["cars"][0]
+    assert goal_labels(cycle, {}) == [[round(car["x"], 1), round(car["y"], 1), "car0"]]
+    # rows without a name are named by position, as the simulator names them (car1 is row 0)
+    unnamed = {"goals": [{"goal": "(clear me car2)"}], "world": {"cars": {"x": [1.0, 2.0], "y": [3.0, 4.0]}}}
+    assert goal_labels(unnamed, {}) == [[2.0, 4.0, "car2"]]

@@ -99,6 +99,12 @@
       ctx.beginPath(); ctx.arc(t.x(p[0]), t.y(p[1]), Math.max(2, 0.9 * t.s), 0, 2 * Math.PI); ctx.fill();
     });
     if (frame.a) vehicle(ctx, t, frame.a[0], frame.a[1], frame.a[2], "#d62728", true);
+    (frame.lab || []).forEach((l) => {            // the objects the current goals name
+      ctx.font = "bold 11px sans-serif";
+      ctx.lineWidth = 3; ctx.strokeStyle = "rgba(255,255,255,0.9)"; ctx.fillStyle = "#111";
+      const x = t.x(l[0]) + 6, y = t.y(l[1]) - 6;
+      ctx.strokeText(l[2], x, y); ctx.fillText(l[2], x, y);
+    });
   }
 
   // ---------------------------------------------------------------- the timeline
