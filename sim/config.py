@@ -188,9 +188,10 @@ def _check(path: str, value: Any, kind: str, cons) -> Any:
             raise ScenarioError(f"{path} must be an integer in {cons[0]}..{cons[1]}, got {_show(value)}")
         return value
     if kind == _F:
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or \
+                (isinstance(value, float) and not math.isfinite(value)):
             raise ScenarioError(f"{path} must be a number in {cons[0]}..{cons[1]}, got {_show(value)}")
-        if not cons[0] <= value <= cons[1]:
+        if not cons[0] <= value <= cons[1]:  # exact for integers beyond floats (isfinite would overflow)
             raise ScenarioError(f"{path} must be a number in {cons[0]}..{cons[1]}, got {_show(value)}")
         return float(value)
     if kind == _S:

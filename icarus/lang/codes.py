@@ -58,4 +58,5 @@ CODES: dict[str, tuple[str, str]] = {
     "W0404": ("warning", "priority is not a positive number"),
     "W0405": ("warning", "operator no problem or goal can reach"),
     "W0406": ("warning", "goal constraint has no effect"),
+    "W0407": ("warning", "join is an unconstrained cross product"),
 }

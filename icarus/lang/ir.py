@@ -272,6 +272,7 @@ class Options:
     environment: str | None = None  # the environment the program is written for (`city`), if it says
     environment_span: Span | None = field(default=None, compare=False)
     max_path_depth: int = MAX_PATH_DEPTH  # deeper skill paths are a runtime error
+    budgets: tuple[tuple[str, float], ...] = ()  # (name, limit) from :max-cycle-seconds etc. (runtime/budget.py)
 
 
 @dataclass(frozen=True, slots=True)

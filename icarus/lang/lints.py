@@ -1,5 +1,5 @@
 """Warnings about definitions: unused concepts (W0401), unreachable skills (W0402) and operators
-(W0405), priorities (W0404).
+(W0405), priorities (W0404), joins that are unconstrained cross products (W0407).
 
 W0401, W0402 and W0405 only apply to programs with goals or problems: a program without them is a
 knowledge library (or an inference-only program), whose top concepts are its output and whose
@@ -10,7 +10,7 @@ the environment's file).
 from __future__ import annotations
 
 from .diagnostics import DiagnosticSink
-from .ir import Condition, Negation, Program
+from .ir import Condition, Const, Literal, Negation, PerceptPattern, Program, condition_vars, expr_vars, pattern_vars
 
 
 def check(program: Program, sink: DiagnosticSink) -> None:
@@ -19,6 +19,10 @@ def check(program: Program, sink: DiagnosticSink) -> None:
         _unused_concepts(program, sink)
         _unreachable_skills(program, sink)
         _unreachable_operators(program, sink)
+    for clause in program.concepts:
+        _cross_product(clause.head, clause.percepts, clause.relations, clause.tests, sink)
+    for skill in program.skills:
+        _cross_product(skill.head, skill.percepts, (*skill.start, *skill.requires), skill.tests, sink)
     for goal in program.goals:
         if not goal.priority > 0:
             sink.warning("W0404", f"goal priority {goal.priority} is not a positive number", goal.priority_span or goal.span,
@@ -119,3 +123,51 @@ def _unreachable_operators(program: Program, sink: DiagnosticSink) -> None:
                          "none of its effects names a concept that a goal, a problem, or a condition of a reachable "
                          "skill needs, and no reachable operator calls it",
                          "give it an effect the problems need, call it from a macro's `:subskills`, or remove it")
+
+
+def _cross_product(head, percepts, relations, tests, sink: DiagnosticSink) -> None:
+    """W0407: a body whose generators fall into unconnected groups that multiply.
+
+    Generators are the percept patterns and positive relations with a variable and no constant
+    name; two are connected when they share a variable or a test or negation mentions variables of
+    both. The join enumerates the product of the groups' matches: with three or more groups it
+    grows as the cube (or a higher power) of the number of objects, as in ``(building ?a)
+    (building ?b) (building ?c)``. Two groups (a pair such as ``(block ?x) (block ?y)``) are common
+    in classic programs and stay quadratic, so they are not reported.
+    """
+    gens: list[tuple[str, set[str], str]] = []  # (source, variables, text)
+    for p in percepts:
+        names = {v.name for v in pattern_vars(p)}
+        if names and not isinstance(p.name, Const):
+            gens.append((f"percept {p.type}", names, str(p)))
+    for r in relations:
+        if isinstance(r, Literal):
+            names = {v.name for v in condition_vars(r)}
+            if names:
+                gens.append((f"concept {r.pred}", names, str(r)))
+    if len(gens) < 2:
+        return
+    links = [{v.name for v in expr_vars(t)} for t in tests]
+    links += [{v.name for v in condition_vars(r)} for r in relations if isinstance(r, Negation)]
+    group = list(range(len(gens)))
+
+    def find(i: int) -> int:
+        while group[i] != i:
+            group[i] = group[group[i]]
+            i = group[i]
+        return i
+    for i in range(len(gens)):
+        for j in range(i + 1, len(gens)):
+            if gens[i][1] & gens[j][1] or any(gens[i][1] & link and gens[j][1] & link for link in links):
+                group[find(i)] = find(j)
+    groups: dict[int, list[int]] = {}
+    for i in range(len(gens)):
+        groups.setdefault(find(i), []).append(i)
+    if len(groups) < 3:
+        return
+    shown = ", ".join(f"`{gens[members[0]][2]}`" for members in groups.values())
+    sink.warning("W0407", f"the conditions of `{head}` form {len(groups)} unconnected groups ({shown}): "
+                 "their join is a cross product", getattr(head, "span", None),
+                 "its matches grow as the product of the groups' sizes (a power of the number of objects); "
+                 "share a variable between the groups or relate them with a test",
+                 notes=("a cycle that goes over its budgets stops with an error (docs/reliability.md)",))

@@ -22,6 +22,9 @@ OPERATOR_SPELLING = {":start": ":conditions", ":requires": ":conditions", ":subg
 CONSTRAINT_FIELDS = (":type", ":goal-conditions", ":belief-conditions", ":delete", ":add")
 GOAL_FIELDS = (":nominate", ":priority")
 OPTION_FIELDS = (":tolerance", ":combiner", ":threshold", ":environment", ":max-path-depth")
+# The run-time budgets (icarus/runtime/budget.py): option -> (Options.budgets key, whole number?)
+BUDGET_FIELDS = {":max-cycle-seconds": ("cycle_seconds", False), ":max-join-candidates": ("join_candidates", True),
+                 ":max-beliefs": ("beliefs", True), ":max-search-nodes": ("search_nodes", True)}
 
 CONCEPT_BLOCKS = ("create-concepts", "concepts")
 SKILL_BLOCKS = ("create-skills", "skills")
@@ -317,7 +320,7 @@ class _Lowerer:
 
     def program_options(self, form: SList) -> None:
         try:
-            f = self.fields(form, OPTION_FIELDS, "options form")
+            f = self.fields(form, OPTION_FIELDS + tuple(BUDGET_FIELDS), "options form")
         except _Skip:
             return
         options = self.options
@@ -346,6 +349,14 @@ class _Lowerer:
                 if not isinstance(value, Symbol) or value.is_keyword:
                     self.fail("E0209", f"`:environment` names an environment, such as `city`; found `{describe(value)}`", value)
                 options = _replace(options, environment=value.name, environment_span=value.span)
+            budgets = dict(options.budgets)
+            for option, (key, whole) in BUDGET_FIELDS.items():
+                if option in f:
+                    value = self.number(f[option], positive=True)
+                    if whole and value != int(value):
+                        self.fail("E0209", f"`{option}` must be a whole number, found `{describe(f[option])}`", f[option])
+                    budgets[key] = int(value) if whole else float(value)
+            options = _replace(options, budgets=tuple(sorted(budgets.items())))
         except _Skip:
             return
         self.options = options

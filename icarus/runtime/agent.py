@@ -24,6 +24,7 @@ from time import perf_counter
 from typing import Any, Callable, Iterable
 
 from ..lang.ir import Literal, Negation, Program, Var
+from .budget import Budgets, Meter
 from .errors import RuntimeProblem, location
 from .goals import Goal, GoalMemory, GoalRecord, Nominator
 from .inference import Belief, Inference, beliefs_of
@@ -78,7 +79,8 @@ class Agent:
     def __init__(self, program: Program, environment: Any, *, combiner: str | None = None,
                  tolerance: float | None = None, record_beliefs: bool = False, record_world: bool = False,
                  record_percepts: bool = False, solve: bool = False, problems: Iterable = (),
-                 solver_options: dict | None = None, max_path_depth: int | None = None) -> None:
+                 solver_options: dict | None = None, max_path_depth: int | None = None,
+                 budgets: Budgets | None = None) -> None:
         missing = [m for m in REQUIRED if not callable(getattr(environment, m, None))]
         if missing:
             raise TypeError("an environment needs the methods percepts(), actions(), execute(name, args) and "
@@ -90,6 +92,8 @@ class Agent:
         self.record_percepts = record_percepts
         self.inference = Inference(program, combiner, tolerance)
         ctx = self.inference.ctx
+        if budgets is not None:                 # else the program's (options :max-...) or the defaults
+            ctx.meter = Meter(budgets)
         self.nominator = Nominator(program, ctx, self.inference.combine, self.inference.is_continuous)
         self.skills = SkillRunner(program, ctx, self.inference.is_continuous, max_path_depth)
         self.operators = Operators(program, self.skills)

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..lang.ir import GoalDef, Literal, Negation, Program, Var
+from .errors import location
 from .functions import UNBOUND
 from .plan import Body, Context, compile_plan
 from .store import Relation
@@ -116,6 +117,7 @@ class Nominator:
             plan = compile_plan(body, (), ctx, self._finish(index, goal, literal, combine, is_continuous),
                                 is_continuous, extra_vars=names)
             self.plans.append(plan)
+        self._labelled = [((g.head, location(program.path, g.span)), plan) for g, plan in zip(program.goals, self.plans)]
 
     def _finish(self, index: int, goal: GoalDef, literal: Literal, combine, is_continuous):
         graded = any(is_continuous(c.pred) for c in goal.nominate)
@@ -143,7 +145,9 @@ class Nominator:
     def nominate(self, relations: dict[str, Relation]) -> list[Goal]:
         """This cycle's short-term goals, in priority order."""
         self._found.clear()
-        for plan in self.plans:
+        meter = self.ctx.meter
+        for label, plan in self._labelled:
+            meter.label = label
             plan.run()
         best: dict[tuple, Goal] = {}
         for index, args, degree in self._found:

@@ -17,6 +17,7 @@ from typing import NamedTuple
 
 from ..lang.deps import strata
 from ..lang.ir import ConceptClause, Literal, Program, Var
+from .budget import Budgets, Meter
 from .degrees import COMBINERS
 from .errors import RuntimeProblem, location
 from .functions import UNBOUND
@@ -61,6 +62,7 @@ class _ClausePlans:
         self.clause = clause
         self.full = full
         self.variants = variants
+        self.label = (clause.head, "")  # (head, location) for budget messages (runtime/budget.py)
 
 
 class Inference:
@@ -77,6 +79,7 @@ class Inference:
             raise ValueError("the tolerance must be positive")
         self.continuous = continuous_concepts(program)
         self.ctx = Context()
+        self.ctx.meter = Meter(Budgets.from_options(program.options))
         self._sink: list | None = None  # in a recursive round, new facts wait here
         self.components: list[tuple[bool, list[_ClausePlans]]] = []
         self._by_clause: dict[int, _ClausePlans] = {}
@@ -98,9 +101,10 @@ class Inference:
                         positives = [r for r in clause.relations if isinstance(r, Literal)]
                         variants = [self._compile(clause, delta_at=i) for i, r in enumerate(positives) if r.pred in members]
                     plans.append(_ClausePlans(clause, full, variants))
+                    plans[-1].label = (clause.head, location(program.path, clause.head.span))
                     self._by_clause[id(clause)] = plans[-1]
             self.components.append((recursive, plans))
-            self._fulls.append([(p.full.run, p.full.source_keys) for p in plans])
+            self._fulls.append([(p.label, p.full.run, p.full.source_keys) for p in plans])
             self._component_preds.append(tuple(names))
 
     def is_continuous(self, pred: str) -> bool:
@@ -174,9 +178,13 @@ class Inference:
         changed.update(k for k in last if k[0] == 0 and k not in classes)
         if not last:
             changed.add(None)  # the first cycle: every plan plans
+        meter = ctx.meter
+        meter.start()  # a cycle's budgets start with its inference (runtime/budget.py)
+        meter.relations = relations
         for (recursive, plans), fulls, preds in zip(self.components, self._fulls, self._component_preds):
             if not recursive:
-                for run, sources in fulls:
+                for label, run, sources in fulls:
+                    meter.label = label
                     run((), bool(changed) and (None in changed or not sources.isdisjoint(changed)))
             else:
                 self._fixpoint(plans)
@@ -187,6 +195,7 @@ class Inference:
                     changed.add((1, pred))
         self._last_classes = classes
         ctx.settled = (settled or 0) + 1
+        meter.check()  # the figures of small cycles too, which may end before a periodic check
         return relations
 
     def _fixpoint(self, plans: list[_ClausePlans]) -> None:
@@ -194,6 +203,7 @@ class Inference:
         self._sink = []
         try:
             for p in plans:
+                ctx.meter.label = p.label
                 p.full.run()
             delta = self._absorb()
             rounds = 0
@@ -203,6 +213,7 @@ class Inference:
                     raise RuntimeProblem("a recursive concept did not reach a fixpoint", self.program.path)
                 ctx.delta = delta
                 for p in plans:
+                    ctx.meter.label = p.label
                     for variant in p.variants:
                         variant.run()
                 delta = self._absorb()

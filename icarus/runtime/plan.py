@@ -27,6 +27,7 @@ from __future__ import annotations
 from typing import Any, Callable
 
 from ..lang.ir import Call, Const, Expr, Literal, Negation, PerceptPattern, Var, expr_vars
+from .budget import Meter
 from .degrees import MIRROR, axis_merger, curve
 from .functions import FAILED, UNBOUND, EvalFailure, compile_expr
 from .planner import (Body, KeyPart, Op, _class_size, _gen_vars, _generators, _is_graded, _lit, _names, _pattern_terms,
@@ -47,13 +48,14 @@ class Context:
     or None while they are changing (during inference); plans that run after inference (goals,
     skills, explanations) reuse their size classes while it stays the same."""
 
-    __slots__ = ("percepts", "relations", "delta", "settled")
+    __slots__ = ("percepts", "relations", "delta", "settled", "meter")
 
     def __init__(self) -> None:
         self.percepts = None
         self.relations: dict[str, Relation] = {}
         self.delta: dict[str, Relation] = {}
         self.settled: int | None = None
+        self.meter = Meter()  # join candidates against the cycle's budgets (runtime/budget.py)
 
     def relation(self, pred: str) -> Relation:
         return self.relations.get(pred, _EMPTY_RELATION)
@@ -375,7 +377,12 @@ def _percept_step(op: Op, bound: set[str], slots, pslot: int, earlier: list[int]
         return () if key is _MISSING else index.lookup(type_, fallback_attrs, key)
 
     def step(env):
-        for p in candidates_for(env):
+        candidates = candidates_for(env)
+        meter = ctx.meter
+        meter.candidates += len(candidates)
+        if meter.candidates > meter.next_check:
+            meter.check()
+        for p in candidates:
             if earlier:
                 clash = False
                 for s in earlier:
@@ -446,6 +453,10 @@ def _relation_step(op: Op, bound: set[str], slots, ctx: Context, axis: int | Non
         binds_after = binds  # variables keyed by a test still need binding
 
         def fully_bound(env):
+            meter = ctx.meter
+            meter.candidates += 1
+            if meter.candidates > meter.next_check:
+                meter.check()
             try:
                 key = key_fn(env)
             except EvalFailure:
@@ -474,6 +485,10 @@ def _relation_step(op: Op, bound: set[str], slots, ctx: Context, axis: int | Non
             candidates = rel.lookup(positions, key)
         else:
             candidates = list(rel.facts)
+        meter = ctx.meter
+        meter.candidates += len(candidates)
+        if meter.candidates > meter.next_check:
+            meter.check()
         facts = rel.facts
         for args in candidates:
             for i, s in binds:

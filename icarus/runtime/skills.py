@@ -68,6 +68,7 @@ class SkillRunner:
                 continue  # operators live in their own namespace and run as intentions (intentions.py)
             self.by_head.setdefault((isinstance(clause.head, Negation), clause.name), []).append(i)
         self._plans: dict[tuple, Any] = {}
+        self._labels: dict[int, tuple] = {}  # clause index -> (head, location), for budget messages
         self._solutions: list = []
         self._actions: dict[tuple, list] = {}  # compiled action arguments by (action, bound names)
 
@@ -116,6 +117,13 @@ class SkillRunner:
     def _match(self, index: int, bindings: dict[str, Any], entering: bool) -> list[dict[str, Any]]:
         names = tuple(sorted(bindings))
         plan = self._plan(index, entering, names)
+        meter = self.ctx.meter
+        label = self._labels.get(index)
+        if label is None:
+            clause = self.program.skills[index]
+            label = self._labels[index] = (clause.head, location(self.program.path, clause.span))
+        meter.label = label
+        meter.node()  # one search node: a clause tried with the goal's bindings (runtime/budget.py)
         self._solutions.clear()
         plan.run([bindings[n] for n in names])
         found = list(self._solutions)
