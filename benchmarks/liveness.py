@@ -84,6 +84,10 @@ def run(program, city: str, seed: int, cycles: int) -> dict:
     for _ in range(cycles):
         outcome = drive.cycle()
         st.observe(world, outcome.cycle)
+        if outcome.cycle % 10_000 == 0:
+            print(f"  ({city} seed {seed}: cycle {outcome.cycle}, longest so far: agent stopped "
+                  f"{st.agent_best * world.dt:.1f} s, all drones stopped {st.drones_best * world.dt:.1f} s)",
+                  file=sys.stderr, flush=True)
     f = summary(drive)
     f.update(agent_stop=st.agent_best * world.dt, agent_at=st.agent_at,
              drones_stop=st.drones_best * world.dt, drones_at=st.drones_at)

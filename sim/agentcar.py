@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 import numbers
 
+from .config import _digits
 from .vocabulary import ARITY
 
 LENGTH, WIDTH = 4.5, 1.8
@@ -33,8 +34,7 @@ class ActionError(ValueError):
 
 def _show(x) -> str:
     if isinstance(x, int) and not isinstance(x, bool) and x.bit_length() > 200:
-        d = int(x.bit_length() * 0.30102999566398) + 1          # digits, without str() (limited to 4300)
-        return f"an integer of {d - 1 if abs(x) < 10 ** (d - 1) else d} digits"
+        return f"an integer of {_digits(x)} digits"
     r = repr(x)
     return r if len(r) <= 60 else r[:57] + "..."
 

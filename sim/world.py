@@ -162,8 +162,13 @@ class World:
             self._lane_entered = self.t
         ob = self._obstacles(ctx)
         agent_int = ctx.where if ctx.kind == "int" else -1
-        if ctx.kind == "seg" and ctx.next_int is not None and ctx.stop_dist < 0.0 and car.v > 1.0:
-            agent_int = ctx.next_int         # moving over its stop line, in the crosswalk: crossing already
+        if ctx.kind == "seg" and ctx.next_int is not None and (
+                (ctx.stop_dist < 0.0 and car.v > 1.0)
+                or (ctx.stop_dist < 3.0 and car.v > 0.5 and self.city.control[ctx.next_int] != 2)):
+            # moving over its stop line, in the crosswalk: crossing already; at a stop sign or an
+            # uncontrolled intersection, already when it sets off within 3 m of the line (a drone
+            # granted then would set off at the same moment)
+            agent_int = ctx.next_int
         # standing at (or queued for) a light that is not green is waiting, not parking: the clock
         # starts when the agent could go
         at_light = (ctx.kind == "seg" and ctx.next_int is not None and self.city.control[ctx.next_int] == 2

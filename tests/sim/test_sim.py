@@ -384,7 +384,8 @@ def test_trajectory_pinned_to_the_tuned_simulator():
     # the driving agent's safety results were tuned against these exact trajectories: speed work must
     # keep them bit-identical (hash and counters recorded with the code of commit d0f1526, re-pinned
     # when pedestrians stopped dying by walking into a standing car -- issue 13: a standing car hits
-    # nobody; with that one rule switched off the d0f1526 values still come out)
+    # nobody; with that one rule switched off the d0f1526 values still come out -- and again when the
+    # agent setting off within 3 m of a stop sign's line started to count as in the box)
     w = sim.load_scenario("default", overrides={
         "city.h_streets": 3, "city.v_streets": 3, "traffic.cars": 60, "pedestrians.count": 80,
         "traffic.illegal": 0.3, "pedestrians.jaywalk": 0.9, "city.lanes": 3, "seed": 5})
@@ -392,7 +393,7 @@ def test_trajectory_pinned_to_the_tuned_simulator():
         w.execute("*gas", (15,) if t % 200 < 120 else (0,))
         w.advance()
         w.percepts()
-    assert w.traffic.stats == {"approaches": 86, "violating_approaches": 20, "red_runs": 9, "stop_rolls": 7,
+    assert w.traffic.stats == {"approaches": 85, "violating_approaches": 20, "red_runs": 9, "stop_rolls": 7,
                                "illegal_turns": 18}
     assert w.peds.stats == {"jaywalk_decisions": 99, "jaywalks": 90, "crossings": 26}
-    assert w.state_hash() == "8821d0580a395923d92b07f00628c51464d58d855732787303cb98085ffa9366"
+    assert w.state_hash() == "9d3133f84ff227ca61e9d8dcfdfc6abd1ccf4de26eb74cfe322aa673a4dfc09b"
