@@ -87,11 +87,12 @@ class Drive:
     """One agent driving in one simulated city."""
 
     def __init__(self, program: Program, world: "sim.World", *, record_world: bool = True,
-                 record_beliefs: bool = False) -> None:
+                 record_beliefs: bool = False, agent_options: dict | None = None) -> None:
         self.program = program
         self.world = world
         self._timed = _TimedWorld(world)
-        self.agent = Agent(program, self._timed, record_world=record_world, record_beliefs=record_beliefs)
+        self.agent = Agent(program, self._timed, record_world=record_world, record_beliefs=record_beliefs,
+                           **(agent_options or {}))
         self.cycles = 0
         self.seconds = 0.0
         self._last_priorities: dict[str, float] = {}

@@ -57,6 +57,14 @@ TIMINGS = ("cycles-per-second", "agent-seconds", "sim-seconds")  # kept out of t
               help="Override a scenario key, e.g. --set pedestrians.jaywalk=0.1 (repeatable).")
 @click.option("--cycles", type=click.IntRange(min=1, max=MAX_CYCLES), default=DEFAULT_CYCLES, show_default=True,
               help="How many cycles (0.1 s ticks) to run.")
+@click.option("--problem", "problem_texts", multiple=True, metavar="LITERALS",
+              help="A problem for the solver, e.g. '((on a b) (on b c))' (repeatable; solved in order, after the "
+                   "program's create-problems).")
+@click.option("--solve/--no-solve", default=None,
+              help="Means-ends problem solving on problems and impasses (default: on when there is a problem -- "
+                   "the program's, a --problem, or a --world's goals -- off otherwise).")
+@click.option("--format", "output_format", type=click.Choice(["text", "json"]), default="text", show_default=True,
+              help="json: no account; one JSON object at the end (solved, cycles, nodes, failures, actions, ...).")
 @click.option("--trace-json", "trace_path", type=click.Path(dir_okay=False), default=None,
               help="Write the JSON-lines trace to this file (`-` for stdout, which silences the account).")
 @click.option("--trace-beliefs", is_flag=True,
@@ -66,7 +74,7 @@ TIMINGS = ("cycles-per-second", "agent-seconds", "sim-seconds")  # kept out of t
 @click.option("-v", "--verbose", count=True,
               help="Every cycle's goals and actions (-vv: also the number of beliefs and each goal's skill path).")
 def run(program: str, scenario: str, world_spec: str | None, env_spec: str | None, state_path: str | None, seed: int | None, settings: tuple[str, ...],
-        cycles: int,
+        cycles: int, problem_texts: tuple[str, ...], solve: bool | None, output_format: str,
         trace_path: str | None, trace_beliefs: bool, force: bool, quiet: bool, verbose: int) -> None:
     """Run PROGRAM in the city simulator (or a classic --world) and narrate the run."""
     import sim
@@ -108,10 +116,25 @@ def run(program: str, scenario: str, world_spec: str | None, env_spec: str | Non
             click.echo(f"icarus run: scenario error: {error}", err=True)
             sys.exit(1)
 
+    from . import solving
+    problems = solving.read_problems(problem_texts)
+    if solve is None:
+        solve = solving.solve_default(loaded, problems, classic)
+    if solve and classic and not problems and not loaded.problems:
+        own = solving.world_problem(world)  # the world's goals are the problem (a generated one, a task)
+        if own:
+            problems = [own]
+    as_json = output_format == "json"
+    if as_json and trace_path == "-":
+        click.echo("icarus run: --format json and --trace-json - both want standard output", err=True)
+        sys.exit(2)
     trace_file = _open_trace(trace_path, force)
-    to_stdout = trace_path == "-"
+    to_stdout = trace_path == "-" or as_json
     out = _Narrator(quiet=quiet or to_stdout, verbose=verbose, every_action=classic)
-    session = driving.Drive(loaded, world, record_beliefs=trace_beliefs)
+    options = {"solve": solve, "problems": problems, "solver_options": {"seed": seed} if solve else None}
+    session = driving.Drive(loaded, world, record_beliefs=trace_beliefs, agent_options=options)
+    solver = session.agent.solver
+    executed: list = []
     writer = TraceWriter(trace_file) if trace_file is not None else None
     ended = 0  # the exit code: 0 done, 130 interrupted, 2 the trace could not be written
     try:
@@ -130,10 +153,13 @@ def run(program: str, scenario: str, world_spec: str | None, env_spec: str | Non
                 if writer is not None:
                     writer.cycle(outcome.record)
                 out.cycle(outcome, session)
+                executed.extend(outcome.record.get("actions", []))
                 bar.update(1)
-                if classic and world.finished():
+                if classic and world.finished() and (solver is None or not solver.active):
                     out.finished(world, outcome.cycle)
                     break
+                if solver is not None and solver.results and not solver.active and (not classic or not loaded.goals):
+                    break  # every problem is solved or given up, and no goal keeps the agent busy
     except icarus.RuntimeProblem as problem:
         click.echo(f"icarus run: {problem}", err=True)
         _finish_trace(writer, trace_file, driving.summary(session))
@@ -156,7 +182,14 @@ def run(program: str, scenario: str, world_spec: str | None, env_spec: str | Non
             ended = 2
     elif trace_file is not None:
         trace_file.close()
-    out.summary(figures, stream_err=to_stdout)
+    if as_json:
+        from ..runtime.trace import dumps
+        click.echo(dumps(solving.result(session.agent, executed, session.cycles, world if classic else None)))
+    else:
+        out.summary(figures, stream_err=to_stdout)
+        if solver is not None:
+            for line in solving.summary_lines(solver):
+                click.echo(line, err=to_stdout)
     if ended:
         sys.exit(ended)
 
@@ -279,6 +312,7 @@ class _Narrator:
         self.verbose = verbose
         self.every_action = every_action  # a classic world's actions all matter; the city's repeat
         self._last_actions: list[str] = []
+        self._last_stack: list = []  # the solver's problem stack, as last narrated
 
     def start(self, program: str, world, cycles: int) -> None:
         if self.quiet:
@@ -310,6 +344,10 @@ class _Narrator:
             lines.append(f"  ~ {name}: priority {_number(before)} -> {_number(after)}")
         for name in changes.retracted:
             lines.append(f"  - retracted {name}")
+        if record.get("solver"):
+            from .solving import narrate
+            more, self._last_stack = narrate(record["solver"], self._last_stack)
+            lines.extend(more)
         actions = [f"{_action_text(a)} for {_action_goal(a)}" if _action_goal(a) else _action_text(a)
                    for a in record.get("actions", [])]
         names = actions if self.every_action else [a.split(" ")[0] for a in actions]
