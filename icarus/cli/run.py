@@ -120,7 +120,7 @@ def run(program: str, scenario: str, world_spec: str | None, env_spec: str | Non
     problems = solving.read_problems(problem_texts)
     if solve is None:
         solve = solving.solve_default(loaded, problems, classic)
-    if solve and classic and not problems and not loaded.problems:
+    if solve and classic and not problems and not loaded.problems and not loaded.goals:
         own = solving.world_problem(world)  # the world's goals are the problem (a generated one, a task)
         if own:
             problems = [own]

@@ -2,8 +2,8 @@
 
 Contract: :func:`read_problems` turns each ``--problem '((on a b) (on b c))'`` into a list of IR
 conditions (a usage error, exit 2, names the first problem); :func:`solve_default` says whether
-solving is on when neither flag is given (on when there is a problem: the program's
-``create-problems``, a ``--problem``, or a classic world's own goals; off in the city);
+solving is on when neither flag is given (with a classic world, or when there is a problem: the
+program's ``create-problems`` or a ``--problem``; off in the city);
 :func:`world_problem` gives a classic world's goals as a problem; :func:`narrate` the lines the
 account prints for a cycle's solver step (the stack as it changes, what the step did);
 :func:`result` the one JSON object ``--format json`` prints at the end (docs/cli.md, docs/solving.md).
