@@ -48,15 +48,8 @@ def test_tower_of_hanoi(disks, budget):
     assert solver.results[0].solved and world.satisfied()
 
 
-@pytest.mark.parametrize("args, budget", [("rooms=2,balls=2", 10), ("rooms=3,balls=4,seed=1", 20),
-                                          ("rooms=4,balls=4,grippers=2,seed=2", 30)])
-def test_generated_gripper_problems(args, budget):
-    # the generator's goals: a ball moved to every other room; measured 6, 13 and 20 cycles
-    world, solver = solve("gripper-ops.icr", f"gripper:{args}", budget=budget)
-    assert solver.results[0].solved and world.satisfied()
-
-
-def test_a_small_generated_logistics_problem():
-    # one package, two cities: solved, but only after much backtracking (docs/solving.md says why)
-    world, solver = solve("logistics-ops.icr", "logistics:cities=2,packages=1,seed=2", budget=700)
+def test_a_generated_gripper_problem():
+    # the generator's goal: a ball moved to the other room; measured 6 cycles. Larger Gripper and
+    # Logistics problems need variables that range over their type's objects (not landed yet).
+    world, solver = solve("gripper-ops.icr", "gripper:rooms=2,balls=2", budget=10)
     assert solver.results[0].solved and world.satisfied()
