@@ -85,7 +85,7 @@ def check(files: tuple[str, ...], output_format: str | None, strict: bool | None
 
 def _vocabulary(env: str) -> Vocabulary | None:
     """The vocabulary ``--env`` names: a built-in environment's, or a user environment's own."""
-    from .userenv import EnvSpecError, is_env_spec, load_env, vocabulary_of
+    from ..userenv import EnvSpecError, is_env_spec, load_env, vocabulary_of
 
     if not is_env_spec(env):
         if env not in ENVIRONMENT_NAMES:

@@ -89,3 +89,15 @@ def load_or_exit(command: str, path: str, vocabulary: Vocabulary | None = None) 
         click.echo(f"icarus {command}: the program has errors; nothing was run", err=True)
         sys.exit(1)
     return result.program
+
+
+def user_world_or_exit(command: str, spec: str):
+    """``(UserWorld, vocabulary)`` for an ``--env`` spec, or print why not and exit 2."""
+    from ..userenv import EnvSpecError, UserWorld, load_env, vocabulary_of
+
+    try:
+        env = load_env(spec)
+        return UserWorld(env, spec), vocabulary_of(env, spec)
+    except EnvSpecError as error:
+        click.echo(f"icarus {command}: {error}", err=True)
+        sys.exit(2)

@@ -36,13 +36,13 @@ def _factories(program: str, scenario: str, seed: int | None, world: str | None 
 
     def load():
         if env_spec is not None:
-            from .userenv import load_env, vocabulary_of
+            from ..userenv import load_env, vocabulary_of
             return check_program(program, vocabulary_of(load_env(env_spec), env_spec))
         return check_program(program)
 
     def environment():
         if env_spec is not None:
-            from .userenv import load_env
+            from ..userenv import load_env
             return load_env(env_spec)
         if world is not None:
             from ..worlds import open_world
@@ -83,7 +83,7 @@ def repl(program: str, scenario: str | None, world: str | None, state_path: str 
         sys.exit(2)
     state = None
     if env_spec is not None:
-        from .userenv import user_world_or_exit
+        from .programs import user_world_or_exit
         if world is not None or state_path is not None or scenario is not None:
             click.echo("icarus repl: --env replaces the city and the worlds: it excludes --world, --state and --scenario",
                        err=True)

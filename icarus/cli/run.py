@@ -87,7 +87,7 @@ def run(program: str, scenario: str, world_spec: str | None, env_spec: str | Non
     if quiet and verbose:
         raise click.UsageError("-q/--quiet and -v/--verbose exclude each other")
     if env_spec is not None:
-        from .userenv import user_world_or_exit
+        from .programs import user_world_or_exit
         if world_spec is not None or state_path is not None or scenario != "default" or settings:
             click.echo("icarus run: --env replaces the city and the worlds: it excludes --world, --state, "
                        "--scenario and --set", err=True)

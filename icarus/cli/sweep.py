@@ -29,6 +29,9 @@ from .programs import load_or_exit, program_path
 @click.option("--world", "world_spec", default=None, metavar="NAME[:ARGS]",
               help="Instead of the city, a classic world (`icarus worlds`); --set then sweeps its ARGS "
                    "(e.g. --world tower-of-hanoi --set disks=3,4,5) and each seed is the world's seed.")
+@click.option("--env", "env_spec", default=None, metavar="MODULE:FACTORY[:ARGS]",
+              help="Instead of the city, your own environment (docs/api.md); --set then sweeps factory "
+                   "arguments, and each seed is its `seed` argument when it takes one.")
 @click.option("--seeds", "seeds_text", default="0:10", show_default=True, metavar="A:B|LIST",
               help="Seeds to run: A:B (A..B-1), N, or a comma-separated list of them.")
 @click.option("--set", "settings_text", multiple=True, metavar="KEY=V1,V2,...",
@@ -44,7 +47,7 @@ from .programs import load_or_exit, program_path
 @click.option("--resume", is_flag=True, help="Complete the sweep in OUT: skip the runs whose rows are there.")
 @click.option("--csv", "write_csv", is_flag=True, help="Also write OUT/runs.csv.")
 @click.option("--plot", "draw", is_flag=True, help="Also draw each metric against each swept key (PNG).")
-def sweep(program: str, scenario: str, world_spec: str | None, seeds_text: str, settings_text: tuple[str, ...], cycles: int, out_dir: str,
+def sweep(program: str, scenario: str, world_spec: str | None, env_spec: str | None, seeds_text: str, settings_text: tuple[str, ...], cycles: int, out_dir: str,
           engine: str, jobs: int | None, address: str | None, resume: bool, write_csv: bool, draw: bool) -> None:
     """Run PROGRAM over a grid of scenario settings and seeds; rows to OUT/runs.parquet."""
     import sim
@@ -54,21 +57,33 @@ def sweep(program: str, scenario: str, world_spec: str | None, seeds_text: str, 
     if address and engine != "ray":
         click.echo("icarus sweep: --address is for --engine ray", err=True)
         sys.exit(2)
+    if env_spec is not None and (world_spec is not None or scenario != "default"):
+        click.echo("icarus sweep: --env replaces the city and the worlds: it excludes --world and --scenario", err=True)
+        sys.exit(2)
     if world_spec is not None and scenario != "default":
         click.echo("icarus sweep: --world and --scenario exclude each other (a world replaces the city)", err=True)
         sys.exit(2)
+    from ..userenv import EnvSpecError
     from ..worlds import WorldError
 
-    load_or_exit("sweep", program)            # diagnostics once, before any worker starts
+    if env_spec is not None:
+        from .programs import user_world_or_exit
+        _, vocabulary = user_world_or_exit("sweep", env_spec)
+        load_or_exit("sweep", program, vocabulary)
+    else:
+        load_or_exit("sweep", program)            # diagnostics once, before any worker starts
     try:
         grid = ex.Grid(str(Path(program_path(program)).resolve()), scenario, [ex.parse_setting(s) for s in settings_text],
-                       ex.parse_seeds(seeds_text), cycles, world_spec)
+                       ex.parse_seeds(seeds_text), cycles, world_spec, env_spec)
         total = len(grid.runs())
     except (ex.GridError, sim.ScenarioError) as error:
         click.echo(f"icarus sweep: {error}", err=True)
         sys.exit(1)
     except WorldError as error:
         click.echo(f"icarus sweep: --world: {error}", err=True)
+        sys.exit(2)
+    except EnvSpecError as error:
+        click.echo(f"icarus sweep: {error}", err=True)
         sys.exit(2)
     progress = _Progress(total, sys.stderr.isatty())
     try:

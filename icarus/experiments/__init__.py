@@ -38,8 +38,8 @@ def sweep(grid: Grid, out_dir: str | Path, *, engine: str = "local", jobs: int |
           on_row: Callable[[dict, int, int], None] | None = None, flush_seconds: float = 5.0) -> SweepOutcome:
     specs = grid.runs()
     keys = [k for k, _ in grid.settings]
-    in_world = grid.world is not None
-    results = Results(out_dir, columns(keys, in_world), keys, resume=resume, flush_seconds=flush_seconds)
+    in_world, in_env = grid.world is not None, grid.env is not None
+    results = Results(out_dir, columns(keys, in_world, in_env), keys, resume=resume, flush_seconds=flush_seconds)
     try:
         todo = results.pending(specs)
         failed = 0
@@ -52,7 +52,7 @@ def sweep(grid: Grid, out_dir: str | Path, *, engine: str = "local", jobs: int |
     finally:
         results.close()
     rows = results.rows()
-    summary = summarise(rows, keys, metrics_of(in_world))
+    summary = summarise(rows, keys, metrics_of(in_world, in_env))
     target = Path(out_dir) / "summary.md"
     target.write_text(markdown(summary, keys), encoding="utf-8")
     files = [Path(out_dir) / "rows.jsonl", *files, target]
@@ -61,7 +61,7 @@ def sweep(grid: Grid, out_dir: str | Path, *, engine: str = "local", jobs: int |
     if plot and keys:
         from .plots import plot as draw
 
-        files += draw(rows, keys, metrics_of(in_world), out_dir)
+        files += draw(rows, keys, metrics_of(in_world, in_env), out_dir)
     return SweepOutcome(rows, summary, len(specs) - len(todo), len(todo), failed, files)
 
 

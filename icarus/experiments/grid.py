@@ -91,6 +91,7 @@ class RunSpec:
     program_hash: str
     scenario_hash: str
     world: bool = False      # a classic world (icarus.worlds): settings are its ARGS, the seed its seed
+    env: bool = False        # a user environment (--env module:factory): settings and seed are factory args
 
     @property
     def key(self) -> str:
@@ -111,6 +112,25 @@ class Grid:
     seeds: tuple[int, ...] = (0,)
     cycles: int = 1000
     world: str | None = None
+    env: str | None = None
+    """A user environment's ``module:factory[:ARGS]`` (icarus.userenv): the settings become further
+    keyword arguments of the factory, and the seed its ``seed`` argument when it takes one."""
+
+    def env_spec(self, combo, seed: int) -> str:
+        """The ``module:factory:ARGS`` of one run: the --env ARGS, the settings, and ``seed`` if taken."""
+        from ..userenv import parse_spec, takes_seed
+
+        module, factory, args = parse_spec(self.env)
+        for key, value in combo:
+            if key in args:
+                raise GridError(f"--set {key}: the --env spec {self.env!r} gives it already")
+            args[key] = value
+        if takes_seed(self.env):
+            args["seed"] = seed
+        elif len(self.seeds) > 1:
+            raise GridError(f"--env {self.env}: the factory takes no `seed` argument, so only one seed can run")
+        text = ",".join(f"{k}={json.dumps(v) if isinstance(v, str) else v}" for k, v in args.items())
+        return f"{module}:{factory}" + (f":{text}" if text else "")
 
     def combinations(self) -> list[tuple[tuple[str, Any], ...]]:
         keys = [k for k, _ in self.settings]
@@ -130,6 +150,11 @@ class Grid:
         return name + (":" + ",".join(f"{k}={v}" for k, v in args.items()) if args else "")
 
     def _scenario_hash(self, combo) -> str:
+        if self.env is not None:
+            from ..userenv import load_env
+
+            load_env(self.env_spec(combo, self.seeds[0] if self.seeds else 0))   # EnvSpecError names the problem
+            return _digest(self.env_spec(combo, 0).encode())
         if self.world is not None:
             from ..worlds import open_world
 
@@ -154,9 +179,12 @@ class Grid:
         out = []
         for combo in self.combinations():
             for seed in self.seeds:
-                where = self.world_spec(combo) if self.world is not None else self.scenario
+                if self.env is not None:
+                    where = self.env_spec(combo, seed)
+                else:
+                    where = self.world_spec(combo) if self.world is not None else self.scenario
                 out.append(RunSpec(len(out), self.program, where, combo, seed, self.cycles, phash,
-                                   hashes[combo], self.world is not None))
+                                   hashes[combo], self.world is not None, self.env is not None))
         return out
 
 

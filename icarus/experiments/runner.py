@@ -29,12 +29,17 @@ IDENTITY = ("seed", "cycles", "program-hash", "scenario-hash")
 _programs: dict[tuple[str, str], Any] = {}
 
 
-def metrics_of(world: bool) -> tuple[str, ...]:
-    return WORLD_METRICS if world else METRICS
+ENV_METRICS = ("finished", "cycles-run", "actions")
+"""A user environment's run: whether its ``finished()`` said so (False when it has none), the
+cycles run (a run stops once it is finished), the actions the agent sent."""
 
 
-def columns(setting_keys: list[str], world: bool = False) -> list[str]:
-    return [*HEAD, *setting_keys, *IDENTITY, *metrics_of(world), *TIMING_COLUMNS, "error"]
+def metrics_of(world: bool, env: bool = False) -> tuple[str, ...]:
+    return ENV_METRICS if env else WORLD_METRICS if world else METRICS
+
+
+def columns(setting_keys: list[str], world: bool = False, env: bool = False) -> list[str]:
+    return [*HEAD, *setting_keys, *IDENTITY, *metrics_of(world, env), *TIMING_COLUMNS, "error"]
 
 
 def _program(spec: RunSpec):
@@ -54,13 +59,17 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
     row.update(dict(spec.settings))
     row.update({"seed": spec.seed, "cycles": spec.cycles, "program-hash": spec.program_hash,
                 "scenario-hash": spec.scenario_hash})
-    names = metrics_of(spec.world)
+    names = metrics_of(spec.world, spec.env)
     row.update({m: None for m in names})
     row.update({t: None for t in TIMING_COLUMNS})
     row["error"] = None
     t0 = time.perf_counter()
     try:
-        if spec.world:
+        if spec.env:
+            from ..userenv import UserWorld, load_env
+
+            world = UserWorld(load_env(spec.scenario), spec.scenario)
+        elif spec.world:
             from ..worlds import open_world
 
             world = open_world(spec.scenario, seed=spec.seed)
@@ -71,10 +80,12 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
         for _ in range(spec.cycles):
             agent.step()
             ran += 1
-            if spec.world and world.finished():
+            if (spec.world or spec.env) and world.finished():
                 break
         metrics = world.metrics()
-        if spec.world:
+        if spec.env:
+            metrics = {"finished": world.finished(), "cycles-run": ran, "actions": world.actions_sent}
+        elif spec.world:
             metrics = {"goals-hold": bool(metrics.get("goals-hold", False)), "cycles-run": ran,
                        "actions": metrics.get("actions"), "refused": metrics.get("refused")}
         row.update({m: metrics[m] for m in names})

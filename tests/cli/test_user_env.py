@@ -11,7 +11,7 @@ import pytest
 from click.testing import CliRunner
 
 from icarus.cli import cli
-from icarus.cli.userenv import EnvSpecError, load_env, parse_spec
+from icarus.userenv import EnvSpecError, load_env, parse_spec
 
 HERE = Path(__file__).parent / "userenv"
 WORLD = str(HERE / "counter_world.py")
@@ -55,7 +55,7 @@ def test_check_uses_the_environments_vocabulary(tmp_path):
 
 
 @pytest.mark.parametrize("factory, message", [
-    ("nope", "has no 'nope'; it defines Counter, broken, lacking, make"),
+    ("nope", "has no 'nope'; it defines Counter, broken, lacking, make, seeded"),
     ("broken", "broken() raised RuntimeError: no counter today (limit 3)"),
     ("lacking", "lacks advance(); an environment needs percepts(), actions(), execute(name, args) and advance()"),
     ("make:limit", "argument 'limit' must be key=value"),
@@ -92,3 +92,19 @@ def test_repl_on_a_user_environment():
     # start 1, limit 2: cycle 1 perceives 1 (not done) and increments; the environment is then
     # finished, so :step stops after that cycle; (done c) is not believed in cycle 1's beliefs
     assert "nothing matches (done ?c)" in out.stdout
+
+
+def test_sweep_over_a_user_environment(tmp_path):
+    from icarus.experiments import Grid, GridError, parse_setting, sweep
+
+    # counting from 0 to the limit takes `limit` cycles, one *inc each
+    grid = Grid(PROGRAM, "default", [parse_setting("limit=2,5")], (0,), 20, env=f"{WORLD}:make")
+    rows = sweep(grid, tmp_path / "a", jobs=1).rows
+    assert [(r["limit"], r["finished"], r["cycles-run"], r["actions"]) for r in rows] == [(2, True, 2, 2), (5, True, 5, 5)]
+    # a factory that takes `seed` gets each seed: starting at seed % 2, limit 3 takes 3 or 2 cycles
+    grid = Grid(PROGRAM, "default", [], (0, 1), 20, env=f"{WORLD}:seeded:limit=3")
+    assert [r["cycles-run"] for r in sweep(grid, tmp_path / "b", jobs=2).rows] == [3, 2]
+    with pytest.raises(GridError, match="takes no `seed` argument"):
+        Grid(PROGRAM, "default", [], (0, 1), 20, env=f"{WORLD}:make").runs()
+    r = CliRunner().invoke(cli, ["sweep", PROGRAM, "--env", f"{WORLD}:broken", "--out", str(tmp_path / "c")])
+    assert r.exit_code == 2 and "raised RuntimeError" in r.output

@@ -54,3 +54,8 @@ class _NoAdvance:
 
 def lacking():
     return _NoAdvance()
+
+
+def seeded(limit: int = 3, seed: int = 0) -> Counter:
+    """A counter that starts at ``seed % 2``: what a sweep's seeds change."""
+    return Counter(limit, start=seed % 2)

@@ -1,6 +1,6 @@
 """``--env module:factory[:ARGS]``: your own environment for ``icarus run``, ``repl``, ``check`` and ``sweep``.
 
-Contract: :func:`load_env` imports ``module`` (a dotted module name on ``sys.path`` -- the current
+Contract (used by the commands' ``--env``, and by ``icarus sweep``'s runs): :func:`load_env` imports ``module`` (a dotted module name on ``sys.path`` -- the current
 directory included -- or a path to a ``.py`` file), calls ``factory(**ARGS)`` and checks that the
 object follows the environment protocol of docs/api.md (``percepts()``, ``actions()``,
 ``execute(name, args)``, ``advance()``). ARGS are ``key=value`` pairs separated by commas, each
@@ -13,7 +13,8 @@ else through, and reports the environment's own ``metrics()`` when it has them.
 :func:`vocabulary_of` is the environment's ``vocabulary()`` as the checker's `Vocabulary`, or None.
 
 Loading an environment runs the user's own Python code, named on the command line by the user;
-nothing in a *program* can do this (programs stay data).
+nothing in a *program* can do this (programs stay data). Nothing here prints or exits: the CLI
+tells the user (``icarus.cli.programs.user_world_or_exit``).
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from ..lang.analyze import Vocabulary
+from .lang.analyze import Vocabulary
 
 REQUIRED = ("percepts", "actions", "execute", "advance")
 
@@ -110,6 +111,21 @@ def load_env(spec: str) -> Any:
     return env
 
 
+def takes_seed(spec: str) -> bool:
+    """Whether the spec's factory accepts a ``seed`` keyword argument (how a sweep passes its seeds)."""
+    import inspect
+
+    module_name, factory_name, _ = parse_spec(spec)
+    factory = getattr(_import(module_name), factory_name, None)
+    if factory is None:
+        return False
+    try:
+        params = inspect.signature(factory).parameters.values()
+    except (TypeError, ValueError):
+        return False
+    return any(p.name == "seed" or p.kind is inspect.Parameter.VAR_KEYWORD for p in params)
+
+
 def _call_args(args: dict) -> str:
     return ", ".join(f"{k}={v!r}" for k, v in args.items())
 
@@ -183,14 +199,3 @@ class UserWorld:
     def problem_text(self) -> str:
         return ""
 
-
-def user_world_or_exit(command: str, spec: str) -> tuple[UserWorld, Vocabulary | None]:
-    """The :class:`UserWorld` for ``spec`` and its vocabulary, or print why not and exit 2."""
-    import click
-
-    try:
-        env = load_env(spec)
-        return UserWorld(env, spec), vocabulary_of(env, spec)
-    except EnvSpecError as error:
-        click.echo(f"icarus {command}: {error}", err=True)
-        sys.exit(2)
