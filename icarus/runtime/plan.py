@@ -117,6 +117,7 @@ class Plan:
                 self.pattern_slot[i] = len(slots)
                 slots[f"#p{len(self.pattern_slot) - 1}"] = len(slots)
         self.slots = slots
+        self._width = len(slots)
         # Axes: one fixed position per axis-producing condition, in canonical order.
         producers: list[tuple[tuple, Any]] = []
         for t in body.tests:
@@ -187,9 +188,11 @@ class Plan:
         caller knows no size class changed)."""
         if replan or self.entry is None:
             self.prepare()
-        env = [UNBOUND] * len(self.slots)
-        for name, value in zip(self.inputs, inputs):
-            env[self.slots[name]] = value
+        env = [UNBOUND] * self._width
+        if inputs:
+            slots = self.slots
+            for name, value in zip(self.inputs, inputs):
+                env[slots[name]] = value
         self.entry(env)
 
     def axis_values(self, pushed) -> list:
@@ -351,6 +354,25 @@ def _percept_step(op: Op, bound: set[str], slots, pslot: int, earlier: list[int]
             binds.append((attr, slots[value.name]))
             seen.add(value.name)
     percepts_of = ctx  # read .percepts at run time: it changes every cycle
+
+    if key_fn is None and not earlier and not raw_checks and name_const is _MISSING and not post_checks:
+        # The common scan: every percept of the type, binding fresh variables only (no checks).
+        def scan(env):
+            by_type = percepts_of.percepts.by_type.get(type_)
+            if not by_type:
+                return
+            for p in by_type:
+                attrs = p.attrs
+                try:
+                    for a, s in binds:
+                        env[s] = attrs[a]
+                except KeyError:  # the percept lacks an attribute the pattern names: no match
+                    continue
+                if name_bind is not None:
+                    env[name_bind] = p.name
+                env[pslot] = p
+                nxt(env)
+        return scan
 
     def candidates_for(env):
         index = percepts_of.percepts
