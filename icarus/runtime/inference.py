@@ -13,6 +13,7 @@ combiner that is not a t-norm cannot lift a degree round a cycle in the data (se
 
 from __future__ import annotations
 
+from operator import itemgetter
 from typing import NamedTuple
 
 from ..lang.deps import strata
@@ -141,12 +142,19 @@ class Inference:
             merge = plan.merge
             slots_only = all(is_slot for is_slot, _ in getters)
             indexes = tuple(x for _, x in getters)
+            # The head's arguments as a tuple in one C call where they are all slots.
+            if slots_only and len(indexes) > 1:
+                pick = itemgetter(*indexes)
+            elif slots_only and indexes:
+                only = indexes[0]
+                pick = lambda env: (env[only],)  # noqa: E731
+            elif slots_only:
+                pick = lambda env: ()  # noqa: E731
+            else:
+                pick = lambda env: tuple([env[x] if is_slot else x for is_slot, x in getters])  # noqa: E731
 
             def emit(env):
-                if slots_only:
-                    args = tuple([env[i] for i in indexes])
-                else:
-                    args = tuple([env[x] if is_slot else x for is_slot, x in getters])
+                args = pick(env)
                 if UNBOUND in args:
                     raise RuntimeProblem(f"concept `{clause.head}` has a head variable that no percept or "
                                          "positive relation binds", where)

@@ -182,6 +182,8 @@ class Plan:
             build = self._builds[sig] = self._build(sequence)
         self._sig = sig
         self.sequence_used, self.ops, self.entry, self.percept_slots, self.counts = build
+        if 0 in sig and not self.probe:
+            self.entry = _nothing  # a generator reads an empty source: no solution, nothing to run
 
     def run(self, inputs=(), replan: bool = True) -> None:
         """Enumerate the solutions; ``replan=False`` keeps the last build when there is one (the
@@ -268,6 +270,10 @@ def compile_plan(body: Body, inputs: tuple[str, ...], ctx: Context, finish: Call
     ``sequence`` fixes the generator order (indexes into :func:`sources`) instead of planning.
     """
     return Plan(body, inputs, ctx, finish, continuous, delta_at, probe, extra_vars, sequence)
+
+
+def _nothing(env) -> None:
+    """The entry of a build one of whose generators reads an empty source."""
 
 
 def _counted(step, counts, k):
