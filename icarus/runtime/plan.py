@@ -361,13 +361,22 @@ def _percept_step(op: Op, bound: set[str], slots, pslot: int, earlier: list[int]
             seen.add(value.name)
     percepts_of = ctx  # read .percepts at run time: it changes every cycle
 
-    if key_fn is None and not earlier and not raw_checks and name_const is _MISSING and not post_checks:
-        # The common scan: every percept of the type, binding fresh variables only (no checks).
+    if key_fn is None and not raw_checks and name_const is _MISSING and not post_checks:
+        # The common scan: every percept of the type, binding fresh variables only (no checks
+        # but that it is not a percept an earlier pattern of the clause matched).
         def scan(env):
             by_type = percepts_of.percepts.by_type.get(type_)
             if not by_type:
                 return
             for p in by_type:
+                if earlier:
+                    clash = False
+                    for s in earlier:
+                        if env[s] is p:
+                            clash = True
+                            break
+                    if clash:
+                        continue
                 attrs = p.attrs
                 try:
                     for a, s in binds:

@@ -77,8 +77,11 @@ _PLAIN_KEYS: dict[tuple, bool] = {}  # attribute-name tuples already known to be
 def observe(percepts) -> list[Observed]:
     """Canonicalise an environment's percepts (tuples or :class:`Percept`) in the order given."""
     out = []
+    append = out.append
     for i, p in enumerate(percepts):
-        if isinstance(p, Percept):
+        if type(p) is tuple and len(p) == 3:  # the common form, unpacked without a try
+            type_, name, attrs = p
+        elif isinstance(p, Percept):
             type_, name, attrs = p.type, p.name, p.attrs
         else:
             try:
@@ -100,7 +103,7 @@ def observe(percepts) -> list[Observed]:
             kind = type(v)
             if kind is not float and kind is not int:
                 values[k] = v.lower() if kind is str else canonical(v)
-        out.append(Observed(type_.lower(), canonical(name), values, raw, i))
+        append(Observed(type_.lower(), name.lower() if type(name) is str else canonical(name), values, raw, i))
     return out
 
 
