@@ -368,6 +368,10 @@ def _percept_step(op: Op, bound: set[str], slots, pslot: int, earlier: list[int]
             by_type = percepts_of.percepts.by_type.get(type_)
             if not by_type:
                 return
+            meter = ctx.meter
+            meter.candidates += len(by_type)
+            if meter.candidates > meter.next_check:
+                meter.check()
             for p in by_type:
                 if earlier:
                     clash = False
