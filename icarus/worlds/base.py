@@ -245,6 +245,24 @@ class World:
         return "(" + " ".join(format_literal(g) for g in self.goals) + ")" if self.goals else ""
 
 
+class OneHand:
+    """For worlds with one ``(hand H status S)`` percept whose status is ``empty`` or the block held."""
+
+    def hand_problem(self) -> str | None:
+        """Why the state has not exactly one hand, or None."""
+        hands = self.of_type("hand")
+        return None if len(hands) == 1 else f"{self.NAME} needs exactly one hand percept, not {len(hands)}"
+
+    @property
+    def hand(self) -> str:
+        return self.of_type("hand")[0]
+
+    @property
+    def held(self) -> str | None:
+        status = self.get(self.hand, "status")
+        return None if status == "empty" else status
+
+
 def format_literal(literal) -> str:
     literal = _literal(literal)
     if literal[0] == "not":

@@ -11,10 +11,10 @@ right, bottom to top. Goal predicates: ``(on x y)``, ``(ontable x)``, ``(clear x
 
 from __future__ import annotations
 
-from .base import NAME, OPT_NAME, INT, Refused, World
+from .base import OneHand, NAME, OPT_NAME, INT, Refused, World
 
 
-class SimpleBlocks(World):
+class SimpleBlocks(OneHand, World):
     """Blocks one unit high in towers, picked and stacked whole by one hand."""
 
     NAME = "blocks"
@@ -30,18 +30,10 @@ class SimpleBlocks(World):
         return cls(percepts + [("hand", "h1", {"status": "empty"})], goals, args)
 
     def check_state(self) -> str | None:
-        if len(self.of_type("hand")) != 1:
-            return f"{self.NAME} needs exactly one hand percept, not {len(self.of_type('hand'))}"
+        problem = self.hand_problem()
+        if problem:
+            return problem
         return None
-
-    @property
-    def hand(self) -> str:
-        return self.of_type("hand")[0]
-
-    @property
-    def held(self) -> str | None:
-        status = self.get(self.hand, "status")
-        return None if status == "empty" else status
 
     @property
     def towers(self) -> list[list[str]]:

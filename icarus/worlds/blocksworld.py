@@ -29,7 +29,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from .base import INT, NAME, NUMBER, Refused, World, WorldError
+from .base import OneHand, INT, NAME, NUMBER, Refused, World, WorldError
 
 BLOCK = {"xpos": NUMBER, "ypos": NUMBER, "width": NUMBER, "height": NUMBER}
 SIZE = 2  # blocks are 2 x 2, the table 2 high, as in BlockEnv
@@ -57,7 +57,7 @@ def tower_percepts(towers: list[list[str]]) -> list[tuple[str, str, dict]]:
     return out
 
 
-class BlocksWorld(World):
+class BlocksWorld(OneHand, World):
     """Blocks on a table, one hand, the ``free`` marker (BlockEnv.lisp)."""
 
     NAME = "blocksworld"
@@ -78,8 +78,9 @@ class BlocksWorld(World):
         return cls(percepts, goals, args)
 
     def check_state(self) -> str | None:
-        if len(self.of_type("hand")) != 1:
-            return f"{self.NAME} needs exactly one hand percept, not {len(self.of_type('hand'))}"
+        problem = self.hand_problem()
+        if problem:
+            return problem
         if not self.of_type("table"):
             return f"{self.NAME} needs a table percept"
         status = self.get(self.hand, "status")
@@ -88,15 +89,6 @@ class BlocksWorld(World):
         return None
 
     # ------------------------------------------------------------------ geometry
-
-    @property
-    def hand(self) -> str:
-        return self.of_type("hand")[0]
-
-    @property
-    def held(self) -> str | None:
-        status = self.get(self.hand, "status")
-        return None if status == "empty" else status
 
     def box(self, name: str) -> tuple:
         a = self.attrs(name)
