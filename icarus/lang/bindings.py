@@ -10,7 +10,7 @@ The binding rules (docs/language.md, "Variables"):
   Effects and ``:subskills`` calls may keep unbound variables (a called operator binds them,
   and they are passed back to the caller when it finishes).
 - goal: nothing is an error. Head variables the nominations leave unbound stay variables (an
-  existential goal, semantics §4).
+  existential goal, docs/language.md "Goals").
 - a variable occurring only inside ``(not ...)`` is existential, never unbound.
 - a pivot variable must occur in a top-level numeric comparison test (``= < <= > >=``).
 - a variable occurring once in a clause is probably a misspelling (W0403), unless its name starts

@@ -1,4 +1,4 @@
-"""The ICARUS cycle over any environment (semantics.md §6), and one-shot inference.
+"""The ICARUS cycle over any environment (docs/architecture.md, "The cycle"), and one-shot inference.
 
 Contract: ``Agent(program, environment, combiner=None, tolerance=None, record_beliefs=False,
 record_world=False, record_percepts=False, max_path_depth=None)``; ``step()`` runs one cycle and

@@ -1,4 +1,4 @@
-"""Continuous matching: the curves of graded tests and the degree combiners (semantics.md §3).
+"""Continuous matching: the curves of graded tests and the degree combiners (docs/language.md).
 
 Contract: ``curve(op, x, c, w)`` is the degree of the graded test ``(op x c)`` with the pivot value
 ``x``, the other side ``c`` and tolerance ``w``; ``COMBINERS[name](axes)`` combines a list of axis

@@ -1,6 +1,6 @@
 """Reactive goal management: nomination, priorities, retraction and the record of retracted goals.
 
-Contract (semantics.md §4): :class:`Nominator` compiles each long-term goal's conditions into a
+Contract (docs/language.md, "Goals"): :class:`Nominator` compiles each long-term goal's conditions into a
 plan; ``nominate(relations)`` returns this cycle's short-term goals, one per distinct instantiated
 literal (highest priority kept), in priority order (ties: the long-term goal's program order,
 then the bindings' order). A variable the conditions do not bind stays a variable (``"?x"``).

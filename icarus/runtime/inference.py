@@ -1,4 +1,5 @@
-"""Inference: bottom-up, stratified, to a fixpoint, with continuous matching (semantics.md §2-3).
+"""Inference: bottom-up, stratified, to a fixpoint, with continuous matching (docs/language.md,
+"What a program means"; docs/architecture.md, "The cycle").
 
 Contract: ``Inference(program, combiner=None, tolerance=None)`` compiles every concept clause
 into join plans once; ``run(observed)`` recomputes all beliefs from one cycle's percepts (a list
@@ -8,7 +9,7 @@ semi-naively: after a first round over full relations, each round joins one recu
 against only the facts that were new in the previous round. No belief supports itself: inside a
 recursive component a belief keeps the degree of the round in which it is first derived (the
 highest among that round's derivations); later rounds add beliefs but never raise one, so a
-combiner that is not a t-norm cannot lift a degree round a cycle in the data (semantics.md §3).
+combiner that is not a t-norm cannot lift a degree round a cycle in the data (docs/language.md, "Continuous matching").
 """
 
 from __future__ import annotations

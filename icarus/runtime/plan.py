@@ -12,7 +12,7 @@ the percept types and relations it reads, and rebuilt when one of those sizes mo
 size class (a factor of 8, :func:`~icarus.runtime.planner.size_class`); builds are cached by
 size classes, and each depends on the classes only.
 
-Degrees (semantics.md §3): graded tests, positive relations to continuous concepts and negations
+Degrees (docs/language.md, "Continuous matching"): graded tests, positive relations to continuous concepts and negations
 of continuous concepts each write one axis into a fixed position of ``plan.axes``, positions
 given by the sorted conditions, so the combined degree does not depend on the join order either.
 ``plan.axis_labels`` names the positions in the same order. ``plan.axis_groups`` says which

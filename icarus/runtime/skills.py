@@ -1,4 +1,4 @@
-"""Teleoreactive execution: finding, keeping and describing skill paths (semantics.md §5).
+"""Teleoreactive execution: finding, keeping and describing skill paths (docs/language.md, "Skills").
 
 Contract: :class:`SkillRunner` ``path_for(goal, previous, keep)`` returns an executable
 :class:`Path` for an unsatisfied goal, or None (an impasse). A path is a list of

@@ -1,6 +1,6 @@
 """Values as the runtime sees them, and how environment data is turned into them.
 
-Contract (docs/api.md, semantics.md §2): every value a pattern binds or a literal holds is
+Contract (docs/api.md; docs/architecture.md, "The cycle", step 1): every value a pattern binds or a literal holds is
 *canonical*: a symbol or environment string is a lower-case ``str``; ``nil`` (Python ``None`` or
 ``False``) is ``None``; ``t`` (Python ``True``) is the string ``"t"``, so that it never collides
 with the number 1 in a hash; numbers are ``int`` or ``float`` (numpy scalars are converted).

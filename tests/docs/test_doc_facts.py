@@ -98,20 +98,31 @@ def test_diagnostic_pages_show_their_case_file_and_what_check_reports(page: Path
                 assert line in headers, f"{page.name}: `icarus check` does not report {line}"
 
 
-# Named by a doc already on main, written by another part of the work under way (issue 13's
-# docs/reliability.md); drop a name from here once its file exists.
-PROMISED = {"docs/reliability.md"}
-
-
 def test_every_markdown_file_the_docs_name_exists() -> None:
     named = re.compile(r"\(([\w./-]+\.md)(?:#[\w-]*)?\)|`((?:docs/)?[\w/-]+\.md)`")
     for doc in DOCS:
         for m in named.finditer(doc.read_text(encoding="utf-8")):
             target = m[1] or m[2]
-            if re.search(r"\b[A-Z]{3,}\.md$", target) or target in PROMISED:   # a placeholder such as CODE.md
+            if re.search(r"\b[A-Z]{3,}\.md$", target):   # a placeholder such as CODE.md
                 continue
             candidates = [doc.parent / target, REPO / target, REPO / "docs" / target]
             assert any(c.is_file() for c in candidates), f"{doc.relative_to(REPO)} names {target}, which does not exist"
+
+
+CODE = [p for top in ("icarus", "sim", "tests", "benchmarks", "programs") for p in sorted((REPO / top).rglob("*"))
+        if p.suffix in (".py", ".icr", ".toml", ".js", ".html") and p != Path(__file__).resolve()]
+
+
+def test_docstrings_and_comments_cite_docs_that_exist() -> None:
+    # issue 14: code cited a `semantics.md` the repository does not have; the rules it cited are
+    # in docs/language.md and docs/architecture.md. Every docs/ page the code names must exist.
+    for path in CODE:
+        text = path.read_text(encoding="utf-8", errors="replace")
+        where = path.relative_to(REPO)
+        assert "semantics.md" not in text and "semantics §" not in text, f"{where} cites semantics.md"
+        for m in re.finditer(r"\bdocs/[\w/-]+\.md\b", text):
+            if not re.search(r"\b[A-Z]{3,}\.md$", m[0]):
+                assert (REPO / m[0]).is_file(), f"{where} names {m[0]}, which does not exist"
 
 
 def test_the_complete_example_of_the_language_achieves_its_goals() -> None:

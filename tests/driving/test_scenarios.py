@@ -3,7 +3,7 @@
 Each test runs the real CLI once (a few hundred cycles), reads the trace it wrote and asserts the
 story the issue asks for: which goals are nominated and retracted, at which priorities, which
 actions ran together, and what the world counted. The expected priorities are the paper's
-numbers (semantics.md §3): 10 for pedestrians, 5 for cars, 1 for cruising, 2 x 0.2 = 0.4 at
+numbers (docs/language.md, "Continuous matching"): 10 for pedestrians, 5 for cars, 1 for cruising, 2 x 0.2 = 0.4 at
 emergency level 8 and 2 x 0.7 = 1.4 at level 3.
 """
 

@@ -1,6 +1,6 @@
 """The Ambulance run end to end: `icarus run --trace-json --trace-beliefs`, then `icarus plot`.
 
-What the figure must show (the paper's §5.2, semantics.md §3): while the emergency level is 8,
+What the figure must show (the paper's §5.2, docs/language.md "Continuous matching"): while the emergency level is 8,
 (emergency me) has degree 0.8 and (okay-to-go me <first signal>) priority 2 x 0.2 = 0.4, below
 cruising's 1.
 """

@@ -1,4 +1,4 @@
-"""Continuous matching: curves, tolerance, combiners, thresholds, propagation (semantics.md §3).
+"""Continuous matching: curves, tolerance, combiners, thresholds, propagation (docs/language.md, "Continuous matching").
 
 Every expected value is computed by hand in the comment beside it.
 """

@@ -1,4 +1,4 @@
-"""Inference: matching rules, stratified negation, recursion, values (semantics.md §2-3)."""
+"""Inference: matching rules, stratified negation, recursion, values (docs/language.md, "What a program means")."""
 
 import pytest
 

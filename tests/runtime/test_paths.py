@@ -1,5 +1,5 @@
 """Skill paths: blocked paths and records re-enter with :start checked, deep paths without Python
-recursion, and waiting (`:actions ()`) versus impasse (semantics.md §5; issue 9 points 3-5)."""
+recursion, and waiting (`:actions ()`) versus impasse (docs/language.md, "Waiting is not an impasse"; issue 9 points 3-5)."""
 
 import sys
 

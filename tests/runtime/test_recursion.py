@@ -1,6 +1,6 @@
 """Semi-naive recursion agrees with a naive fixpoint written independently here, degrees included.
 
-No belief supports itself (semantics.md §3): inside a recursive component a belief keeps the
+No belief supports itself (docs/language.md, "Continuous matching"): inside a recursive component a belief keeps the
 degree of the round of the fixpoint in which it is first derived; later rounds never raise it.
 """
 
