@@ -33,7 +33,9 @@ from icarus.cli.solving import world_problem  # noqa: E402
 from icarus.runtime.query import parse_literal  # noqa: E402
 from icarus.worlds import open_world  # noqa: E402
 
-PROGRAMS = Path(__file__).resolve().parents[1] / "tests" / "solver" / "programs"
+ROOT = Path(__file__).resolve().parents[1]
+PROGRAMS = ROOT / "tests" / "solver" / "programs"
+CLASSIC = ROOT / "programs" / "classic" / "operators"
 
 
 def blocks_problem(n: int, seed: int):
@@ -57,16 +59,16 @@ def blocks_problem(n: int, seed: int):
 
 def rows(count: int):
     for n in (3, 4, 5):
-        yield "blocksworld", f"{n} blocks", "blocksworld-ops.icr", [blocks_problem(n, s) for s in range(count)], 200
+        yield "blocksworld", f"{n} blocks", PROGRAMS / "blocksworld-ops.icr", [blocks_problem(n, s) for s in range(count)], 200
     for n in (3, 4, 5):
         goals = [f"(on-peg disk{i} pegc)" for i in range(n, 0, -1)]
-        yield "tower-of-hanoi", f"{n} disks", "hanoi-ops.icr", [(f"tower-of-hanoi:disks={n}", goals)], 400
+        yield "tower-of-hanoi", f"{n} disks", PROGRAMS / "hanoi-ops.icr", [(f"tower-of-hanoi:disks={n}", goals)], 400
     for rooms, balls in ((2, 4), (3, 4), (4, 6)):
         specs = [(f"gripper:rooms={rooms},balls={balls},seed={s}", None) for s in range(count)]
-        yield "gripper", f"{rooms} rooms, {balls} balls", "gripper-ops.icr", specs, 200
+        yield "gripper", f"{rooms} rooms, {balls} balls", CLASSIC / "gripper.icr", specs, 200
     for cities, packages in ((2, 1), (2, 2)):
         specs = [(f"logistics:cities={cities},packages={packages},seed={s}", None) for s in range(count)]
-        yield "logistics", f"{cities} cities, {packages} packages", "logistics-ops.icr", specs, 800
+        yield "logistics", f"{cities} cities, {packages} packages", CLASSIC / "logistics.icr", specs, 800
 
 
 def solve(program, spec: str, goals, budget: int):
@@ -86,7 +88,7 @@ def main() -> None:
     count = 5 if args.quick else args.problems
     print(f"{'domain':16} {'size':22} {'solved':>8} {'cycles':>7} {'nodes':>6} {'failures':>8} {'s/problem':>9} {'budget':>6}")
     for domain, size, name, problems, budget in rows(count):
-        program = icarus.load(PROGRAMS / name)
+        program = icarus.load(name)
         solved, cycles, nodes, failures, seconds = 0, [], [], [], 0.0
         for spec, goals in problems:
             start = time.perf_counter()

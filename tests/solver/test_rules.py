@@ -61,6 +61,35 @@ def test_candidates_order_fewest_unmet_conditions_first():
     assert world.history == [("*set", ("c",)), ("*set", ("a",))]
 
 
+def test_a_variable_the_goal_leaves_free_takes_each_value_of_its_type_partial_match_first():
+    # (on c) needs some flag ?g on (its type: the flag of (on ?g)'s percept); the thing x is never tried
+    skills = """((on c) :percepts ((flag ?g)) :start ((on ?g)) :actions ((*set c)))
+                ((on a) :actions ((*set a)))"""
+    # b is on: the partial match's value first, then the other flags in order (c only as a loop)
+    agent, world = agent_for(skills, {"a": False, "b": True, "c": False}, ["(on c)"], things=["x"])
+    records = run(agent)
+    assert [c["unmet"] for c in steps(records)[0]["choice"]["candidates"]] == [[], ["(on a)"], ["(on c)"]]
+    assert world.history == [("*set", ("c",))]
+    # no flag is on: ?g ranges over the flags; (on a) is posed and achieved first, (on c) would loop
+    agent, world = agent_for(skills, {"a": False, "b": False, "c": False}, ["(on c)"], things=["x"])
+    records = run(agent)
+    assert agent.solver.results[0].solved and world.history == [("*set", ("a",)), ("*set", ("c",))]
+    assert steps(records)[0]["stack"][-1]["goals"] == ["(on a)"]
+
+
+def test_a_condition_naming_an_object_of_the_wrong_type_is_dropped():
+    # (on ?f)'s argument is a flag; readying the thing x would need (on x), which no skill can
+    # make hold: the candidate is dropped at once instead of being posed as a subproblem
+    extra = "(create-concepts ((ready ?x) :percepts ((thing ?x ready t))))"
+    skills = """((ready ?x) :start ((on ?x)) :actions ((*set ?x)))
+                ((on ?f) :percepts ((flag ?f)) :actions ((*set ?f)))"""
+    agent, world = agent_for(skills, {"a": False}, ["(ready x)"], things=["x"], extra=extra)
+    records = run(agent)
+    assert not agent.solver.results[0].solved and world.history == []
+    assert steps(records)[0]["choice"]["rejected"] == [
+        {"skill": "skill (ready x)", "focus": "(ready x)", "reason": "condition (on x) names an object of the wrong type"}]
+
+
 def test_concept_chaining_works_on_the_relations_of_a_defined_concept():
     extra = "(create-concepts ((both ?x ?y) :relations ((on ?x) (on ?y))))"
     agent, world = agent_for("((on ?f) :percepts ((flag ?f)) :actions ((*set ?f)))", {"a": False, "b": True},

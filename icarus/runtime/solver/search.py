@@ -81,6 +81,7 @@ class Solver:
         self._rel: dict = {}
         self._state: frozenset = frozenset()
         self._names: dict[str, list] = {}
+        self._type_of: dict = {}
         self._all_names: list = []
         self._log: list[str] = []
         self._considered: dict | None = None
@@ -332,11 +333,18 @@ class Solver:
             foci = [substitute(problem.goals[i], context) for i in unsat]
         satisfied = self._protected(problem, context)
         unsatisfied = list(foci)
-        for focus in foci:
-            for ground in self._instances(focus):
-                options = self._skill_options(ground, problem, unsatisfied, satisfied, considered)
-                options += self._concept_options(ground, considered)
-                for option in options:
+        grounds = [ground for focus in foci for ground in self._instances(focus)]
+        computed: dict[int, list[Option]] = {}
+        # two passes: first, for every focus in turn, the options whose variables keep the values the
+        # partial match gives them; only then those that give such a variable another value of its type
+        for alternative in (0, 1):
+            for n, ground in enumerate(grounds):
+                if n not in computed:
+                    computed[n] = (self._skill_options(ground, problem, unsatisfied, satisfied, considered)
+                                   + self._concept_options(ground, considered))
+                for option in computed[n]:
+                    if option.score[0] != alternative:
+                        continue
                     reason = None
                     if (self._state, text(ground), option.key) in problem.memory:
                         reason = "failed before in this problem" if option.method == "skill" else "tried before"
@@ -429,11 +437,26 @@ class Solver:
                 return True
         return False
 
+    def _mistyped(self, pattern: Pattern) -> bool:
+        """A positive goal naming an object whose percept type its concept's argument cannot have."""
+        if pattern[0]:
+            return False
+        for i, a in enumerate(pattern[2]):
+            if isinstance(a, Var) or a not in self._type_of:
+                continue
+            allowed = self.knowledge.types(pattern[1], i)
+            if allowed and not (allowed & self._type_of[a]):
+                return True
+        return False
+
     def _index_names(self, percepts: list) -> None:
         names: dict[str, set] = {}
+        type_of: dict = {}
         for type_, name, _attrs in percepts:
             if name is not None:
                 names.setdefault(type_, set()).add(name)
+                type_of.setdefault(name, set()).add(type_)
+        self._type_of = type_of
         self._names = {t: sorted(v, key=sort_key) for t, v in names.items()}
         self._all_names = sorted({n for v in names.values() for n in v}, key=sort_key)
 
@@ -446,8 +469,18 @@ class Solver:
             values.update(self._names.get(t, ()))
         return sorted(values, key=sort_key)
 
+    def _lookahead(self, unmet: list[Pattern], problem: Problem, satisfied: list[Pattern]) -> int:
+        """For a binding chosen among a type's values: the clobbers its unmet conditions would cost,
+        each by the first skill for it in candidate order (one level, no further look-ahead)."""
+        total = 0
+        for u in unmet:
+            options = self._skill_options(u, problem, [], satisfied, {"candidates": [], "rejected": []}, False)
+            if options:
+                total += options[0].score[2]
+        return total
+
     def _skill_options(self, focus: Pattern, problem: Problem, unsatisfied: list[Pattern],
-                       satisfied: list[Pattern], considered: dict) -> list[Option]:
+                       satisfied: list[Pattern], considered: dict, lookahead: bool = True) -> list[Option]:
         k = self.knowledge
         found: list[Option] = []
         for index, achieving in k.achievers.get((focus[0], focus[1]), ()):
@@ -463,20 +496,35 @@ class Solver:
                                                "reason": "an unchainable condition does not hold"})
                 continue
             partial, _ = match
-            missing = sorted(v for v in k.must_bind[index] if v not in partial)
-            domains = [self._domain(index, v) for v in missing]
-            taken = set(partial.values())
+            # variables the goal does not bind: every value of their type, the one the best partial
+            # match gives first; a variable no concept types takes the partial match's value
+            missing = sorted(v for v in k.must_bind[index] if v not in bindings)
+            domains = []
+            for v in missing:
+                if not k.var_types(index, v):
+                    domains.append([partial[v]] if v in partial else self._all_names)
+                elif v in partial:
+                    domains.append([partial[v], *(x for x in self._domain(index, v) if x != partial[v])])
+                else:
+                    domains.append(self._domain(index, v))
+            free = any(v not in partial for v in missing)
             for values in itertools.islice(itertools.product(*domains), MAX_EXPANSIONS):
-                if len(set(values)) < len(values) or taken.intersection(values):
-                    continue  # a variable nothing binds takes a value no other variable of the skill has
-                full = dict(partial)
+                full = dict(bindings)
                 full.update(zip(missing, values))
+                chosen = [v for v in missing if v not in partial or full[v] != partial[v]]
+                if any(list(full.values()).count(full[v]) > 1 for v in chosen):
+                    continue  # a value the partial match did not give differs from every other variable's
                 label = _label(label_base, k.head(index), full)
                 unmet_i = [j for j, c in enumerate(conds) if not holds(self._rel, c, full)]
                 bad = [j for j in unmet_i if j in required]
                 if bad:
                     considered["rejected"].append({"skill": label, "focus": text(focus), "reason":
                                                    f"unchainable condition {text(substitute(conds[bad[0]], full))} does not hold"})
+                    continue
+                wrong = next((substitute(conds[j], full) for j in unmet_i if self._mistyped(substitute(conds[j], full))), None)
+                if wrong is not None:
+                    considered["rejected"].append({"skill": label, "focus": text(focus), "reason":
+                                                   f"condition {text(wrong)} names an object of the wrong type"})
                     continue
                 effects = [substitute(e, full) for e in k.effects[index]]
                 if dialect_of(self.program.skills[index]) != "operator":
@@ -488,16 +536,19 @@ class Solver:
                 covered = sum(1 for g in unsatisfied if any(e[0] == g[0] and _matches(e, g) for e in effects))
                 clobbers = sum(1 for g in satisfied if any(e[0] != g[0] and _matches(e, g) for e in effects))
                 unmet = [substitute(conds[j], full) for j in unmet_i]
+                if free and lookahead:
+                    clobbers += self._lookahead(unmet, problem, satisfied)
                 held = [substitute(conds[j], full) for j in range(len(conds)) if j not in unmet_i]
                 key = (index, tuple(sorted(((n, v) for n, v in full.items() if n in k.must_bind[index]),
                                            key=sort_key)))
                 tie = self.rng.random() if self.rng is not None else 0.0
-                score = (-covered, clobbers, len(unmet), tie, index, sort_key(key[1]))
+                alt = int(any(full[v] != partial[v] for v in missing if v in partial))
+                score = (alt, -covered, clobbers, len(unmet), tie, index, sort_key(key[1]))
                 found.append(Option(focus, "skill", index, full, unmet, held, score, "all", key, label))
         found.sort(key=lambda o: o.score)
         for option in found[:12]:
-            considered["candidates"].append({"skill": option.label, "focus": text(focus), "covers": -option.score[0],
-                                             "clobbers": option.score[1], "unmet": [text(u) for u in option.unmet]})
+            considered["candidates"].append({"skill": option.label, "focus": text(focus), "covers": -option.score[1],
+                                             "clobbers": option.score[2], "unmet": [text(u) for u in option.unmet]})
         return found
 
     def _concept_options(self, focus: Pattern, considered: dict) -> list[Option]:
@@ -523,6 +574,11 @@ class Solver:
                 if not unsat:
                     continue
                 unmet = [substitute(rels[j], full) for j in unsat]
+                wrong = next((u for u in unmet if self._mistyped(u)), None)
+                if wrong is not None:
+                    considered["rejected"].append({"skill": label, "focus": text(focus), "reason":
+                                                   f"relation {text(wrong)} names an object of the wrong type"})
+                    continue
                 held = [substitute(rels[j], full) for j in range(len(rels)) if j not in unsat]
                 kind = "all"
             else:  # falsify the belief: undo any one relation of a derivation of it
@@ -533,7 +589,7 @@ class Solver:
                 unmet = []
                 for r in rels:
                     flipped = (not r[0], r[1], substitute(r, full)[2])
-                    if not k.unchainable(flipped[0], flipped[1]):
+                    if not k.unchainable(flipped[0], flipped[1]) and not self._mistyped(flipped):
                         unmet.append(flipped)
                 if not unmet:
                     considered["rejected"].append({"skill": label, "focus": text(focus),
