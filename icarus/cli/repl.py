@@ -1,4 +1,4 @@
-"""``icarus repl PROGRAM [--scenario NAME|FILE|none | --world NAME[:ARGS] [--state FILE]] [--seed N]``: an interactive session.
+"""``icarus repl PROGRAM [--scenario NAME|FILE|none | --world NAME[:ARGS] [--state FILE]] [--seed N] [--problem ...]``.
 
 The interpreter is :class:`icarus.inspect.session.Session`; this module only reads input and
 prints answers. With a terminal it uses prompt_toolkit (line editing, history in the user's data
@@ -6,7 +6,8 @@ directory, completion of commands and concept names, continuation while parenthe
 when input is piped it reads plain lines, joining them until each s-expression is closed, and
 prints only the answers, so sessions can be scripted. ``--world`` opens the session on one of the
 classic worlds instead of the city (:mod:`icarus.worlds`), ``--state`` starts it from a JSON
-state file. Exit code 0 at :quit or end of input, 1 when the scenario is invalid, 2 when the
+state file; ``--problem``, ``--solve/--no-solve`` and ``--set`` mean what they mean for ``icarus run``
+(the same solver options, so ``:stack`` shows the stack the run narrates). Exit code 0 at :quit or end of input, 1 when the scenario is invalid, 2 when the
 program file cannot be read or the options are wrong (including a ``--world`` spec or ``--state``
 file that cannot be read).
 """
@@ -31,7 +32,8 @@ def history_path() -> Path:
 
 
 def _factories(program: str, scenario: str, seed: int | None, world: str | None = None,
-               state: list | None = None, env_spec: str | None = None) -> Factories:
+               state: list | None = None, env_spec: str | None = None, problems: list | None = None,
+               solve: bool | None = None, overrides: dict | None = None) -> Factories:
     from .programs import check_program
 
     def load():
@@ -49,12 +51,14 @@ def _factories(program: str, scenario: str, seed: int | None, world: str | None 
             return open_world(world, state=state, seed=seed)
         if scenario.lower() == "none":
             return EmptyEnvironment()
-        import sim
-        return sim.load_scenario(scenario, **({} if seed is None else {"seed": seed}))
+        from ..drive import open_world
+        return open_world(scenario, seed, overrides)
 
     def agent(prog, env):
         from .. import Agent
-        return Agent(prog, env)
+        from .solving import agent_options
+        classic = world is not None or env_spec is not None
+        return Agent(prog, env, **agent_options(prog, env, list(problems or []), solve, classic, seed))
 
     return Factories(load, environment, agent)
 
@@ -73,14 +77,23 @@ def _factories(program: str, scenario: str, seed: int | None, world: str | None 
               help="Instead of the city, your own environment: factory(**ARGS) from module (docs/api.md).")
 @click.option("--seed", type=click.IntRange(min=0), default=None,
               help="Random seed (default: the scenario's, as for `icarus run`; also a generated world's, "
-                   "unless its ARGS give one).")
+                   "unless its ARGS give one, and the problem solver's).")
+@click.option("--set", "settings", multiple=True, metavar="KEY=VALUE",
+              help="Override a scenario key, e.g. --set pedestrians.jaywalk=0.1 (repeatable), as for `icarus run`.")
+@click.option("--problem", "problem_texts", multiple=True, metavar="LITERALS",
+              help="A problem for the solver, e.g. '((on a b) (on b c))' (repeatable; as for `icarus run`).")
+@click.option("--solve/--no-solve", default=None,
+              help="Means-ends problem solving on problems and impasses (default as for `icarus run`: on when "
+                   "there is a problem -- the program's, a --problem, or a --world's goals -- off otherwise).")
 def repl(program: str, scenario: str | None, world: str | None, state_path: str | None, env_spec: str | None,
-         seed: int | None) -> None:
+         seed: int | None, settings: tuple[str, ...], problem_texts: tuple[str, ...], solve: bool | None) -> None:
     """Explore a program interactively: query beliefs, step cycles, ask why (and why not)."""
     from .programs import not_found_hint, program_path
+    from .solving import read_problems
     if not Path(program_path(program)).is_file():
         click.echo(f"icarus repl: cannot read {program}: no such file{not_found_hint(program)}", err=True)
         sys.exit(2)
+    problems = read_problems(problem_texts, "repl")   # a malformed problem is a usage error (exit 2)
     state = None
     if env_spec is not None:
         from .programs import user_world_or_exit
@@ -97,14 +110,23 @@ def repl(program: str, scenario: str | None, world: str | None, state_path: str 
             sys.exit(2)
         _, state = open_or_exit("repl", world, state_path, seed)   # bad input is reported before the session opens
     scenario = scenario or "default"
+    overrides = None
+    if settings and (world is not None or env_spec is not None or scenario.lower() == "none"):
+        click.echo("icarus repl: --set overrides the city's scenario keys; a --world takes its ARGS instead", err=True)
+        sys.exit(2)
     if world is None and scenario.lower() != "none":
         import sim
         try:
-            sim.load_config(scenario)            # a bad scenario is reported before the session opens
+            overrides = dict(sim.config.parse_assignment(s) for s in settings)
+            if "seed" in overrides and seed is not None:
+                raise sim.ScenarioError("give the seed with --seed or --set seed=..., not both")
+            checked = {**overrides, **({} if seed is None else {"seed": seed})}
+            # a bad scenario or --set is reported before the session opens
+            sim.load_config(scenario, **{k.replace(".", "__"): v for k, v in checked.items()})
         except sim.ScenarioError as error:
             click.echo(f"icarus repl: scenario error: {error}", err=True)
             sys.exit(1)
-    session = Session(_factories(program, scenario, seed, world, state, env_spec))
+    session = Session(_factories(program, scenario, seed, world, state, env_spec, problems, solve, overrides))
     interactive = sys.stdin is not None and sys.stdin.isatty() and sys.stdout.isatty()
     if interactive:
         _interactive(session)

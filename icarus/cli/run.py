@@ -117,13 +117,7 @@ def run(program: str, scenario: str, world_spec: str | None, env_spec: str | Non
             sys.exit(1)
 
     from . import solving
-    problems = solving.read_problems(problem_texts)
-    if solve is None:
-        solve = solving.solve_default(loaded, problems, classic)
-    if solve and classic and not problems and not loaded.problems and not loaded.goals:
-        own = solving.world_problem(world)  # the world's goals are the problem (a generated one, a task)
-        if own:
-            problems = [own]
+    options = solving.agent_options(loaded, world, solving.read_problems(problem_texts), solve, classic, seed)
     as_json = output_format == "json"
     if as_json and trace_path == "-":
         click.echo("icarus run: --format json and --trace-json - both want standard output", err=True)
@@ -131,7 +125,6 @@ def run(program: str, scenario: str, world_spec: str | None, env_spec: str | Non
     trace_file = _open_trace(trace_path, force)
     to_stdout = trace_path == "-" or as_json
     out = _Narrator(quiet=quiet or to_stdout, verbose=verbose, every_action=classic)
-    options = {"solve": solve, "problems": problems, "solver_options": {"seed": seed} if solve else None}
     session = driving.Drive(loaded, world, record_beliefs=trace_beliefs, agent_options=options)
     solver = session.agent.solver
     executed: list = []

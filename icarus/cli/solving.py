@@ -4,7 +4,8 @@ Contract: :func:`read_problems` turns each ``--problem '((on a b) (on b c))'`` i
 conditions (a usage error, exit 2, names the first problem); :func:`solve_default` says whether
 solving is on when neither flag is given (with a classic world, or when there is a problem: the
 program's ``create-problems`` or a ``--problem``; off in the city);
-:func:`world_problem` gives a classic world's goals as a problem; :func:`narrate` the lines the
+:func:`world_problem` gives a classic world's goals as a problem; :func:`agent_options` the ``Agent``
+options of a run or a REPL session from those; :func:`narrate` the lines the
 account prints for a cycle's solver step (the stack as it changes, what the step did);
 :func:`result` the one JSON object ``--format json`` prints at the end (docs/cli.md, docs/solving.md).
 """
@@ -66,6 +67,19 @@ def world_problem(world) -> list | None:
 
 def solve_default(program, problems: list, classic: bool) -> bool:
     return bool(problems) or bool(getattr(program, "problems", ())) or classic
+
+
+def agent_options(program, world, problems: list, solve: bool | None, classic: bool, seed: int | None) -> dict:
+    """The solver's ``Agent`` options for a run (or a REPL session): solving on by
+    :func:`solve_default` unless ``solve`` says otherwise; with a classic world and no problem nor
+    goal of the program's, the world's own goals are the problem; ``seed`` breaks the solver's ties."""
+    if solve is None:
+        solve = solve_default(program, problems, classic)
+    if solve and classic and not problems and not program.problems and not program.goals:
+        own = world_problem(world)  # the world's goals are the problem (a generated one, a task)
+        if own:
+            problems = [own]
+    return {"solve": solve, "problems": problems, "solver_options": {"seed": seed} if solve else None}
 
 
 def narrate(step: dict | None, last_stack: list) -> tuple[list[str], list]:

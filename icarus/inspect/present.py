@@ -257,3 +257,110 @@ def _axis_text(axis: Mapping) -> str:
         text += (f": value {number(axis['value'])}, bound {number(axis['bound'])}, "
                  f"off by {number(axis.get('off_by'))} (tolerance {number(axis.get('tolerance'))})")
     return text
+
+
+# ---------------------------------------------------------------------------- the problem solver
+
+def _goals_of(problem: Mapping) -> str:
+    goals = " ".join(str(g) for g in problem.get("goals", ()))
+    return f"one of {goals}" if problem.get("kind") == "any" else f"({goals})"
+
+
+def bindings_text(bindings: Mapping | None) -> str:
+    """``?x = a, ?y = b`` (``no variables`` when there are none)."""
+    if not bindings:
+        return "no variables"
+    return ", ".join(f"{k} = {number(v)}" for k, v in bindings.items())
+
+
+def stack_text(step: Mapping | None, cycle: int, results: list[Mapping] = (), queued: list[list[str]] = (),
+               choices: Mapping[int, Mapping] | None = None) -> str:
+    """The solver's step of the last cycle (the ``solver`` entry of its trace record) as people read it:
+    the stack root first, each problem with its goals and, once it has chosen, its focus, the option
+    taken with its bindings and whether it is executing; then what the step did and the root's
+    counters. ``results``: the finished problems; ``queued``: problems waiting their turn;
+    ``choices``: the latest choice per problem id (to say how many candidates were rejected)."""
+    choices = choices or {}
+    lines: list[str] = []
+    stack = list((step or {}).get("stack", ()))
+    if not stack:
+        lines.append(f"cycle {cycle}: the problem stack is empty")
+    else:
+        lines.append(f"cycle {cycle}: problem stack, depth {len(stack)} (root first)")
+        for depth, problem in enumerate(stack):
+            lines.append(f"  [{problem.get('id', '?')}] {_goals_of(problem)}")
+            pad = "      "
+            if "skill" not in problem:
+                below = "" if depth == len(stack) - 1 else " (its subproblem is below)"
+                lines.append(pad + "no option chosen yet: the solver chooses its focus next step" + below)
+                continue
+            doing = "executing" if problem.get("executing") else (
+                "subproblem below: its unmet conditions" if depth < len(stack) - 1 else "chosen")
+            lines.append(f"{pad}focus {problem.get('focus')}: {problem['skill']}  ({doing})")
+            lines.append(f"{pad}bindings {bindings_text(problem.get('bindings'))}")
+            made = choices.get(problem.get("id"))
+            if made and made.get("rejected"):
+                count = len(made["rejected"])
+                lines.append(f"{pad}{count} candidate{'s' if count != 1 else ''} rejected at its last choice: "
+                             f":rejected {problem.get('id')} says why")
+    if step:
+        for event in step.get("events", ()):
+            lines.append(f"  this cycle: {event}")
+        if step.get("problem"):
+            lines.append(f"  root problem ({' '.join(step['problem'])}): {step.get('nodes', 0)} nodes, "
+                         f"{step.get('failures', 0)} failures, {step.get('backtracks', 0)} backtracks"
+                         + (f"; {step['outcome']}" if step.get("outcome") else ""))
+    elif not stack:
+        lines.append("  (the solver did not work this cycle)")
+    for r in results:
+        state = "solved" if r.get("solved") else f"not solved: {r.get('reason', '')}"
+        lines.append(f"  finished: ({' '.join(r.get('problem', ()))}) {state}, cycles {r.get('first-cycle')}-"
+                     f"{r.get('last-cycle')}, {r.get('nodes')} nodes, {r.get('failures')} failures")
+    for goals in queued:
+        lines.append(f"  queued: ({' '.join(goals)})")
+    return "\n".join(lines)
+
+
+def choice_text(choice: Mapping, cycle: int) -> str:
+    """One choice of the solver (the ``choice`` entry of a step): its focus, each candidate in the
+    order it was considered with what it covers, clobbers and leaves unmet, marked chosen, rejected
+    (with the reason) or ranked below the chosen one; then the options rejected before ranking."""
+    chosen = choice.get("chosen")
+    focus = choice.get("focus")
+    head = f"problem [{choice.get('problem')}] at cycle {cycle}"
+    if chosen:
+        head += f": focus {focus}, chose {chosen}"
+    else:
+        head += ": no option left (the problem failed)"
+    lines = [head]
+    rejected = list(choice.get("rejected", ()))
+    # a rejection of a listed candidate names its position (labels may repeat: two clauses, one head)
+    why = {r["candidate"]: r.get("reason") for r in rejected if isinstance(r.get("candidate"), int)}
+    picked = choice.get("candidate")
+    candidates = list(choice.get("candidates", ()))
+    if candidates:
+        lines.append("  candidates, best first:")
+    for n, c in enumerate(candidates):
+        parts = []
+        if "covers" in c:
+            parts.append(f"covers {c['covers']}, clobbers {c['clobbers']}")
+        unmet = c.get("unmet") or []
+        parts.append("unmet " + " ".join(unmet) if unmet else "no unmet condition")
+        if n == picked:
+            verdict = "chosen"
+        elif n in why:
+            verdict = f"rejected: {why[n]}"
+        elif picked is not None and n > picked:
+            verdict = "not tried: ranked below the chosen one"
+        else:
+            verdict = "not taken"
+        lines.append(f"    {c.get('skill')} for {c.get('focus')}  ({'; '.join(parts)})  -> {verdict}")
+    rest = [r for r in rejected if not isinstance(r.get("candidate"), int)]
+    if rest:
+        lines.append("  rejected before ranking:")
+        for r in rest:
+            what = r.get("skill") or "the problem"
+            lines.append(f"    {what}{' for ' + str(r['focus']) if r.get('focus') else ''}: {r.get('reason')}")
+    if not candidates and not rest:
+        lines.append("  no skill or concept clause can achieve its focus")
+    return "\n".join(lines)

@@ -23,7 +23,7 @@ from ..lang.source import Source
 from . import present
 
 COMMANDS = (":step", ":run", ":goals", ":beliefs", ":percepts", ":path", ":why", ":whynot",
-            ":trace", ":reload", ":help", ":quit")
+            ":stack", ":rejected", ":trace", ":reload", ":help", ":quit")
 RUN_LIMIT = 10_000  # :run without a count stops here at the latest (or at Ctrl-C)
 MAX_COUNT = 10 ** 9  # the most cycles one :step or :run may ask for (as `icarus run --cycles`)
 
@@ -38,6 +38,9 @@ HELP = """\
 :path               the skill paths chosen last cycle and their actions
 :why LITERAL        how a belief or goal was derived: clause, percepts, sub-beliefs, degrees
 :whynot LITERAL     which condition failed first, and by how much for a graded test
+:stack              the problem solver's stack this cycle: problems, focus, chosen option and its bindings
+:rejected [ID]      the last choice for problem ID (default: the latest): candidates in order, and why
+                    each one not chosen was rejected
 :trace on|off       print goals and actions after every cycle
 :reload             reload the program file and rebuild the agent and its environment
 :help               this text
@@ -109,12 +112,15 @@ class Session:
         self.done = False
         self.cycles_run = 0
         self.stop_requested = False
+        self.choices: dict[int, tuple[int, dict]] = {}  # problem id -> (cycle, the solver's last choice for it)
+        self.last_choice: int | None = None  # the problem of the latest choice
         self.greeting = self._build()
 
     # ------------------------------------------------------------------ building
     def _build(self) -> str:
         """Load the program and build environment and agent; return what to tell the user."""
         self.agent, self.cycles_run = None, 0
+        self.choices, self.last_choice = {}, None
         result = self.factories.load()
         shown = [render_text(d, result.source) for d in result.diagnostics]
         if not result.ok:
@@ -177,7 +183,8 @@ class Session:
                     ":goals": self._goals, ":beliefs": lambda: self._beliefs(rest),
                     ":percepts": lambda: self._percepts(rest), ":path": self._path,
                     ":paths": self._path, ":why": lambda: self._why(rest), ":whynot": lambda: self._whynot(rest),
-                    ":trace": lambda: self._trace(rest)}
+                    ":stack": self._stack, ":rejected": lambda: self._rejected(rest),
+                    ":why-not-chosen": lambda: self._rejected(rest), ":trace": lambda: self._trace(rest)}
         handler = handlers.get(name)
         if handler is None:
             from ..lang.diagnostics import did_you_mean
@@ -223,8 +230,7 @@ class Session:
         for done in range(1, RUN_LIMIT + 1):
             if self.stop_requested:
                 return f"stopped by Ctrl-C after {done - 1} cycles; now at cycle {self.cycle}"
-            self.agent.step()
-            self.cycles_run += 1
+            self._one_cycle()
             goals = [g.text for g in self.agent.goals if _tokens_match(wanted, _literal_tokens(g.text))]
             if goals:
                 return (f"cycle {self.cycle} (after {done} cycle{'s' if done != 1 else ''}): the goal "
@@ -236,6 +242,16 @@ class Session:
             if _finished(self.agent):
                 return f"the world is finished at cycle {self.cycle}, and nothing matches {literal.strip()}"
         return f"nothing matches {literal.strip()} after {RUN_LIMIT} cycles; now at cycle {self.cycle}"
+
+    def _one_cycle(self) -> None:
+        """Run one cycle, keeping what the commands that look back need (the solver's choices)."""
+        record = self.agent.step()
+        self.cycles_run += 1
+        step = getattr(record, "solver", None)
+        choice = step.get("choice") if isinstance(step, dict) else None
+        if isinstance(choice, dict) and choice.get("problem") is not None:
+            self.choices[choice["problem"]] = (self.cycle, choice)
+            self.last_choice = choice["problem"]
 
     def request_stop(self) -> None:
         """Ask a running :step/:run to stop after the cycle in progress (the CLI's Ctrl-C handler)."""
@@ -249,18 +265,27 @@ class Session:
         already = _finished(self.agent)
         if already and count is None:
             return "the world is already finished; :step [n] runs cycles anyway"
+        solver = getattr(self.agent, "solver", None)
+        solving = solver is not None and solver.active and not getattr(self.program, "goals", ())
+        if count is None and solver is not None and solver.results and not solver.active \
+                and not getattr(self.program, "goals", ()):
+            return "the problem solver is done and the program has no goals; :step [n] runs cycles anyway"
         try:
             while done < limit:
                 if self.stop_requested:
                     raise KeyboardInterrupt
-                self.agent.step()
-                self.cycles_run += 1
+                self._one_cycle()
                 done += 1
                 if self.tracing:
                     lines.append(self._cycle_line())
                 if not already and _finished(self.agent):
                     describe = getattr(getattr(self.agent, "environment", None), "describe", None)
                     lines.append(f"the world is finished: {describe()} (:step once more to perceive it)" if callable(describe) else "the scenario has ended")
+                    break
+                if solving and not solver.active:   # as `icarus run`: every problem solved or given up, no goal
+                    outcomes = "; ".join(f"({' '.join(r.goals)}) {'solved' if r.solved else 'not solved: ' + r.reason}"
+                                         for r in solver.results)
+                    lines.append(f"the problem solver is done: {outcomes} (:stack shows the last step)")
                     break
         except KeyboardInterrupt:
             lines.append(f"stopped by Ctrl-C after {done} cycle{'s' if done != 1 else ''}")
@@ -331,6 +356,38 @@ class Session:
         if record is None:
             return "no cycle run yet (:step)"
         return present.paths_text(record.paths, record.actions, getattr(self.program, "path", ""))
+
+    def _solver_or_why_not(self) -> tuple[Any, str]:
+        solver = getattr(self.agent, "solver", None)
+        if solver is None:
+            return None, ("the problem solver is off in this session: open it with --problem '(...)' or --solve "
+                          "(it is on by default with a --world or a program's create-problems)")
+        return solver, ""
+
+    def _stack(self) -> str:
+        solver, off = self._solver_or_why_not()
+        if solver is None:
+            return off
+        record = getattr(self.agent, "last_record", None)
+        step = getattr(record, "solver", None) if record is not None else None
+        return present.stack_text(step, self.cycle, [r.as_dict() for r in solver.results],
+                                  [[str(c) for c in goals] for goals, _ in solver.queue],
+                                  {k: v[1] for k, v in self.choices.items()})
+
+    def _rejected(self, rest: str) -> str:
+        solver, off = self._solver_or_why_not()
+        if solver is None:
+            return off
+        if rest and not (rest.isascii() and rest.isdigit()):
+            raise UsageError(f":rejected takes a problem's number as :stack shows it ([2]), got `{rest[:40]}`")
+        wanted = int(rest) if rest else self.last_choice
+        if wanted is None:
+            return "the solver has made no choice yet in this session (:step until :stack shows a problem)"
+        if wanted not in self.choices:
+            known = ", ".join(f"[{k}]" for k in sorted(self.choices)) or "none"
+            return f"no choice recorded for problem [{wanted}]; problems with a choice: {known}"
+        cycle, choice = self.choices[wanted]
+        return present.choice_text(choice, cycle)
 
     def _why(self, literal: str) -> str:
         if not literal:

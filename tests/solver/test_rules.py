@@ -136,7 +136,9 @@ def test_failure_memory_skips_a_skill_that_failed_in_this_state():
     assert result.solved and result.failures == 1
     assert world.history == [("*noop", ("a",)), ("*noop", ("a",)), ("*set", ("a",))]
     rejected = [r for s in steps(records) if "choice" in s for r in s["choice"]["rejected"]]
-    assert rejected == [{"skill": "skill (on a)", "focus": "(on a)", "reason": "failed before in this problem"}]
+    # the first candidate (position 0 among those listed) is the one that failed
+    assert rejected == [{"skill": "skill (on a)", "focus": "(on a)", "reason": "failed before in this problem",
+                         "candidate": 0}]
 
 
 def test_a_subproblem_repeating_an_ancestors_goals_is_a_loop():
@@ -223,7 +225,9 @@ def test_a_bindings_constraint_rejects_a_subproblem():
     assert agent.solver.results[0].solved
     assert world.history == [("*set", ("b",)), ("*set", ("c",))]
     rejected = steps(records)[0]["choice"]["rejected"]
-    assert rejected == [{"skill": "skill (on c)", "focus": "(on c)", "reason": "constraint not-things rejects its subproblem"}]
+    assert rejected == [{"skill": "skill (on c)", "focus": "(on c)", "reason": "constraint not-things rejects its subproblem",
+                         "candidate": 0}]
+    assert steps(records)[0]["choice"]["candidate"] == 1  # the second listed candidate is chosen
 
 
 def test_program_problems_are_posed_in_order():

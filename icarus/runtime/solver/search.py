@@ -85,6 +85,7 @@ class Solver:
         self._all_names: list = []
         self._log: list[str] = []
         self._considered: dict | None = None
+        self._shown: dict[int, int] = {}  # id of an option listed as a candidate -> its position there
 
     # ---------------------------------------------------------------- posing problems
 
@@ -321,6 +322,7 @@ class Solver:
     def _choose(self, problem: Problem) -> Option | None:
         considered = {"problem": problem.id, "focus": None, "candidates": [], "rejected": []}
         self._considered = considered
+        self._shown = {}
         if problem.kind == "any":
             foci = [g for g in problem.goals]
             context = {}
@@ -355,12 +357,24 @@ class Solver:
                         reason = f"constraint {violated} rejects its subproblem"
                         problem.memory.add((self._state, text(ground), option.key))
                     if reason is not None:
-                        considered["rejected"].append({"skill": option.label, "focus": text(ground), "reason": reason})
+                        considered["rejected"].append({"skill": option.label, "focus": text(ground), "reason": reason,
+                                                       **self._listed(option)})
                         continue
                     considered["focus"] = text(ground)
                     considered["chosen"] = option.label
+                    considered.update(self._listed(option))
                     return option
         return None
+
+    def _list(self, option: Option, considered: dict) -> None:
+        """Note where ``option`` is listed among this choice's candidates (labels may repeat)."""
+        if considered is self._considered:
+            self._shown[id(option)] = len(considered["candidates"])
+
+    def _listed(self, option: Option) -> dict:
+        """``{"candidate": n}``: the option's position among the candidates listed, when it is listed."""
+        n = self._shown.get(id(option))
+        return {} if n is None else {"candidate": n}
 
     def _instances(self, focus: Pattern) -> list[Pattern]:
         """A negated focus with variables stands for each belief it denies: one ground focus per belief."""
@@ -547,6 +561,7 @@ class Solver:
                 found.append(Option(focus, "skill", index, full, unmet, held, score, "all", key, label))
         found.sort(key=lambda o: o.score)
         for option in found[:12]:
+            self._list(option, considered)
             considered["candidates"].append({"skill": option.label, "focus": text(focus), "covers": -option.score[1],
                                              "clobbers": option.score[2], "unmet": [text(u) for u in option.unmet]})
         return found
@@ -599,6 +614,7 @@ class Solver:
                 kind = "any"
             key = ("concept", pred, ci, tuple(sorted(full.items(), key=sort_key)))
             out.append(Option(focus, "concept", ci, full, unmet, held, (0,), kind, key, label))
+            self._list(out[-1], considered)
             considered["candidates"].append({"skill": label, "focus": text(focus), "unmet": [text(u) for u in unmet],
                                              "kind": kind})
         return out
@@ -616,6 +632,7 @@ class Solver:
             if p.choice is not None:
                 entry["focus"] = text(p.choice.focus)
                 entry["skill"] = p.choice.label
+                entry["bindings"] = {n: p.choice.bindings[n] for n in sorted(p.choice.bindings)}
                 entry["executing"] = p.intention is not None
             stack.append(entry)
         result = self.current or (self.results[-1] if self.results else None)
