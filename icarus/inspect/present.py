@@ -173,7 +173,60 @@ def explanation_text(explanation: Any) -> str:
         lines.append(f"    conditions {conditions}")
         lines.append(f"    priority = base priority x degree of the conditions = {goal['computation']}"
                      + ("  (satisfied)" if goal.get("satisfied") else ""))
+        impasse = goal.get("impasse")
+        if impasse:
+            lines.append(f"  at an impasse (cycle {impasse.get('cycle')}): no skill clause gives it an executable path")
+            clauses = impasse.get("clauses") or []
+            if not clauses:
+                lines.append(f"    no skill clause has the head {goal['goal']}")
+            lines += _tried_lines(clauses, "    ")
+            if impasse.get("solver"):
+                lines.append(f"  {impasse['solver']}")
     return "\n".join(lines)
+
+
+FAILED_KIND = {"start": "start condition", "requires": "requires condition", "percept": "percept",
+               "test": "test", "head": "head", "conditions": "conditions"}
+
+
+def _tried_lines(clauses: list[Mapping], pad: str) -> list[str]:
+    """The skill clauses tried for a goal at an impasse (``explain``'s ``impasse``), nested by subgoal."""
+    lines = []
+    for c in clauses:
+        kind = "operator" if c.get("operator") else "skill clause"
+        failed = c.get("failed")
+        title = f"{pad}{kind} at {c.get('where', '?')}: {c.get('head', '')}"
+        if isinstance(failed, Mapping) and failed.get("kind") == "head":
+            lines.append(f"{title}: {failed.get('condition')}")
+            continue
+        lines.append(title)
+        inner = pad + "  "
+        if c.get("bindings"):
+            lines.append(f"{inner}bindings {bindings_text(c['bindings'])}")
+        if isinstance(failed, Mapping):
+            if failed.get("kind") == "conditions":
+                lines.append(f"{inner}{failed.get('condition')}")
+            else:
+                lines.append(f"{inner}first failed {FAILED_KIND.get(failed.get('kind'), 'condition')} "
+                             f"{failed.get('condition')}")
+        if c.get("executable"):
+            lines.append(f"{inner}its conditions hold now: it can start")
+        for attempt in c.get("tries", ()):
+            where = f"with {bindings_text(attempt['bindings'])}: " if attempt.get("bindings") else ""
+            if "subgoal" in attempt:
+                where += f"first unsatisfied subgoal {attempt['subgoal']}"
+            where = where.rstrip(": ") or "its conditions hold"
+            if attempt.get("outcome"):
+                lines.append(f"{inner}{where}: {attempt['outcome']}")
+                continue
+            lines.append(inner + where)
+            below = attempt.get("below")
+            if below is not None and not below:
+                lines.append(f"{inner}  no skill clause has the head {attempt.get('subgoal')}")
+            lines += _tried_lines(below or [], inner + "  ")
+        if c.get("more"):
+            lines.append(f"{inner}({c['more']} more binding{'s' if c['more'] != 1 else ''} not shown)")
+    return lines
 
 
 def _derivation_lines(d: Mapping) -> list[str]:

@@ -6,7 +6,8 @@ against the agent's last cycle. ``explain`` of a belief lists each deriving clau
 bindings, matched percepts, sub-beliefs, axes (label and degree; the graded tests on one pivot
 variable are one axis, their ``min``, with the tests as ``parts``), the combiner, the combined
 degree and the threshold; of a goal, the long-term goal that nominated it and its priority as
-``priority x degree``; a goal is found up to renaming its variables. ``why_not`` names, per
+``priority x degree``; a goal is found up to renaming its variables; a goal at an impasse last
+cycle also gets ``impasse``: each skill clause tried for it and what failed (:func:`skills_tried`). ``why_not`` names, per
 clause, the first condition that no candidate passed, with the values its variables had in the
 candidates that reached it (``saw``), or, when the best degree stayed at or below the threshold,
 each axis with its degree and, for a graded test, the value, the bound and how far apart they are.
@@ -20,6 +21,7 @@ from ..lang.ir import ConceptClause, Literal, Negation, Var, expr_vars
 from .degrees import MIRROR
 from .errors import location
 from .functions import UNBOUND, EvalFailure, compile_expr
+from .goals import is_satisfied
 from .inference import body_of
 from .plan import Body, compile_plan
 from .query import parse_literal
@@ -176,11 +178,136 @@ def _goal_explanation(agent, literal) -> dict | None:
     for goal in agent.goals:
         if (goal.negated, goal.literal[0], _renamed(goal.literal[1:])) == key:
             definition = agent.program.goals[goal.source]
+            impasse = _impasse(agent, goal)
             return {"goal": goal.text, "nominated_by": location(agent.program.path, definition.span),
+                    **({"impasse": impasse} if impasse is not None else {}),
                     "conditions": [str(c) for c in definition.nominate], "base_priority": definition.priority,
                     "degree": goal.degree, "priority": goal.priority, "satisfied": goal.satisfied,
                     "computation": f"{definition.priority} x {goal.degree:.6g} = {goal.priority:.6g}"}
     return None
+
+
+# ---------------------------------------------------------------------------- a goal at an impasse
+
+IMPASSE_DEPTH = 4  # levels of subgoals an impasse explanation follows
+IMPASSE_BINDINGS = 3  # bindings of one clause it follows (the rest are counted)
+
+
+def _bound_text(cond, bindings: dict[str, Any]) -> str:
+    """A condition printed with the variables ``bindings`` gives replaced (the others stay names)."""
+    negated = isinstance(cond, Negation)
+    literal = cond.literal if negated else cond
+    if not isinstance(literal, Literal):
+        return str(cond)
+    args = tuple(bindings.get(a.name, a.name) if isinstance(a, Var) else const_value(a) for a in literal.args)
+    return format_literal((literal.pred, *args), negated)
+
+
+def _first_failed(agent, clause, bindings: dict[str, Any]) -> dict:
+    """Which of a skill clause's percepts, ``:start`` or ``:requires`` conditions or tests no
+    candidate passed under ``bindings`` (a probed run of its entering plan, as ``why_not``)."""
+    body = Body(clause.percepts, (*clause.start, *clause.requires), clause.tests,
+                tolerance=agent.program.options.tolerance)
+    names = tuple(sorted(bindings))
+    plan = compile_plan(body, names, agent.inference.ctx, lambda _plan: (lambda env: None),
+                        agent.inference.is_continuous, probe=True)
+    plan.run([bindings[n] for n in names])
+    op = None
+    for k, candidate in enumerate(plan.ops):
+        if plan.counts[k] > 0 and plan.counts[k + 1] == 0:
+            op = candidate
+            break
+    if op is None:
+        return {"kind": "conditions", "condition": "no one binding satisfies all its conditions together"}
+    if op.joined_tests:  # a lookup keyed by equality tests found nothing: those tests failed
+        return {"kind": "test", "condition": " ".join(str(test) for test in op.joined_tests)}
+    node = op.node
+    kind = ("start" if node in clause.start else "requires" if node in clause.requires else
+            "percept" if op.kind == "percept" else "test")
+    return {"kind": kind, "condition": _bound_text(node, bindings) if kind in ("start", "requires") else str(node)}
+
+
+def skills_tried(agent, goal: tuple, depth: int = 0, on_path: frozenset = frozenset()) -> list[dict]:
+    """For a goal ``(negated, literal)`` with no executable path: each skill clause the path search
+    tries for it (program order) and what stopped it -- its head does not match, a percept, test,
+    ``:start`` or ``:requires`` condition nothing passed (``failed``), every subgoal already holds,
+    its first unsatisfied subgoal is already on the path, or that subgoal's own clauses (``below``,
+    followed :data:`IMPASSE_DEPTH` levels deep; ``[]``: no clause has its head). Operators (v3.1
+    dialect) whose effects achieve the goal are listed with the condition that keeps them from
+    starting."""
+    skills, program = agent.skills, agent.program
+    relations = agent.relations
+    on_path = on_path | {goal}
+    negated, literal = goal
+    tried: list[dict] = []
+    for index in skills.by_head.get((negated, literal[0]), ()):
+        clause = program.skills[index]
+        entry: dict[str, Any] = {"clause": index, "where": location(program.path, clause.span), "head": str(clause.head)}
+        tried.append(entry)
+        head = skills._unify_head(clause, goal)
+        if head is None:
+            entry["failed"] = {"kind": "head", "condition": f"its head does not match {format_literal(literal, negated)}"}
+            continue
+        solutions = skills.match(index, head, entering=True)
+        if not solutions:
+            entry["bindings"] = {k: format_term(v) for k, v in sorted(head.items())}
+            entry["failed"] = _first_failed(agent, clause, head)
+            continue
+        if clause.is_primitive:
+            entry["executable"] = True
+            continue
+        entry["tries"] = []
+        for bindings in solutions[:IMPASSE_BINDINGS]:
+            attempt: dict[str, Any] = {"bindings": {k: format_term(v) for k, v in sorted(bindings.items())}}
+            entry["tries"].append(attempt)
+            subgoal = None
+            for sub in clause.subgoals:
+                lit = _lit_of(sub)
+                args = tuple(bindings.get(a.name, a.name) if isinstance(a, Var) else const_value(a) for a in lit.args)
+                if not is_satisfied(relations, lit.pred, args, isinstance(sub, Negation)):
+                    subgoal = (isinstance(sub, Negation), (lit.pred, *args))
+                    break
+            if subgoal is None:
+                attempt["outcome"] = "every subgoal holds: nothing to do, so no path through it"
+                continue
+            attempt["subgoal"] = format_literal(subgoal[1], subgoal[0])
+            if subgoal in on_path:
+                attempt["outcome"] = "this subgoal is already on the path (a path never holds a goal twice)"
+            elif depth + 1 >= IMPASSE_DEPTH:
+                attempt["outcome"] = f"not followed further (deeper than {IMPASSE_DEPTH} levels)"
+            else:
+                attempt["below"] = skills_tried(agent, subgoal, depth + 1, on_path)
+        entry["more"] = max(0, len(solutions) - IMPASSE_BINDINGS)
+    operators = getattr(agent, "operators", None)
+    for index, bindings in (operators.achievers(goal) if operators is not None and operators.by_effect else ()):
+        clause = program.skills[index]
+        entry = {"clause": index, "where": location(program.path, clause.span), "head": str(clause.head),
+                 "operator": True, "bindings": {k: format_term(v) for k, v in sorted(bindings.items())}}
+        tried.append(entry)
+        if operators.applicable(index, bindings):
+            entry["executable"] = True
+        else:
+            entry["failed"] = _first_failed(agent, clause, bindings)
+    return tried
+
+
+def _lit_of(cond):
+    return cond.literal if isinstance(cond, Negation) else cond
+
+
+def _impasse(agent, goal) -> dict | None:
+    """For a goal at an impasse last cycle: the skill clauses tried and what failed, and whether
+    the problem solver is working on it."""
+    record = getattr(agent, "last_record", None)
+    if goal.satisfied or record is None or goal.text not in record.impasses:
+        return None
+    out: dict[str, Any] = {"cycle": record.cycle, "clauses": skills_tried(agent, goal.key)}
+    solver = getattr(agent, "solver", None)
+    if solver is not None and solver.current is not None and solver.current.source == f"goal {goal.text}":
+        out["solver"] = "the problem solver is working on it (:stack shows how)"
+    elif solver is None:
+        out["solver"] = "the problem solver is off (--solve would pose it as a problem)"
+    return out
 
 
 def why_not(agent, text: str) -> dict:

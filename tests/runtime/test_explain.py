@@ -78,3 +78,71 @@ def test_explain_and_why_not_show_a_range_as_one_axis_of_its_pivot():
     assert parts[1]["value"] == 11.5 and parts[1]["bound"] == 5 and parts[1]["off_by"] == pytest.approx(6.5)
     from icarus.inspect.present import why_not_text
     assert "off by 6.5" in why_not_text(cruising.why_not("(at-turning-speed me)"))
+
+
+# A goal at an impasse (issue 14): which skill clauses were tried for it and what failed for each.
+IMPASSE = """
+(create-concepts
+  ((on ?f) :percepts ((flag ?f on t)))
+  ((lit ?f) :percepts ((flag ?f lamp t)))
+  ((thing ?t) :percepts ((thing ?t))))
+(create-skills
+  ((on ?f) :percepts ((flag ?f)) :start ((thing ?f)) :actions ((*set ?f)))
+  ((on c) :subgoals ((on a) (on b)))
+  ((on a) :requires ((on d)) :actions ((*set a)))
+  ((on a) :subgoals ((lit a)))
+  ((on a) :subgoals ((on c)))
+  ((on d) :percepts ((flag d lamp ?l)) :tests ((equal ?l t)) :actions ((*set d))))
+(create-goals ((on c) :priority 2) ((on d) :priority 1))"""
+FLAGS = [("flag", f, {"on": None, "lamp": None}) for f in "abcd"] + [("thing", "x", {})]
+
+
+def test_a_goal_at_an_impasse_lists_each_clause_tried_and_what_failed():
+    from icarus.inspect.present import explanation_text
+    agent = icarus.Agent(icarus.loads(IMPASSE, "impasse.icr"), ScriptedEnv(lambda c: FLAGS, {"*set": ("hand",)}))
+    agent.step()
+    assert agent.last_record.impasses == ["(on c)", "(on d)"]
+    lines = explanation_text(agent.explain("(on c)")).splitlines()
+    # worked by hand: clause 1 (line 7) needs c to be a thing; clause 2 (line 8) works on its first
+    # unsatisfied subgoal (on a), for which clause 1 needs a thing, clause 3 needs (on d) every
+    # cycle, clause 4's subgoal (lit a) has no skill, and clause 5's subgoal (on c) is the goal itself
+    assert lines[4:] == [
+        "  at an impasse (cycle 1): no skill clause gives it an executable path",
+        "    skill clause at impasse.icr:7:3: (on ?f)",
+        "      bindings ?f = c",
+        "      first failed start condition (thing c)",
+        "    skill clause at impasse.icr:8:3: (on c)",
+        "      first unsatisfied subgoal (on a)",
+        "        skill clause at impasse.icr:7:3: (on ?f)",
+        "          bindings ?f = a",
+        "          first failed start condition (thing a)",
+        "        skill clause at impasse.icr:8:3: (on c): its head does not match (on a)",
+        "        skill clause at impasse.icr:9:3: (on a)",
+        "          first failed requires condition (on d)",
+        "        skill clause at impasse.icr:10:3: (on a)",
+        "          first unsatisfied subgoal (lit a)",
+        "            no skill clause has the head (lit a)",
+        "        skill clause at impasse.icr:11:3: (on a)",
+        "          first unsatisfied subgoal (on c): this subgoal is already on the path (a path never holds a goal twice)",
+        "        skill clause at impasse.icr:12:3: (on d): its head does not match (on a)",
+        "    skill clause at impasse.icr:9:3: (on a): its head does not match (on c)",
+        "    skill clause at impasse.icr:10:3: (on a): its head does not match (on c)",
+        "    skill clause at impasse.icr:11:3: (on a): its head does not match (on c)",
+        "    skill clause at impasse.icr:12:3: (on d): its head does not match (on c)",
+        "  the problem solver is off (--solve would pose it as a problem)",
+    ]
+    # (on d): clause 1 needs a thing; clause 6 matches its percept but its lamp is nil: the test fails
+    tried = agent.explain("(on d)")["goal"]["impasse"]["clauses"]
+    assert [c.get("failed") for c in tried if "failed" in c and c["failed"]["kind"] != "head"] == [
+        {"kind": "start", "condition": "(thing d)"}, {"kind": "test", "condition": "(equal ?l t)"}]
+
+
+def test_a_goal_with_a_path_or_the_solver_on_it_says_so():
+    lit = [("flag", f, {"on": None, "lamp": "t" if f == "d" else None}) for f in "abcd"] + [("thing", "x", {})]
+    agent = icarus.Agent(icarus.loads(IMPASSE, "impasse.icr"), ScriptedEnv(lambda c: lit, {"*set": ("hand",)}),
+                         solve=True)
+    agent.step()
+    assert agent.last_record.impasses == ["(on c)"]                       # (on d) has its path now
+    assert "impasse" not in agent.explain("(on d)")["goal"]
+    # the solver took the first impasse as its problem
+    assert agent.explain("(on c)")["goal"]["impasse"]["solver"] == "the problem solver is working on it (:stack shows how)"
