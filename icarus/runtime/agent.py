@@ -80,7 +80,7 @@ class Agent:
                  tolerance: float | None = None, record_beliefs: bool = False, record_world: bool = False,
                  record_percepts: bool = False, solve: bool = False, problems: Iterable = (),
                  solver_options: dict | None = None, max_path_depth: int | None = None,
-                 budgets: Budgets | None = None) -> None:
+                 budgets: Budgets | None = None, learn: bool = False, learned: Iterable = ()) -> None:
         missing = [m for m in REQUIRED if not callable(getattr(environment, m, None))]
         if missing:
             raise TypeError("an environment needs the methods percepts(), actions(), execute(name, args) and "
@@ -110,12 +110,23 @@ class Agent:
         self.phase_seconds = {"perception": 0.0, "inference": 0.0, "goals": 0.0, "skills": 0.0, "recording": 0.0}
         self.solver = None
         self._posed: set[tuple] = set()  # goals at an impasse already given to the solver
+        self.learner = None
+        if learn:  # learning composes clauses from the solver's solutions: it needs the solver
+            from .learning import Learner
+            self.learner = Learner(program)
+            solve = True
+        self._solutions_seen = 0
+        self._failures_seen = 0
         if solve:
             from .solver import Solver
             self.solver = Solver(program, self.skills, operators=getattr(self, "operators", None),
                                  **(solver_options or {}))
             for problem in (*getattr(program, "problems", ()), *problems):
                 self.solver.pose(getattr(problem, "goals", problem))
+        if self.learner is not None:
+            self.learner.preload(learned, self._add_skill)
+            if self.learner.learned:
+                self._skills_changed()
 
     # ---------------------------------------------------------------- the cycle
 
@@ -195,6 +206,7 @@ class Agent:
             origins += [self._origin(k) for k in self.intentions if k[0] == "problem"] * (len(actions) - len(origins))
         if self.solver is not None:
             solver_step = self._solve(goals, impasse_keys, resources, used, actions)
+        learning = self._learn() if self.learner is not None else None
         origins += [None] * (len(actions) - len(origins))
         for act, path in zip(actions, origins):
             try:
@@ -207,6 +219,8 @@ class Agent:
         t5 = perf_counter()
         record = CycleRecord(cycle, [g.as_dict() for g in listed], actions, paths, impasses, self._events(), waiting)
         record.solver = solver_step
+        if learning:
+            record.learning = learning
         if events:
             record.intentions = events
         if self.record_beliefs:
@@ -264,6 +278,46 @@ class Agent:
         for name, args in chosen:
             actions.append({"action": name, "args": list(args), "goal": f"solver: {focus}" if focus else "solver"})
         return step
+
+    # ---------------------------------------------------------------- learning
+
+    def _learn(self) -> list[dict]:
+        """Compose clauses from the solutions the solver recorded this cycle and add them to skill
+        memory at once; count failed executions through skill memory against the learned clauses
+        they used (docs/learning.md). Returns this cycle's learning events for the trace."""
+        solver, learner = self.solver, self.learner
+        events: list[dict] = []
+        new = solver.solutions[self._solutions_seen:]
+        self._solutions_seen = len(solver.solutions)
+        if new:
+            root = solver.current or (solver.results[-1] if solver.results else None)
+            objects: dict = {}
+            for type_, name, _attrs in sorted(self.percepts, key=lambda p: sort_key((p[0], p[1]))):
+                if name is not None:
+                    objects.setdefault(name, type_)
+            _, more = learner.learn(new, self.cycle, root.goals if root else [], objects,
+                                    lambda: self.skills.program, self._add_skill)
+            events += more
+        failures = solver.known_failures[self._failures_seen:]
+        self._failures_seen = len(solver.known_failures)
+        for failure in failures:
+            events += learner.failed(failure["clauses"], self.cycle, failure["reason"], self._drop_skill)
+        return events
+
+    def _skills_changed(self) -> None:
+        self.program = self.skills.program
+        self.operators.program = self.program
+        self.solver.update_program(self.program, frozenset(self.learner.by_index))
+
+    def _add_skill(self, clause) -> int:
+        index = self.skills.add(clause)
+        self.learner.by_index[index] = None  # placeholder until the learner records it
+        self._skills_changed()
+        return index
+
+    def _drop_skill(self, index: int) -> None:
+        self.skills.drop(index)
+        self._skills_changed()
 
     # ---------------------------------------------------------------- operators
 

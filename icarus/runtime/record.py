@@ -27,6 +27,7 @@ class CycleRecord:
     world: Any = None
     solver: dict | None = None  # the problem solver's step this cycle (docs/solving.md), when it took one
     intentions: list[dict] | None = None  # operator intentions started, done or failed this cycle
+    learning: list[dict] | None = None  # clauses learned, not learned, failed or dropped this cycle (docs/learning.md)
 
     def as_dict(self) -> dict:
         out: dict[str, Any] = {"type": "cycle", "cycle": self.cycle, "goals": self.goals, "actions": self.actions,
@@ -40,6 +41,8 @@ class CycleRecord:
             out["solver"] = self.solver
         if self.intentions is not None:
             out["intentions"] = self.intentions
+        if self.learning is not None:
+            out["learning"] = self.learning
         if self.world is not None:
             out["world"] = self.world
         return out

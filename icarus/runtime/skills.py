@@ -72,6 +72,24 @@ class SkillRunner:
         self._solutions: list = []
         self._actions: dict[tuple, list] = {}  # compiled action arguments by (action, bound names)
 
+    # ---------------------------------------------------------------- skill memory
+
+    def add(self, clause: SkillClause) -> int:
+        """Add a teleoreactive clause to skill memory (after the program's clauses of its head):
+        ``self.program`` becomes the program with ``clause`` appended; returns its index."""
+        from dataclasses import replace
+        index = len(self.program.skills)
+        self.program = replace(self.program, skills=(*self.program.skills, clause))
+        self.by_head.setdefault((isinstance(clause.head, Negation), clause.name), []).append(index)
+        return index
+
+    def drop(self, index: int) -> None:
+        """Never try clause ``index`` again (it stays in ``program.skills``, so indexes are stable)."""
+        clause = self.program.skills[index]
+        heads = self.by_head.get((isinstance(clause.head, Negation), clause.name), [])
+        if index in heads:
+            heads.remove(index)
+
     # ---------------------------------------------------------------- matching one clause
 
     def _clause_vars(self, clause: SkillClause) -> tuple[str, ...]:

@@ -85,3 +85,48 @@ class Intention:
         if step.status == "failed":
             return "failed", step.reason
         return "running", []  # done by its own account; the focus is checked next cycle
+
+
+class Known:
+    """Achieving a focus through skill memory, before means-ends analysis chooses (docs/learning.md).
+
+    ``advance(relations)`` is ``("done", [])`` once the focus holds; ``("failed", reason)`` when
+    skill memory has no executable path for it any more, when a belief state comes back (the
+    skills go round in a circle) or when the world does not change for ``stall`` cycles; else
+    ``("running", actions)`` with the actions of this cycle's path (kept from cycle to cycle, as
+    for a nominated goal). ``clauses`` is every skill clause its paths used.
+    """
+
+    def __init__(self, skills, option, stall: int = STALL_CYCLES) -> None:
+        self.skills = skills
+        self.option = option
+        self.goal = goal_key(option.focus)
+        self.stall = stall
+        self.previous = None
+        self.clauses: set[int] = set()
+        self.cycles = 0
+        self._seen: set = set()
+        self._last_state = None
+        self._still = 0
+
+    def advance(self, relations):
+        if holds(relations, self.option.focus):
+            return "done", []
+        state = state_key(relations)
+        if state == self._last_state:
+            self._still += 1
+            if self._still >= self.stall:
+                return "failed", f"the world did not change in {self.stall} cycles"
+        else:
+            self._still = 0
+            if state in self._seen:
+                return "failed", "its skills led back to a belief state already seen"
+            self._seen.add(state)
+        self._last_state = state
+        path = self.skills.path_for(self.goal, self.previous)
+        if path is None:
+            return "failed", "no executable path"
+        self.previous = path.steps
+        self.clauses.update(step.clause for step in path.steps)
+        self.cycles += 1
+        return "running", list(path.actions)

@@ -4,7 +4,9 @@ Contract: :class:`Knowledge` ``(program)`` is computed once per agent.
 
 - ``achievers[(negated, pred)]``: the skill clauses that can achieve a literal of that polarity,
   each as ``(clause index, achieving pattern)``: a teleoreactive clause by its head or by one of
-  its ``:effects``; an operator (``clause.dialect == "operator"``) by its effects only.
+  its ``:effects``; an operator (``clause.dialect == "operator"``) by its effects only. Not the
+  clauses in ``ignore`` (learned ones, docs/learning.md) nor a clause whose last subgoal is its own
+  head (it hands its head to another clause): skill memory runs them before the solver chooses.
 - ``conditions[i]``: the patterns that must hold before clause ``i`` runs (``:start`` and
   ``:requires``; the operator dialect lowers ``:conditions`` into ``:start``; for a
   teleoreactive clause with ``:subgoals``, those too, so that a subgoal no skill reaches becomes
@@ -23,6 +25,7 @@ Contract: :class:`Knowledge` ``(program)`` is computed once per agent.
 from __future__ import annotations
 
 from ...lang.ir import Negation, Program, SkillClause, Var, condition_vars, pattern_vars
+from ..learning import is_self_delegating
 from .match import Pattern, pattern_of
 
 
@@ -33,8 +36,9 @@ def dialect_of(clause: SkillClause) -> str:
 class Knowledge:
     """The program's skills and concepts, indexed for means-ends analysis (see the module docstring)."""
 
-    def __init__(self, program: Program) -> None:
+    def __init__(self, program: Program, ignore: frozenset[int] | set[int] = frozenset()) -> None:
         self.program = program
+        self.ignore = ignore
         self.achievers: dict[tuple[bool, str], list[tuple[int, Pattern]]] = {}
         self.conditions: list[list[Pattern]] = []
         self.effects: list[list[Pattern]] = []
@@ -43,6 +47,8 @@ class Knowledge:
             achieving = [pattern_of(e) for e in clause.effects]
             if dialect_of(clause) != "operator":
                 achieving.insert(0, pattern_of(clause.head))
+            if i in ignore or is_self_delegating(clause):
+                achieving = []  # executed through skill memory only (learning.py), not a means-ends option
             seen = set()
             for pattern in achieving:
                 key = (pattern[0], pattern[1])

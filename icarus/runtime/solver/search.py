@@ -22,9 +22,10 @@ from typing import Any, Iterable
 
 from ...lang.ir import Program, Var
 from ..values import sort_key
-from .execute import STALL_CYCLES, Intention
+from .execute import STALL_CYCLES, Intention, Known
 from .knowledge import Knowledge, dialect_of
-from .match import (Pattern, holds, instances, is_ground, partial_match, pattern_of, state_key, substitute, text)
+from .match import (Pattern, goal_key, holds, instances, is_ground, partial_match, pattern_of, state_key, substitute,
+                    text)
 from .problems import Choice, Option, Problem, RootResult
 
 MAX_NODES = 5000
@@ -65,6 +66,7 @@ class Solver:
         self.skills = skills
         self.operators = operators
         self.knowledge = Knowledge(program)
+        self.known_failures: list[dict] = []  # executions through skill memory that failed (for learning.py)
         self.constraints = [c for c in getattr(program, "constraints", ()) if c.type == "bindings-constraint"]
         self.rng = random.Random(seed) if seed is not None else None
         self.sampling = sampling
@@ -86,6 +88,12 @@ class Solver:
         self._log: list[str] = []
         self._considered: dict | None = None
         self._shown: dict[int, int] = {}  # id of an option listed as a candidate -> its position there
+
+    def update_program(self, program: Program, ignore=frozenset()) -> None:
+        """Skill memory changed (a clause learned or dropped): index ``program``'s skills afresh,
+        leaving the clauses in ``ignore`` out of the means-ends options."""
+        self.program = program
+        self.knowledge = Knowledge(program, ignore)
 
     # ---------------------------------------------------------------- posing problems
 
@@ -138,7 +146,11 @@ class Solver:
                 if status == "running":
                     return value
                 option = top.choice
+                running = top.intention
                 top.intention = None
+                if option.method == "known":
+                    self._known_ended(top, running, status, value, cycle)
+                    continue
                 if status == "done":
                     self._log.append(f"executed {option.label} for {text(option.focus)}")
                     top.choice = option
@@ -170,6 +182,12 @@ class Solver:
                     self._solved_choice(parent, cycle)
                 continue
             top.note_achieved(self._rel)
+            known = self._known(top)
+            if known is not None:
+                actions = self._start_known(top, known, cycle)
+                if actions is None:
+                    continue
+                return actions
             option = self._choose(top)
             if option is None:
                 self._fail_problem(top, cycle)
@@ -316,6 +334,69 @@ class Solver:
             self._log.append(f"{option.label} failed: {value}")
             self._fail_choice(problem, value)
         return None
+
+    # ---------------------------------------------------------------- skill memory first
+
+    def _known(self, problem: Problem) -> Option | None:
+        """Before choosing: the first focus (in the order :meth:`_choose` takes them) for which
+        skill memory has an executable path through more than one primitive clause (or through a
+        learned clause), as an option that costs no node; None when there is none (an impasse) or
+        when each one has already failed in this belief state. A path of one primitive clause is
+        left to the choice, which weighs it against the other options by its heuristics."""
+        if problem.kind == "any":
+            foci = list(problem.goals)
+        else:
+            match = partial_match(self._rel, problem.goals, required=self._required(problem.goals))
+            if match is None:
+                return None
+            foci = [substitute(problem.goals[i], match[0]) for i in match[1]]
+        for focus in foci:
+            for ground in self._instances(focus):
+                key = (self._state, text(ground), ("known",))
+                if key in problem.memory:
+                    continue
+                path = self.skills.path_for(goal_key(ground))
+                if path is None or not path.actions:
+                    continue
+                if len(path.steps) == 1 and path.steps[0].clause not in self.knowledge.ignore:
+                    continue  # one primitive clause: a means-ends option like any other, chosen by its heuristics
+                step = path.steps[0]
+                return Option(ground, "known", step.clause, dict(step.bindings), [], [], (0,), "all", ("known",),
+                              f"known skills for {text(ground)}")
+        return None
+
+    def _start_known(self, problem: Problem, option: Option, cycle: int) -> list | None:
+        problem.choice = option
+        option.started = cycle
+        option.state = self._state
+        problem.intention = Known(self.skills, option, self.stall)
+        self._log.append(f"execute {option.label}")
+        running = problem.intention
+        status, value = running.advance(self._rel)
+        if status == "running":
+            return value
+        problem.intention = None
+        self._known_ended(problem, running, status, value, cycle)
+        return None
+
+    def _known_ended(self, problem: Problem, running: Known, status: str, value, cycle: int) -> None:
+        option = problem.choice
+        if status == "done":
+            self._log.append(f"executed {option.label}")
+            problem.choice = None
+            option.outcome = "achieved"
+            option.finished = cycle
+            problem.memory.add((option.state, text(option.focus), option.key))
+            self._loop(problem)
+            return
+        self._log.append(f"{option.label} failed: {value}")
+        self.known_failures.append({"cycle": cycle, "focus": text(option.focus), "reason": value,
+                                    "clauses": sorted(running.clauses)})
+        problem.choice = None
+        problem.intention = None
+        problem.memory.add((option.state, text(option.focus), option.key))
+        self.current.failures += 1
+        option.outcome = f"failed: {value}"
 
     # ---------------------------------------------------------------- choosing
 

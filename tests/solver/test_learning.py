@@ -1,0 +1,203 @@
+"""Learning teleoreactive clauses from solved problems (problem-solving.md §3, docs/learning.md).
+
+The expected clauses are composed by hand from the solver's ``solutions`` record of the Sussman
+anomaly, whose steps docs/solving.md walks through cycle by cycle (tests/solver/
+test_blocks_solving.py checks that record); the node counts are the solver's own, read from
+the traces (each solver step's events), as said at each test.
+"""
+
+from pathlib import Path
+
+import icarus
+from icarus.runtime.learning import MAX_FAILURES, Learner, canonical, compose
+from icarus.runtime.query import parse_literal
+from icarus.worlds import open_world
+from icarus.worlds.blocks import SimpleBlocks
+
+from .flags import FlagWorld
+
+PROGRAMS = Path(__file__).parent / "programs"
+SUSSMAN = ([["a", "c"], ["b"]], ["(on a b)", "(on b c)"])
+
+# What the Sussman anomaly teaches (docs/learning.md explains the fourth line by line):
+# (not (on c a)) was achieved by the unstacking skill, chosen by its effect, with all its
+# conditions holding: the clause names the skill by its head. (clear a) by concept chaining:
+# (not (holding a)) held, (not (on ?_other a)) was achieved. (holding a) by picking a up after
+# achieving (clear a), then (hand-empty) (undone by the unstacking): picking up is the last step.
+# (on a b) by stacking after achieving (holding a). (hand-empty) by putting c down at once teaches
+# nothing (it is that skill); (on b c) teaches the same clause as (on a b): not added again.
+EXPECTED = """
+(create-skills
+  ((not (on ?x ?y)) :percepts ((block ?x) (block ?y)) :start ((hand-empty) (clear ?x) (on ?x ?y))
+   :subgoals ((holding ?x)))
+  ((clear ?x) :percepts ((block ?x)) :start ((not (holding ?x))) :subgoals ((not (on ?_other ?x))))
+  ((holding ?x) :percepts ((block ?x)) :start ((ontable ?x)) :subgoals ((clear ?x) (hand-empty) (holding ?x)))
+  ((on ?x ?y) :percepts ((block ?x) (block ?y)) :start ((clear ?y)) :subgoals ((holding ?x) (on ?x ?y))))
+"""
+
+
+def blocks(towers, goals, learned=(), learn=True, max_cycles=400):
+    world = SimpleBlocks.from_towers(towers)
+    agent = icarus.Agent(icarus.load(PROGRAMS / "blocks-tr.icr"), world, solve=True, learn=learn, learned=learned,
+                         problems=[[parse_literal(g) for g in goals]])
+    records = agent.run(max_cycles=max_cycles, until=lambda a: not a.solver.active)
+    return world, agent, records
+
+
+def events(records, kind=None):
+    return [(r.cycle, e) for r in records for e in (r.learning or []) if kind is None or e["event"] == kind]
+
+
+def test_the_sussman_anomaly_teaches_four_clauses_composed_as_documented():
+    _, agent, records = blocks(*SUSSMAN)
+    expected = icarus.loads((PROGRAMS / "blocks-tr.icr").read_text() + EXPECTED).skills[4:]
+    assert [canonical(e.clause) for e in agent.learner.learned] == [canonical(c) for c in expected]
+    # learned in the cycle the focus was achieved: (not (on c a)) and (clear a) at 5, (holding a) at 8, (on a b) at 9
+    assert [(c, e["goal"]) for c, e in events(records, "learned")] == [
+        (5, "(not (on c a))"), (5, "(clear a)"), (8, "(holding a)"), (9, "(on a b)")]
+    assert [e["goal"] for _, e in events(records, "duplicate")] == ["(on b c)"]
+    # they enter skill memory at once: index after the program's four skills, in the agent's program
+    assert [e.index for e in agent.learner.learned] == [4, 5, 6, 7]
+    assert agent.program.skills[7] is agent.learner.learned[3].clause
+    assert agent.learner.learned[2].origin == ("learned at cycle 8 from problem ((on a b) (on b c)), achieving "
+                                               "(holding a) (skill chaining, chosen at cycle 2)")
+
+
+def test_learned_clauses_are_used_during_the_same_run():
+    # From scratch the anomaly takes 20 cycles and 14 nodes (docs/solving.md's walk-through: one node a choice). With learning on,
+    # (on b c) at cycle 9 is worked through the clauses learned for (on a b): the trace shows
+    # "execute known skills for (holding b)" and no choice for the two levels below it.
+    world, agent, records = blocks(*SUSSMAN)
+    result = agent.solver.results[0]
+    assert result.solved and world.towers == [["c", "b", "a"]]
+    assert (result.cycles, result.nodes) == (16, 7)
+    assert any("execute known skills for (holding b)" in r.solver["events"] for r in records if r.solver)
+
+
+def test_a_problem_solved_a_second_time_needs_no_search():
+    # The second run is executed entirely through skill memory: every solver step's events are
+    # "execute known skills for ..." (three of them: (on a b), (on b c), (on a b) again), no step
+    # has a choice, and the ten actions are the first run's.
+    first_world, first, _ = blocks(*SUSSMAN)
+    learned = [e.clause for e in first.learner.learned]
+    world, agent, records = blocks(*SUSSMAN, learned=learned)
+    result = agent.solver.results[0]
+    assert result.solved and result.nodes == 0 and result.failures == 0 and result.cycles == 11
+    assert world.history == first_world.history
+    steps = [r.solver for r in records if r.solver]
+    assert not any("choice" in s for s in steps)
+    started = [e for s in steps for e in s["events"] if e.startswith("execute ")]
+    assert started == ["execute known skills for (on a b)", "execute known skills for (on b c)",
+                       "execute known skills for (on a b)"]
+
+
+def test_the_sussman_clauses_are_recursive():
+    # holding -> clear -> (not on) -> holding: to hold a block, clear it; to clear it, take what
+    # is on it off; to take a block off, hold it.
+    _, agent, _ = blocks(*SUSSMAN)
+    calls = {}
+    for e in agent.learner.learned:
+        head = e.clause.head
+        key = ("not " if head.__class__.__name__ == "Negation" else "") + head.pred
+        calls.setdefault(key, set()).update(("not " if s.__class__.__name__ == "Negation" else "") + s.pred
+                                            for s in e.clause.subgoals)
+    assert "clear" in calls["holding"] and "not on" in calls["clear"] and "holding" in calls["not on"]
+
+
+def test_the_sussman_clauses_solve_eight_blocks_with_fewer_nodes():
+    # benchmarks/solving.py's blocks_problem(8, 1): d,g / b / f,h,a / e,c (bottom first), goal the
+    # tower g d e a b f c h. From scratch: 52 nodes, 71 cycles; with the clauses learned on the
+    # Sussman anomaly: 0 nodes, 21 cycles (every solver step executes known skills, as above).
+    towers = [["d", "g"], ["b"], ["f", "h", "a"], ["e", "c"]]
+    goals = ["(on d g)", "(on e d)", "(on a e)", "(on b a)", "(on f b)", "(on c f)", "(on h c)"]
+    scratch_world, scratch, _ = blocks(towers, goals, learn=False)
+    assert scratch.solver.results[0].solved and scratch_world.towers == [["g", "d", "e", "a", "b", "f", "c", "h"]]
+    assert (scratch.solver.results[0].nodes, scratch.solver.results[0].cycles) == (52, 71)
+    _, sussman, _ = blocks(*SUSSMAN)
+    world, agent, _ = blocks(towers, goals, learned=[e.clause for e in sussman.learner.learned])
+    result = agent.solver.results[0]
+    assert result.solved and (result.nodes, result.cycles) == (0, 21)
+    assert world.towers == [["g", "d", "e", "a", "b", "f", "c", "h"]]
+
+
+def hanoi(disks, learned=(), learn=True):
+    world = open_world(f"tower-of-hanoi:disks={disks}")
+    goals = [parse_literal(f"(on-peg disk{i} pegc)") for i in range(disks, 0, -1)]
+    agent = icarus.Agent(icarus.load(PROGRAMS / "hanoi-ops.icr"), world, solve=True, learn=learn, learned=learned,
+                         problems=[goals])
+    agent.run(max_cycles=1000, until=lambda a: not a.solver.active)
+    return world, agent
+
+
+def test_an_operator_program_learns_teleoreactive_clauses():
+    # Hanoi's one operator, move: its teleoreactive form for the effect it was chosen for is
+    # learned first (a primitive clause), then the chaining clauses that use it.
+    world, agent = hanoi(3)
+    assert world.satisfied() and agent.solver.results[0].solved
+    learned = agent.learner.learned
+    assert all(e.clause.dialect == "teleoreactive" for e in learned)
+    assert [(e.method, str(e.clause.head)) for e in learned] == [
+        ("operator", "(not (on-peg ?disk ?from))"), ("concept", "(not (smaller-on ?disk ?smaller ?peg))"),
+        ("operator", "(on-peg ?disk ?to)"), ("skill", "(on-peg ?disk ?to)")]
+    move = learned[0].clause
+    assert move.is_primitive and str(move.actions[0]) == "(*move ?disk ?from ?to)"
+
+
+def test_a_learned_clause_that_fails_is_reported_and_dropped_at_its_second_failure():
+    # A hand-written "learned" clause hands (on ?f) to (on z), whose only skill does nothing. The
+    # problem (on b): skill memory tries it first, the world does not change for 3 cycles, it
+    # fails (1); means-ends poses (on a) for the skill that sets b; skill memory tries the clause
+    # for (on a), and it fails again (2): dropped. Means-ends then sets y, a and b.
+    text = """
+      (create-concepts ((on ?f) :percepts ((flag ?f on t))))
+      (create-skills
+        ((on ?f) :percepts ((flag ?f)) :start ((on a)) :actions ((*set ?f)))
+        ((on a) :start ((on y)) :actions ((*set a)))
+        ((on y) :actions ((*set y)))
+        ((on z) :actions ((*noop z)))"""
+    program = icarus.loads(text + ")")
+    bogus = icarus.loads(text + "((on ?f) :percepts ((flag ?f) (flag z)) :subgoals ((on z) (on ?f))))").skills[-1]
+    world = FlagWorld({"a": False, "b": False, "y": False, "z": False})
+    agent = icarus.Agent(program, world, learn=True, learned=[bogus], problems=[[parse_literal("(on b)")]])
+    records = agent.run(max_cycles=60, until=lambda a: not a.solver.active)
+    assert [r.solved for r in agent.solver.results] == [True]
+    assert world.history[-3:] == [("*set", ("y",)), ("*set", ("a",)), ("*set", ("b",))]
+    found = [(e["event"], e["failures"]) for _, e in events(records) if e["event"] in ("failed", "dropped")]
+    assert found == [("failed", 1), ("dropped", MAX_FAILURES)]
+    entry = agent.learner.learned[0]
+    assert entry.dropped.startswith("failed 2 times") and entry.index not in agent.skills.by_head[(False, "on")]
+    assert world.history.count(("*noop", ("z",))) == 6  # three cycles without change each time
+
+
+def test_compose_generalises_objects_only_and_binds_them_by_percepts():
+    # a record by hand: (on a b) achieved by stacking after (holding a); `empty` is not an object
+    program = icarus.load(PROGRAMS / "blocks-tr.icr")
+    record = {"goal": "(on a b)", "method": "skill", "skill": "(on a b)", "clause": 0,
+              "bindings": {"?x": "a", "?y": "b"}, "start": ["(clear b)", "(status h1 empty)"],
+              "subgoals": ["(holding a)", "(near c a)"], "kind": "all", "problem": ["(on a b)"], "cycles": [1, 9]}
+    composed = compose(record, program, {"a": "block", "b": "block", "c": "block", "h1": "hand"})
+    (clause, method), = composed.clauses
+    assert method == "skill"
+    assert [str(p) for p in clause.percepts] == ["(block ?x)", "(block ?y)", "(hand ?hand1)", "(block ?block1)"]
+    assert [str(c) for c in clause.start] == ["(clear ?y)", "(status ?hand1 empty)"]
+    assert [str(c) for c in clause.subgoals] == ["(holding ?x)", "(near ?block1 ?x)", "(on ?x ?y)"]
+
+
+def test_a_duplicate_up_to_variable_names_is_not_added():
+    program = icarus.load(PROGRAMS / "blocks-tr.icr")
+    learner = Learner(program)
+    added = []
+    record = {"goal": "(on a b)", "method": "skill", "skill": "(on a b)", "clause": 0, "bindings": {"?x": "a", "?y": "b"},
+              "start": ["(clear b)"], "subgoals": ["(holding a)"], "kind": "all", "problem": ["(on a b)"],
+              "cycles": [1, 9]}
+    other = dict(record, goal="(on c d)", skill="(on c d)", bindings={"?x": "c", "?y": "d"}, start=["(clear d)"],
+                 subgoals=["(holding c)"])
+    objects = {n: "block" for n in "abcd"}
+
+    def add(clause):
+        added.append(clause)
+        return len(added)
+    _, first = learner.learn([record], 9, ["(on a b)"], objects, lambda: program, add)
+    _, second = learner.learn([other], 12, ["(on c d)"], objects, lambda: program, add)
+    assert [e["event"] for e in first] == ["learned"] and [e["event"] for e in second] == ["duplicate"]
+    assert len(added) == 1
