@@ -63,18 +63,21 @@ TIMINGS = ("cycles-per-second", "agent-seconds", "sim-seconds")  # kept out of t
 @click.option("--solve/--no-solve", default=None,
               help="Means-ends problem solving on problems and impasses (default: on when there is a problem -- "
                    "the program's, a --problem, or a --world's goals -- off otherwise).")
+@click.option("--learn", "learn_path", type=click.Path(dir_okay=False), default=None, metavar="FILE.icr",
+              help="Learn skill clauses from what the solver solves, use them at once, and write them to FILE.icr "
+                   "(commented .icr; docs/learning.md). Turns solving on.")
 @click.option("--format", "output_format", type=click.Choice(["text", "json"]), default="text", show_default=True,
               help="json: no account; one JSON object at the end (solved, cycles, nodes, failures, actions, ...).")
 @click.option("--trace-json", "trace_path", type=click.Path(dir_okay=False), default=None,
               help="Write the JSON-lines trace to this file (`-` for stdout, which silences the account).")
 @click.option("--trace-beliefs", is_flag=True,
               help="Also record every cycle's beliefs with their degrees in the trace (for `icarus plot --belief`).")
-@click.option("--force", is_flag=True, help="Overwrite an existing trace file.")
+@click.option("--force", is_flag=True, help="Overwrite an existing trace file or --learn file.")
 @click.option("-q", "--quiet", is_flag=True, help="Only the summary (and a progress bar on a terminal).")
 @click.option("-v", "--verbose", count=True,
               help="Every cycle's goals and actions (-vv: also the number of beliefs and each goal's skill path).")
 def run(program: str, scenario: str, world_spec: str | None, env_spec: str | None, state_path: str | None, seed: int | None, settings: tuple[str, ...],
-        cycles: int, problem_texts: tuple[str, ...], solve: bool | None, output_format: str,
+        cycles: int, problem_texts: tuple[str, ...], solve: bool | None, learn_path: str | None, output_format: str,
         trace_path: str | None, trace_beliefs: bool, force: bool, quiet: bool, verbose: int) -> None:
     """Run PROGRAM in the city simulator (or a classic --world) and narrate the run."""
     import sim
@@ -116,8 +119,16 @@ def run(program: str, scenario: str, world_spec: str | None, env_spec: str | Non
             click.echo(f"icarus run: scenario error: {error}", err=True)
             sys.exit(1)
 
+    from . import learned as learning
     from . import solving
+    if learn_path is not None:
+        if solve is False:
+            click.echo("icarus run: --learn learns from what the solver solves; it excludes --no-solve", err=True)
+            sys.exit(2)
+        learning.check_target(learn_path, force)
+        solve = True
     options = solving.agent_options(loaded, world, solving.read_problems(problem_texts), solve, classic, seed)
+    options["learn"] = learn_path is not None
     as_json = output_format == "json"
     if as_json and trace_path == "-":
         click.echo("icarus run: --format json and --trace-json - both want standard output", err=True)
@@ -175,14 +186,22 @@ def run(program: str, scenario: str, world_spec: str | None, env_spec: str | Non
             ended = 2
     elif trace_file is not None:
         trace_file.close()
+    learner = session.agent.learner
+    if learner is not None:
+        learning.write(learn_path, learner, str(program))
     if as_json:
         from ..runtime.trace import dumps
-        click.echo(dumps(solving.result(session.agent, executed, session.cycles, world if classic else None)))
+        outcome = solving.result(session.agent, executed, session.cycles, world if classic else None)
+        if learner is not None:
+            outcome["learned"] = learning.summary(learner)
+        click.echo(dumps(outcome))
     else:
         out.summary(figures, stream_err=to_stdout)
         if solver is not None:
             for line in solving.summary_lines(solver):
                 click.echo(line, err=to_stdout)
+        if learner is not None:
+            click.echo(learning.summary_line(learner, learn_path), err=to_stdout)
     if ended:
         sys.exit(ended)
 
@@ -341,6 +360,9 @@ class _Narrator:
             from .solving import narrate
             more, self._last_stack = narrate(record["solver"], self._last_stack)
             lines.extend(more)
+        if record.get("learning"):
+            from .learned import narrate as learning_lines
+            lines.extend(learning_lines(record["learning"]))
         actions = [f"{_action_text(a)} for {_action_goal(a)}" if _action_goal(a) else _action_text(a)
                    for a in record.get("actions", [])]
         names = actions if self.every_action else [a.split(" ")[0] for a in actions]

@@ -1,0 +1,84 @@
+"""What the CLI shows and keeps of learning (docs/learning.md): ``icarus run --learn FILE``.
+
+Contract: :func:`check_target` exits 2 when FILE exists and ``--force`` was not given (before the
+run, like the trace); :func:`narrate` gives the account lines for one cycle's learning events;
+:func:`text` the learned file (a comment header, then a ``(create-skills ...)`` form with each
+clause under a comment saying from which problem and cycle it came: ordinary ``.icr`` that
+``icarus check FILE --with PROGRAM`` accepts and ``--with FILE`` loads); :func:`write` writes it;
+:func:`summary` the ``learned`` object of ``--format json``; :func:`summary_line` the account's.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import click
+
+
+def check_target(path: str | None, force: bool, command: str = "run") -> None:
+    if path is not None and Path(path).exists() and not force:
+        click.echo(f"icarus {command}: {path} exists; use --force to overwrite it", err=True)
+        sys.exit(2)
+
+
+def narrate(events: list[dict]) -> list[str]:
+    lines = []
+    for e in events:
+        if e["event"] == "learned":
+            lines.append(f"  * learned clause {e['index']} {_head(e['clause'])} from {e['goal']} ({e['method']})")
+        elif e["event"] in ("failed", "dropped"):
+            lines.append(f"  * learned clause {e['index']} {e['event']} ({e['reason']})")
+    return lines
+
+
+def _head(clause_text: str) -> str:
+    """The head of a printed clause: the first balanced list after the clause's opening parenthesis."""
+    depth, start = 0, None
+    for i, ch in enumerate(clause_text[1:], 1):
+        if ch == "(":
+            if depth == 0:
+                start = i
+            depth += 1
+        elif ch == ")":
+            depth -= 1
+            if depth == 0 and start is not None:
+                return clause_text[start:i + 1]
+    return clause_text
+
+
+def text(learner, program_path: str) -> str:
+    from ..lang.printer import format_skills
+    kept = learner.active
+    dropped = [e for e in learner.learned if e.dropped]
+    head = [f"; Skill clauses learned by `icarus run --learn` on {program_path} (docs/learning.md).",
+            f"; Check or reuse them with the program: icarus check FILE --with {program_path};",
+            f"; icarus run {program_path} --with FILE ..."]
+    if dropped:
+        head.append(f"; {len(dropped)} learned clause{'s' if len(dropped) != 1 else ''} failed and "
+                    f"{'were' if len(dropped) != 1 else 'was'} dropped: not written here.")
+    if not kept:
+        return "\n".join(head + ["; Nothing was learned."]) + "\n"
+    body = format_skills([e.clause for e in kept], [e.origin for e in kept])
+    return "\n".join(head) + "\n\n" + body + ("" if body.endswith("\n") else "\n")
+
+
+def write(path: str, learner, program_path: str) -> None:
+    try:
+        Path(path).write_text(text(learner, program_path))
+    except OSError as error:
+        click.echo(f"icarus run: cannot write {path}: {error.strerror or error}", err=True)
+        sys.exit(2)
+
+
+def summary(learner) -> dict:
+    return {"count": len(learner.active), "dropped": sum(1 for e in learner.learned if e.dropped),
+            "clauses": [e.as_dict() for e in learner.learned]}
+
+
+def summary_line(learner, path: str | None) -> str:
+    dropped = sum(1 for e in learner.learned if e.dropped)
+    line = f"  learned {len(learner.active)} clause{'s' if len(learner.active) != 1 else ''}"
+    if dropped:
+        line += f" ({dropped} more dropped after failing)"
+    return line + (f", written to {path}" if path else "")

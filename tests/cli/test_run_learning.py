@@ -1,0 +1,68 @@
+"""`icarus run --learn FILE.icr`: learned clauses used at once, written as commented .icr, read back."""
+
+import json
+import re
+from pathlib import Path
+
+from click.testing import CliRunner
+
+import icarus
+from icarus.cli import cli
+from icarus.lang.printer import format_skill
+
+PROGRAMS = Path(__file__).resolve().parents[1] / "solver" / "programs"
+BLOCKS = PROGRAMS / "blocksworld-ops.icr"
+
+
+def run(*args):
+    return CliRunner().invoke(cli, ["run", *map(str, args)], catch_exceptions=False)
+
+
+def test_learn_writes_the_clauses_with_their_origin_and_reports_them(tmp_path):
+    # The Sussman anomaly (blocksworld task 1) with the operator program: 20 cycles and 14 nodes
+    # without learning (tests/cli/test_run_solving.py); with it, (on b c) is worked through the
+    # clauses learned for (on a b) (16 cycles, 7 nodes, as for the teleoreactive program in
+    # tests/solver/test_learning.py). Seven clauses: four operators' teleoreactive forms
+    # (unstack, put-down, pick-up, stack, each for the effect it was chosen for) and three
+    # composed ones ((clear a) by concept chaining, (holding a) and (on a b) by skill chaining).
+    target = tmp_path / "learned.icr"
+    result = run(BLOCKS, "--world", "blocksworld:task=1", "--learn", target, "--format", "json")
+    assert result.exit_code == 0
+    out = json.loads(result.stdout)
+    assert out["solved"] and (out["cycles"], out["nodes"]) == (16, 7)
+    learned = out["learned"]
+    assert learned["count"] == 7 and learned["dropped"] == 0
+    assert [(c["goal"], c["method"], c["cycle"]) for c in learned["clauses"]] == [
+        ("(not (on c a))", "operator", 5), ("(clear a)", "concept", 5), ("(hand-empty)", "operator", 7),
+        ("(holding a)", "operator", 8), ("(holding a)", "skill", 8), ("(on a b)", "operator", 9),
+        ("(on a b)", "skill", 9)]
+    text = target.read_text()
+    comments = re.findall(r"^  ; (learned at cycle \d+ from problem \(.*?\)\)), achieving", text, re.M)
+    assert comments == [f"learned at cycle {c['cycle']} from problem ((on a b) (on b c))" for c in learned["clauses"]]
+    # it loads back, beside the program, to the same clauses (printed the same)
+    combined = icarus.loads(BLOCKS.read_text() + "\n" + text)
+    assert [format_skill(s) for s in combined.skills[4:]] == [c["clause"] for c in learned["clauses"]]
+    assert all(s.dialect == "teleoreactive" for s in combined.skills[4:])
+
+
+def test_the_account_says_what_was_learned(tmp_path):
+    result = run(BLOCKS, "--world", "blocksworld:task=1", "--learn", tmp_path / "l.icr")
+    assert result.exit_code == 0
+    assert "  * learned clause 5 (clear ?block) from (clear a) (concept)\n" in result.stdout
+    assert f"  learned 7 clauses, written to {tmp_path / 'l.icr'}\n" in result.stdout
+
+
+def test_an_existing_file_is_kept_without_force(tmp_path):
+    target = tmp_path / "learned.icr"
+    target.write_text("; mine\n")
+    result = run(BLOCKS, "--world", "blocksworld:task=1", "--learn", target)
+    assert result.exit_code == 2 and "exists; use --force to overwrite it" in result.stderr
+    assert target.read_text() == "; mine\n"
+    assert run(BLOCKS, "--world", "blocksworld:task=1", "--learn", target, "--force").exit_code == 0
+    assert "(create-skills" in target.read_text()
+
+
+def test_learn_excludes_no_solve(tmp_path):
+    result = run(BLOCKS, "--world", "blocksworld:task=1", "--learn", tmp_path / "l.icr", "--no-solve")
+    assert result.exit_code == 2 and "excludes --no-solve" in result.stderr
+    assert not (tmp_path / "l.icr").exists()
