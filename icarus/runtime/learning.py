@@ -138,6 +138,22 @@ def _effect_for(op: SkillClause, goal: Condition, bindings: dict[str, Any]) -> C
     return None
 
 
+def _filled(goal: Condition, achieved: list[Condition]) -> Condition:
+    """``goal`` with its variables (a problem's ``?_ball``) replaced by the objects the skill
+    achieved it with: the first of ``achieved`` that matches it, so the head names the object
+    its subgoals work on."""
+    want = canonical_condition(goal)
+    for c in achieved:
+        have = canonical_condition(c)
+        if have[:2] == want[:2] and all(x == y or isinstance(y, tuple) for x, y in zip(have[2], want[2])):
+            lit = _lit(goal)
+            args = tuple(a if not isinstance(a, Var) or isinstance(b, Var) else b
+                         for a, b in zip(lit.args, _lit(c).args))
+            new = Literal(lit.pred, args)
+            return Negation(new) if isinstance(goal, Negation) else new
+    return goal
+
+
 class _Generaliser:
     """Constants of perceived objects -> variables, one per object (see the module docstring)."""
 
@@ -218,9 +234,11 @@ def compose(record: dict, program: Program, objects: dict[Any, str]) -> Composed
             out.clauses.append((operator_clause(skill, effect), "operator"))
             if not subgoals:
                 return out  # executed at once: its teleoreactive form is all there is to learn
+            goal = _filled(goal, [_instantiate(effect, bindings)])
             step = goal
         else:
             step = _instantiate(skill.head, bindings)
+            goal = _filled(goal, [step, *(_instantiate(e, bindings) for e in skill.effects)])
             if not subgoals and _same(step, goal):
                 out.reason = "achieved by one skill with nothing to achieve first: that skill is the clause"
                 return out

@@ -160,19 +160,29 @@ class SkillRunner:
 
     # ---------------------------------------------------------------- paths
 
-    def path_for(self, goal: tuple, previous: list[PathStep] | None = None, keep: bool = True) -> Path | None:
+    def path_for(self, goal: tuple, previous: list[PathStep] | None = None, keep: bool = True,
+                 avoid=None, strict: bool = False) -> Path | None:
         """An executable path for ``goal`` (``(negated, literal)``), or None (an impasse).
 
         ``previous`` is tried first, level by level: with ``keep`` (last cycle's executed path)
         its clauses are not re-entered, so ``:start`` is not checked again; without (a record's
         path, for a goal that returns) it is only a preference, each clause entered with its
         ``:start`` checked. Where it fails the search goes on in program order.
+
+        ``avoid(clause, bindings, steps)``, when given, is a preference: a path whose primitive
+        clause (so bound, under the path's ``steps``) it is true for is taken only when there is
+        no other, and not at all when ``strict`` (the solver's skill-memory-first uses it
+        to keep the goals already achieved, docs/learning.md).
         """
         if not (previous and previous[0].goal == goal):
             previous = None
+        if avoid is not None:
+            path = self._walk(goal, previous, keep, avoid)
+            if path is not None or strict:
+                return path
         return self._walk(goal, previous, keep)
 
-    def _walk(self, goal: tuple, previous: list[PathStep] | None, keep: bool) -> Path | None:
+    def _walk(self, goal: tuple, previous: list[PathStep] | None, keep: bool, avoid=None) -> Path | None:
         """The one place where path search steps happen: a depth-first search over an explicit
         stack of frames (goal, its candidate clauses and bindings), so that no path depth depends
         on Python's recursion limit. A frame's candidates are generated lazily; taking one either
@@ -197,6 +207,8 @@ class SkillRunner:
             clause = skills[index]
             steps.append(PathStep(here, index, bindings))
             if clause.is_primitive:
+                if avoid is not None and avoid(clause, bindings, steps):
+                    continue
                 return Path(steps, [self._action(clause, a, bindings) for a in clause.actions])
             subgoal = None
             for sub in clause.subgoals:

@@ -20,16 +20,16 @@ def run(*args):
 
 def test_learn_writes_the_clauses_with_their_origin_and_reports_them(tmp_path):
     # The Sussman anomaly (blocksworld task 1) with the operator program: 20 cycles and 14 nodes
-    # without learning (tests/cli/test_run_solving.py); with it, (on b c) is worked through the
-    # clauses learned for (on a b) (16 cycles, 7 nodes, as for the teleoreactive program in
-    # tests/solver/test_learning.py). Seven clauses: four operators' teleoreactive forms
+    # without learning (tests/cli/test_run_solving.py); with it, the same until (on a b), undone
+    # to put b on c, is achieved again at cycle 17 through the clauses learned for it (measured:
+    # 19 cycles, 11 nodes; the account shows "execute known skills for (on a b)"). Seven clauses: four operators' teleoreactive forms
     # (unstack, put-down, pick-up, stack, each for the effect it was chosen for) and three
     # composed ones ((clear a) by concept chaining, (holding a) and (on a b) by skill chaining).
     target = tmp_path / "learned.icr"
     result = run(BLOCKS, "--world", "blocksworld:task=1", "--learn", target, "--format", "json")
     assert result.exit_code == 0
     out = json.loads(result.stdout)
-    assert out["solved"] and (out["cycles"], out["nodes"]) == (16, 7)
+    assert out["solved"] and (out["cycles"], out["nodes"]) == (19, 11)
     learned = out["learned"]
     assert learned["count"] == 7 and learned["dropped"] == 0
     assert [(c["goal"], c["method"], c["cycle"]) for c in learned["clauses"]] == [

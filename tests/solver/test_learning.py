@@ -25,7 +25,8 @@ SUSSMAN = ([["a", "c"], ["b"]], ["(on a b)", "(on b c)"])
 # (not (holding a)) held, (not (on ?_other a)) was achieved. (holding a) by picking a up after
 # achieving (clear a), then (hand-empty) (undone by the unstacking): picking up is the last step.
 # (on a b) by stacking after achieving (holding a). (hand-empty) by putting c down at once teaches
-# nothing (it is that skill); (on b c) teaches the same clause as (on a b): not added again.
+# nothing (it is that skill); (on b c), and the steps below it, teach the same clauses as (on a b)
+# and the steps below it: not added again.
 EXPECTED = """
 (create-skills
   ((not (on ?x ?y)) :percepts ((block ?x) (block ?y)) :start ((hand-empty) (clear ?x) (on ?x ?y))
@@ -55,7 +56,8 @@ def test_the_sussman_anomaly_teaches_four_clauses_composed_as_documented():
     # learned in the cycle the focus was achieved: (not (on c a)) and (clear a) at 5, (holding a) at 8, (on a b) at 9
     assert [(c, e["goal"]) for c, e in events(records, "learned")] == [
         (5, "(not (on c a))"), (5, "(clear a)"), (8, "(holding a)"), (9, "(on a b)")]
-    assert [e["goal"] for _, e in events(records, "duplicate")] == ["(on b c)"]
+    assert [e["goal"] for _, e in events(records, "duplicate")] == ["(not (on a b))", "(clear b)", "(holding b)",
+                                                                     "(on b c)"]
     # they enter skill memory at once: index after the program's four skills, in the agent's program
     assert [e.index for e in agent.learner.learned] == [4, 5, 6, 7]
     assert agent.program.skills[7] is agent.learner.learned[3].clause
@@ -64,31 +66,49 @@ def test_the_sussman_anomaly_teaches_four_clauses_composed_as_documented():
 
 
 def test_learned_clauses_are_used_during_the_same_run():
-    # From scratch the anomaly takes 20 cycles and 14 nodes (docs/solving.md's walk-through: one node a choice). With learning on,
-    # (on b c) at cycle 9 is worked through the clauses learned for (on a b): the trace shows
-    # "execute known skills for (holding b)" and no choice for the two levels below it.
+    # From scratch the anomaly takes 20 cycles and 14 nodes (docs/solving.md's walk-through; a
+    # node is a choice). With learning on, the run is the same up to cycle 17, where (on a b),
+    # undone to put b on c, is achieved again through the clauses learned for it at cycle 9
+    # (pick a up, stack it: no choice), where the solver chose twice: 19 cycles, 12 nodes.
     world, agent, records = blocks(*SUSSMAN)
     result = agent.solver.results[0]
     assert result.solved and world.towers == [["c", "b", "a"]]
-    assert (result.cycles, result.nodes) == (16, 7)
-    assert any("execute known skills for (holding b)" in r.solver["events"] for r in records if r.solver)
+    assert (result.cycles, result.nodes) == (19, 12)
+    assert records[16].solver["events"] == ["executed skill (on b c) for (on b c)", "execute known skills for (on a b)"]
 
 
 def test_a_problem_solved_a_second_time_needs_no_search():
-    # The second run is executed entirely through skill memory: every solver step's events are
-    # "execute known skills for ..." (three of them: (on a b), (on b c), (on a b) again), no step
-    # has a choice, and the ten actions are the first run's.
-    first_world, first, _ = blocks(*SUSSMAN)
-    learned = [e.clause for e in first.learner.learned]
-    world, agent, records = blocks(*SUSSMAN, learned=learned)
+    # benchmarks/solving.py's blocks_problem(8, 1): d,g / b / f,h,a / e,c (bottom first), goal the
+    # tower g d e a b f c h. Solved with learning on (60 cycles, 33 nodes), then a second time
+    # with what it learned: executed entirely through skill memory -- every solver step's events
+    # are "execute known skills for ..." / "executed ...", no step has a choice: 0 nodes, 21 cycles.
+    towers = [["d", "g"], ["b"], ["f", "h", "a"], ["e", "c"]]
+    goals = ["(on d g)", "(on e d)", "(on a e)", "(on b a)", "(on f b)", "(on c f)", "(on h c)"]
+    _, first, _ = blocks(towers, goals)
+    assert (first.solver.results[0].cycles, first.solver.results[0].nodes) == (60, 33)
+    world, agent, records = blocks(towers, goals, learned=[e.clause for e in first.learner.learned])
     result = agent.solver.results[0]
-    assert result.solved and result.nodes == 0 and result.failures == 0 and result.cycles == 11
-    assert world.history == first_world.history
+    assert result.solved and (result.nodes, result.failures, result.cycles) == (0, 0, 21)
+    assert world.towers == [["g", "d", "e", "a", "b", "f", "c", "h"]]
     steps = [r.solver for r in records if r.solver]
     assert not any("choice" in s for s in steps)
-    started = [e for s in steps for e in s["events"] if e.startswith("execute ")]
-    assert started == ["execute known skills for (on a b)", "execute known skills for (on b c)",
-                       "execute known skills for (on a b)"]
+    assert all(e.startswith(("new problem", "execute known skills", "executed known skills", "solved", "problem solved"))
+               for s in steps for e in s["events"])
+
+
+def test_the_sussman_anomaly_a_second_time_searches_only_where_it_must_undo_a_goal():
+    # Skill memory first never takes a path that undoes what holds of the problem's goals: the
+    # second run achieves (on a b) through the learned clauses (cycles 1-4, no node), but the only
+    # known path for (on b c) unstacks a from b, so the solver chooses there, as the first time:
+    # (on b c), (holding b), (clear b), unstack a, (hand-empty) re-posed, put a down -- 6 nodes;
+    # (on a b) again through skill memory (cycles 13-14). 15 cycles, the first run's ten actions.
+    first_world, first, _ = blocks(*SUSSMAN)
+    world, agent, records = blocks(*SUSSMAN, learned=[e.clause for e in first.learner.learned])
+    result = agent.solver.results[0]
+    assert result.solved and (result.cycles, result.nodes, result.failures) == (15, 6, 0)
+    assert world.history == first_world.history
+    started = [e for r in records if r.solver for e in r.solver["events"] if e.startswith("execute known")]
+    assert started == ["execute known skills for (on a b)", "execute known skills for (on a b)"]
 
 
 def test_the_sussman_clauses_are_recursive():
@@ -138,9 +158,30 @@ def test_an_operator_program_learns_teleoreactive_clauses():
     assert all(e.clause.dialect == "teleoreactive" for e in learned)
     assert [(e.method, str(e.clause.head)) for e in learned] == [
         ("operator", "(not (on-peg ?disk ?from))"), ("concept", "(not (smaller-on ?disk ?smaller ?peg))"),
-        ("operator", "(on-peg ?disk ?to)"), ("skill", "(on-peg ?disk ?to)")]
+        ("skill", "(not (on-peg ?disk ?from))"), ("operator", "(on-peg ?disk ?to)"), ("skill", "(on-peg ?disk ?to)"),
+        ("skill", "(on-peg ?disk ?to)")]
     move = learned[0].clause
     assert move.is_primitive and str(move.actions[0]) == "(*move ?disk ?from ?to)"
+    # recursive: to take a disk off a peg, first get the smaller disks off the peg it goes to --
+    # by taking each of them off that peg, the same clause (learned at cycle 18 from moving disk2
+    # off pegc after clearing pegb)
+    off = learned[2].clause
+    assert [str(c) for c in off.subgoals] == ["(not (smaller-on ?disk ?_any ?to))", "(not (on-peg ?disk ?from))"]
+    assert [str(c) for c in learned[1].clause.subgoals] == ["(not (on-peg ?smaller ?peg))"]
+
+
+def test_the_hanoi_clauses_on_five_disks():
+    # Measured, and not better: from scratch 133 nodes (152 cycles); with the clauses learned on
+    # 3 disks, 138 (171 cycles): the clauses say which disks to take off a peg but not where to
+    # put them (the peg is bound by percept order), so on 4 and 5 disks the executions through
+    # skill memory go round in circles, fail (its trace: "led back to a belief state already
+    # seen") and four clauses are dropped; means-ends then finds the moves. docs/learning.md.
+    _, scratch = hanoi(5, learn=False)
+    assert (scratch.solver.results[0].nodes, scratch.solver.results[0].cycles) == (133, 152)
+    _, small = hanoi(3)
+    world, agent = hanoi(5, learned=[e.clause for e in small.learner.learned])
+    assert world.satisfied() and (agent.solver.results[0].nodes, agent.solver.results[0].cycles) == (138, 171)
+    assert sum(1 for e in agent.learner.learned if e.dropped) == 4
 
 
 def test_a_learned_clause_that_fails_is_reported_and_dropped_at_its_second_failure():

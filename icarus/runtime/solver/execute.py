@@ -15,6 +15,7 @@ teleoreactive clause's when it is entered. A primitive repeats its action until 
 
 from __future__ import annotations
 
+from ...lang.ir import Var
 from .knowledge import Knowledge, dialect_of
 from .match import goal_key, holds, state_key, substitute
 
@@ -94,11 +95,14 @@ class Known:
     skill memory has no executable path for it any more, when a belief state comes back (the
     skills go round in a circle) or when the world does not change for ``stall`` cycles; else
     ``("running", actions)`` with the actions of this cycle's path (kept from cycle to cycle, as
-    for a nominated goal). ``clauses`` is every skill clause its paths used.
+    for a nominated goal), preferring a path whose primitive clause undoes none of ``protect``
+    (patterns that held when it started and still hold: the goals already achieved) when there
+    is one. ``clauses`` is every skill clause its paths used.
     """
 
-    def __init__(self, skills, option, stall: int = STALL_CYCLES) -> None:
+    def __init__(self, skills, option, stall: int = STALL_CYCLES, protect=()) -> None:
         self.skills = skills
+        self.protect = list(protect)
         self.option = option
         self.goal = goal_key(option.focus)
         self.stall = stall
@@ -123,10 +127,38 @@ class Known:
                 return "failed", "its skills led back to a belief state already seen"
             self._seen.add(state)
         self._last_state = state
-        path = self.skills.path_for(self.goal, self.previous)
+        kept = [p for p in self.protect if holds(relations, p)]
+        path = self.skills.path_for(self.goal, self.previous, avoid=self.clobbers(self.skills, kept))
         if path is None:
             return "failed", "no executable path"
         self.previous = path.steps
         self.clauses.update(step.clause for step in path.steps)
         self.cycles += 1
         return "running", list(path.actions)
+
+    @staticmethod
+    def clobbers(skills, kept):
+        """``avoid`` for :meth:`~icarus.runtime.skills.SkillRunner.path_for`: whether a primitive
+        clause, so bound, would undo (by its head or effects) one of ``kept`` or a subgoal, holding
+        now, of a clause on its own path (moving a disk onto the peg the disk above it must go to)."""
+        from .match import pattern_of, substitute
+        program_skills = skills.program.skills
+
+        def undoes(clause, bindings, steps=()) -> bool:
+            guarded = list(kept)
+            relations = skills.ctx.relations
+            for step in steps[:-1]:
+                for sub in program_skills[step.clause].subgoals:
+                    p = substitute(pattern_of(sub), step.bindings)
+                    if holds(relations, p):
+                        guarded.append(p)
+            if not guarded:
+                return False
+            for cond in (clause.head, *clause.effects):
+                e = substitute(pattern_of(cond), bindings)
+                for g in guarded:
+                    if e[0] != g[0] and e[1] == g[1] and len(e[2]) == len(g[2]) and all(
+                            isinstance(x, Var) or isinstance(y, Var) or x == y for x, y in zip(e[2], g[2])):
+                        return True
+            return False
+        return undoes

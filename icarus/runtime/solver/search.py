@@ -344,18 +344,23 @@ class Solver:
         when each one has already failed in this belief state. A path of one primitive clause is
         left to the choice, which weighs it against the other options by its heuristics."""
         if problem.kind == "any":
-            foci = list(problem.goals)
+            foci, context = list(problem.goals), {}
         else:
             match = partial_match(self._rel, problem.goals, required=self._required(problem.goals))
             if match is None:
                 return None
-            foci = [substitute(problem.goals[i], match[0]) for i in match[1]]
+            context = match[0]
+            foci = [substitute(problem.goals[i], context) for i in match[1]]
+        self._known_protect = None
         for focus in foci:
             for ground in self._instances(focus):
                 key = (self._state, text(ground), ("known",))
                 if key in problem.memory:
                     continue
-                path = self.skills.path_for(goal_key(ground))
+                if self._known_protect is None:
+                    self._known_protect = self._protected(problem, context)
+                path = self.skills.path_for(goal_key(ground), avoid=Known.clobbers(self.skills, self._known_protect),
+                                             strict=True)
                 if path is None or not path.actions:
                     continue
                 if len(path.steps) == 1 and path.steps[0].clause not in self.knowledge.ignore:
@@ -369,7 +374,7 @@ class Solver:
         problem.choice = option
         option.started = cycle
         option.state = self._state
-        problem.intention = Known(self.skills, option, self.stall)
+        problem.intention = Known(self.skills, option, self.stall, self._known_protect or ())
         self._log.append(f"execute {option.label}")
         running = problem.intention
         status, value = running.advance(self._rel)
