@@ -33,7 +33,7 @@ def history_path() -> Path:
 
 def _factories(program: str, scenario: str, seed: int | None, world: str | None = None,
                state: list | None = None, env_spec: str | None = None, problems: list | None = None,
-               solve: bool | None = None, overrides: dict | None = None) -> Factories:
+               solve: bool | None = None, overrides: dict | None = None, learn: bool = False) -> Factories:
     from .programs import check_program
 
     def load():
@@ -58,7 +58,8 @@ def _factories(program: str, scenario: str, seed: int | None, world: str | None 
         from .. import Agent
         from .solving import agent_options
         classic = world is not None or env_spec is not None
-        return Agent(prog, env, **agent_options(prog, env, list(problems or []), solve, classic, seed))
+        options = agent_options(prog, env, list(problems or []), True if learn else solve, classic, seed)
+        return Agent(prog, env, **options, learn=learn)
 
     return Factories(load, environment, agent)
 
@@ -85,8 +86,12 @@ def _factories(program: str, scenario: str, seed: int | None, world: str | None 
 @click.option("--solve/--no-solve", default=None,
               help="Means-ends problem solving on problems and impasses (default as for `icarus run`: on when "
                    "there is a problem -- the program's, a --problem, or a --world's goals -- off otherwise).")
+@click.option("--learn", is_flag=True,
+              help="Learn skill clauses from what the solver solves and use them at once (:learned lists them; "
+                   "docs/learning.md). Turns solving on.")
 def repl(program: str, scenario: str | None, world: str | None, state_path: str | None, env_spec: str | None,
-         seed: int | None, settings: tuple[str, ...], problem_texts: tuple[str, ...], solve: bool | None) -> None:
+         seed: int | None, settings: tuple[str, ...], problem_texts: tuple[str, ...], solve: bool | None,
+         learn: bool) -> None:
     """Explore a program interactively: query beliefs, step cycles, ask why (and why not)."""
     from .programs import not_found_hint, program_path
     from .solving import read_problems
@@ -94,6 +99,9 @@ def repl(program: str, scenario: str | None, world: str | None, state_path: str 
         click.echo(f"icarus repl: cannot read {program}: no such file{not_found_hint(program)}", err=True)
         sys.exit(2)
     problems = read_problems(problem_texts, "repl")   # a malformed problem is a usage error (exit 2)
+    if learn and solve is False:
+        click.echo("icarus repl: --learn learns from what the solver solves; it excludes --no-solve", err=True)
+        sys.exit(2)
     state = None
     if env_spec is not None:
         from .programs import user_world_or_exit
@@ -126,7 +134,7 @@ def repl(program: str, scenario: str | None, world: str | None, state_path: str 
         except sim.ScenarioError as error:
             click.echo(f"icarus repl: scenario error: {error}", err=True)
             sys.exit(1)
-    session = Session(_factories(program, scenario, seed, world, state, env_spec, problems, solve, overrides))
+    session = Session(_factories(program, scenario, seed, world, state, env_spec, problems, solve, overrides, learn))
     interactive = sys.stdin is not None and sys.stdin.isatty() and sys.stdout.isatty()
     if interactive:
         _interactive(session)

@@ -417,3 +417,15 @@ def choice_text(choice: Mapping, cycle: int) -> str:
     if not candidates and not rest:
         lines.append("  no skill or concept clause can achieve its focus")
     return "\n".join(lines)
+
+
+def learned_text(entries) -> str:
+    """Learned clauses (``icarus.runtime.learning.Learned``), each as ``[index] origin``, then its
+    ``.icr`` text indented, and why it was dropped when it was."""
+    from ..lang.printer import format_skill
+    lines = []
+    for e in entries:
+        state = f"; dropped: {e.dropped}" if e.dropped else (f"; failed {e.failures} time(s)" if e.failures else "")
+        lines.append(f"[{e.index}] {e.origin}{state}")
+        lines.extend("    " + line for line in format_skill(e.clause).splitlines())
+    return "\n".join(lines)

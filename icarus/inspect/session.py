@@ -23,7 +23,7 @@ from ..lang.source import Source
 from . import present
 
 COMMANDS = (":step", ":run", ":goals", ":beliefs", ":percepts", ":path", ":why", ":whynot",
-            ":stack", ":rejected", ":trace", ":reload", ":help", ":quit")
+            ":stack", ":rejected", ":learned", ":trace", ":reload", ":help", ":quit")
 RUN_LIMIT = 10_000  # :run without a count stops here at the latest (or at Ctrl-C)
 MAX_COUNT = 10 ** 9  # the most cycles one :step or :run may ask for (as `icarus run --cycles`)
 
@@ -41,6 +41,7 @@ HELP = """\
 :stack              the problem solver's stack this cycle: problems, focus, chosen option and its bindings
 :rejected [ID]      the last choice for problem ID (default: the latest): candidates in order, and why
                     each one not chosen was rejected
+:learned            the skill clauses learned so far (with --learn), each with where it came from
 :trace on|off       print goals and actions after every cycle
 :reload             reload the program file and rebuild the agent and its environment
 :help               this text
@@ -183,7 +184,7 @@ class Session:
                     ":goals": self._goals, ":beliefs": lambda: self._beliefs(rest),
                     ":percepts": lambda: self._percepts(rest), ":path": self._path,
                     ":paths": self._path, ":why": lambda: self._why(rest), ":whynot": lambda: self._whynot(rest),
-                    ":stack": self._stack, ":rejected": lambda: self._rejected(rest),
+                    ":stack": self._stack, ":rejected": lambda: self._rejected(rest), ":learned": self._learned,
                     ":why-not-chosen": lambda: self._rejected(rest), ":trace": lambda: self._trace(rest)}
         handler = handlers.get(name)
         if handler is None:
@@ -395,7 +396,33 @@ class Session:
         unreadable = syntax_errors(literal)
         if unreadable:
             return unreadable
-        return present.explanation_text(self.agent.explain(literal))
+        text = present.explanation_text(self.agent.explain(literal))
+        learned = self._learned_for(literal)
+        return text + ("\n" + learned if learned else "")
+
+    def _learned(self) -> str:
+        learner = getattr(self.agent, "learner", None)
+        if learner is None:
+            return "learning is off in this session: open it with --learn"
+        if not learner.learned:
+            return "nothing learned yet (the solver learns from each subproblem it solves: :step on)"
+        return present.learned_text(learner.learned)
+
+    def _learned_for(self, literal: str) -> str:
+        """The learned clauses whose head matches ``literal`` (same predicate and polarity), with their origin."""
+        learner = getattr(self.agent, "learner", None)
+        if learner is None or not learner.learned:
+            return ""
+        from ..runtime.query import parse_literal
+        try:
+            wanted = parse_literal(literal)
+        except ValueError:
+            return ""
+        same = [e for e in learner.learned
+                if type(e.clause.head) is type(wanted) and e.clause.head.pred == wanted.pred]
+        if not same:
+            return ""
+        return "learned skill clauses for it:\n" + present.learned_text(same)
 
     def _whynot(self, literal: str) -> str:
         if not literal:
