@@ -242,3 +242,13 @@ def test_a_duplicate_up_to_variable_names_is_not_added():
     _, second = learner.learn([other], 12, ["(on c d)"], objects, lambda: program, add)
     assert [e["event"] for e in first] == ["learned"] and [e["event"] for e in second] == ["duplicate"]
     assert len(added) == 1
+
+
+def test_the_clause_docs_learning_md_explains_is_the_one_a_run_learns():
+    from icarus.cli.learned import text
+    doc = (Path(__file__).resolve().parents[2] / "docs" / "learning.md").read_text()
+    marker = doc.index("<!-- learned on the Sussman anomaly")
+    block = doc[doc.index("```lisp\n", marker) + len("```lisp\n"):doc.index("```", doc.index("```lisp\n", marker) + 7)]
+    _, agent, _ = blocks(*SUSSMAN)
+    written = text(agent.learner, "blocks-tr.icr")
+    assert block in written  # the comment line and the clause, exactly as --learn writes them
