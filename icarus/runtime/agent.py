@@ -14,6 +14,9 @@ kept until done or failed, see :mod:`icarus.runtime.intentions`); so is the firs
 problem of ``(create-problems ...)``, one literal at a time. The environment protocol is in
 docs/api.md. ``agent.beliefs``, ``agent.goals``, ``agent.paths`` and ``agent.percepts`` describe
 the last cycle, before its actions took effect.
+With ``learn=True`` (solving on), clauses composed from the solver's solutions enter skill
+memory at once (``agent.learner``, ``agent.program`` grows; ``learned=`` starts with clauses
+learned before; docs/learning.md); the cycle's record lists the learning events.
 ``agent.phase_seconds`` accumulates the seconds spent in each part of the cycle (perception,
 inference, goals, skills, recording; the environment's own calls included where they happen).
 """
@@ -116,6 +119,7 @@ class Agent:
             self.learner = Learner(program)
             solve = True
         self._solutions_seen = 0
+        self._learned_indexes: set[int] = set()  # skill clauses the learner added (not means-ends options)
         self._failures_seen = 0
         if solve:
             from .solver import Solver
@@ -307,11 +311,11 @@ class Agent:
     def _skills_changed(self) -> None:
         self.program = self.skills.program
         self.operators.program = self.program
-        self.solver.update_program(self.program, frozenset(self.learner.by_index))
+        self.solver.update_program(self.program, frozenset(self._learned_indexes))
 
     def _add_skill(self, clause) -> int:
         index = self.skills.add(clause)
-        self.learner.by_index[index] = None  # placeholder until the learner records it
+        self._learned_indexes.add(index)
         self._skills_changed()
         return index
 
