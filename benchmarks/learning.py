@@ -11,7 +11,7 @@ current directory; ``--per-problem`` prints every problem's row). For each domai
 It prints, per domain, the totals of nodes, cycles and seconds (wall clock, noisy on a shared
 machine) off and on, how many problems were solved, and how far learning cut nodes and cycles;
 with ``--per-problem``, each problem's size and figures. The learning curves (nodes per problem,
-off and on, one panel per domain... one line per series) are saved with
+off and on, one line per series) are saved with
 :func:`icarus.experiments.plots.learning_curve`.
 
 Domains and programs (primitive operators only, so every step is the solver's or the learned
@@ -20,8 +20,8 @@ clauses'):
 - blocksworld: tests/solver/programs/blocks-tr.icr (teleoreactive primitives) in the simple blocks
   world; N blocks (3 growing to 8) in random towers, the goal a random tower of all N
   (benchmarks/solving.py's generator);
-- tower-of-hanoi: tests/solver/programs/hanoi-ops.icr; N disks (2 growing to 6) on pega, the goal
-  the K smallest on pegc or pegb, K growing to N;
+- tower-of-hanoi: tests/solver/programs/hanoi-ops.icr; N disks (2 growing to 7) on pega, the goal
+  the K smallest (K growing to N, at most 6) on pegc, then on pegb;
 - gripper: programs/classic/operators/gripper.icr; the world's generator, rooms 2 growing to 5,
   balls 2 growing to 6, seeds 0..;
 - depots: programs/classic/operators/depots.icr when it exists; the world's generator, crates
@@ -60,10 +60,8 @@ def blocks(count: int):
 
 
 def hanoi(count: int):
-    sizes = [(n, k, peg) for n in range(2, 7) for k in range(1, n + 1) for peg in ("pegc", "pegb")]
-    sizes.sort(key=lambda s: (s[0], s[1]))
-    sizes = [sizes[(len(sizes) * i) // count] for i in range(count)] if count < len(sizes) else \
-        [sizes[min(i, len(sizes) - 1)] for i in range(count)]
+    sizes = [(n, k, peg) for n in range(2, 10) for k in range(1, min(n, 6) + 1) for peg in ("pegc", "pegb")]
+    sizes = sizes[:count] if count >= 40 else [sizes[(40 * i) // count] for i in range(count)]
     for n, k, peg in sizes:
         goals = [f"(on-peg disk{i} {peg})" for i in range(k, 0, -1)]
         yield f"{n} disks, {k} to {peg}", (lambda n=n: open_world(f"tower-of-hanoi:disks={n}")), goals, 1000
@@ -98,8 +96,7 @@ def solve(program, make_world, goals, budget, learned=None):
     agent.run(max_cycles=budget, until=lambda a: not a.solver.active)
     seconds = time.perf_counter() - started
     result = agent.solver.results[0] if agent.solver.results else agent.solver.current
-    ok = bool(result.solved) and (not callable(getattr(world, "satisfied", None)) or world.satisfied()
-                                  or isinstance(world, SimpleBlocks))
+    ok = bool(result.solved) and (goals is not None or world.satisfied())  # a world's own goals: it checks them
     kept = [e.clause for e in agent.learner.active] if agent.learner is not None else None
     return {"solved": ok, "nodes": result.nodes, "cycles": result.cycles, "seconds": seconds}, kept
 
