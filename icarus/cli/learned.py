@@ -26,25 +26,10 @@ def narrate(events: list[dict]) -> list[str]:
     lines = []
     for e in events:
         if e["event"] == "learned":
-            lines.append(f"  * learned clause {e['index']} {_head(e['clause'])} from {e['goal']} ({e['method']})")
+            lines.append(f"  * learned clause {e['index']} {e['head']} from {e['goal']} ({e['method']})")
         elif e["event"] in ("failed", "dropped"):
             lines.append(f"  * learned clause {e['index']} {e['event']} ({e['reason']})")
     return lines
-
-
-def _head(clause_text: str) -> str:
-    """The head of a printed clause: the first balanced list after the clause's opening parenthesis."""
-    depth, start = 0, None
-    for i, ch in enumerate(clause_text[1:], 1):
-        if ch == "(":
-            if depth == 0:
-                start = i
-            depth += 1
-        elif ch == ")":
-            depth -= 1
-            if depth == 0 and start is not None:
-                return clause_text[start:i + 1]
-    return clause_text
 
 
 def text(learner, program_path: str) -> str:

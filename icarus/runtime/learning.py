@@ -371,7 +371,7 @@ class Learner:
         new.append(entry)
         from ..lang.printer import format_skill
         events.append({"event": "learned", "goal": record["goal"], "method": method, "index": index,
-                       "clause": format_skill(clause)})
+                       "head": str(clause.head), "clause": format_skill(clause)})
 
     def failed(self, indexes: Iterable[int], cycle: int, reason: str, drop: Callable[[int], None]) -> list[dict]:
         """Count a failed execution against each learned clause among ``indexes``; drop those at
