@@ -66,3 +66,21 @@ def test_learn_excludes_no_solve(tmp_path):
     result = run(BLOCKS, "--world", "blocksworld:task=1", "--learn", tmp_path / "l.icr", "--no-solve")
     assert result.exit_code == 2 and "excludes --no-solve" in result.stderr
     assert not (tmp_path / "l.icr").exists()
+
+
+def test_the_trace_records_each_learning_event_and_stays_valid(tmp_path):
+    import jsonschema
+
+    from icarus.runtime.schema import trace_schema
+    trace = tmp_path / "run.jsonl"
+    result = run(BLOCKS, "--world", "blocksworld:task=1", "--learn", tmp_path / "l.icr", "--trace-json", trace, "-q")
+    assert result.exit_code == 0
+    lines = [json.loads(line) for line in trace.read_text().splitlines()]
+    check = jsonschema.Draft202012Validator(trace_schema())
+    for line in lines:
+        check.validate(line)
+    learned = [(c["cycle"], e["head"]) for c in lines if c["type"] == "cycle" for e in c.get("learning", [])
+               if e["event"] == "learned"]
+    # the seven clauses of the first test, in the cycles they were learned
+    assert [c for c, _ in learned] == [5, 5, 7, 8, 8, 9, 9]
+    assert learned[1] == (5, "(clear ?block)")
