@@ -1,15 +1,17 @@
 """``icarus view``, ``icarus plot`` and ``icarus render``: looking at runs without running them.
 
 - ``view TRACE -o replay.html``: the self-contained replay page.
-- ``plot TRACE -o goals.png|.svg|.pdf [--belief LITERAL]...``: goal priorities over cycles (and
-  beliefs' degrees), in the format the output's suffix names.
+- ``plot TRACE -o goals.png|.svg|.pdf [--belief LITERAL]... [--solver/--no-solver]``: goal
+  priorities over cycles (and beliefs' degrees, and the problem solver's stack depth, nodes and
+  failures), in the format the output's suffix names.
 - ``render --scenario NAME --seed N --tick T -o frame.png``: the city at a moment (the agent's car
   coasting, no program), or ``render --trace TRACE --cycle C`` for a recorded moment.
 
 None of them overwrites an existing file unless ``--force``. A trace that is not a city run (its
 header has no map) still gives a replay page, of goals and actions only, and ``view`` says so;
 ``render`` has nothing to draw and fails. Exit codes: 0 written, 1 the trace or scenario is
-invalid (or, for render, not a city run; for plot, a ``--belief`` that matches nothing), 2 usage or
+invalid (or, for render, not a city run; for plot, a ``--belief`` that matches nothing, ``--solver``
+on a run without solver steps, or nothing at all to plot), 2 usage or
 I/O problems.
 """
 
@@ -83,7 +85,7 @@ def view(trace: str, output: str, force: bool) -> None:
     recorded = _trace(trace)
     if not recorded.is_city:
         click.echo(f"icarus view: note: {trace} is not a run in the city (its header has no map); the page "
-                   "shows its goals and actions, with no map", err=True)
+                   "shows its goals, actions, problem solver, world state and beliefs, with no map", err=True)
     page = replay_html(recorded)
     try:
         out.write_text(page, encoding="utf-8")
@@ -98,16 +100,23 @@ def view(trace: str, output: str, force: bool) -> None:
               help="The image to write: .png, .svg or .pdf (the suffix chooses the format).")
 @click.option("--belief", "beliefs", metavar="LITERAL", multiple=True,
               help="Also plot this belief's degree, e.g. '(emergency me)' (repeatable: one line each).")
+@click.option("--solver/--no-solver", "show_solver", default=None,
+              help="A panel of the problem solver's stack depth, nodes and failures per cycle (default: when the "
+                   "trace has solver steps).")
 @click.option("--size", default="1000x500", show_default=True, help="Image size WIDTHxHEIGHT in pixels.")
 @click.option("--title", default="", help="Figure title.")
 @click.option("--force", is_flag=True, help="Overwrite the output file if it exists.")
-def plot(trace: str, output: str, beliefs: tuple[str, ...], size: str, title: str, force: bool) -> None:
-    """Plot goal priorities over cycles (one line per goal instance)."""
-    from ..inspect.goalseries import belief_series, goal_series, has_beliefs
+def plot(trace: str, output: str, beliefs: tuple[str, ...], show_solver: bool | None, size: str, title: str,
+         force: bool) -> None:
+    """Plot goal priorities over cycles (one line per goal instance), the problem solver, beliefs."""
+    from ..inspect.goalseries import belief_series, goal_series, has_beliefs, solver_series
     from ..inspect.plot import goal_figure
     pixels = _size(size)
     out = _image_output(output, force)
     recorded = _trace(trace)
+    solver = solver_series(recorded.cycles) if show_solver is not False else None
+    if show_solver and solver is None:
+        _fail(f"{trace} has no problem solver steps (the solver never worked in this run): nothing for --solver", 1)
     extra = []
     if beliefs and not has_beliefs(recorded.cycles):
         _fail(f"{trace} has no beliefs recorded; rerun `icarus run` with --trace-beliefs to plot --belief", 1)
@@ -118,8 +127,15 @@ def plot(trace: str, output: str, beliefs: tuple[str, ...], size: str, title: st
                   "text, e.g. '(emergency me)'; `icarus repl` lists what a program believes)", 1)
         extra.append((belief, degrees))
     header = recorded.header
+    series = goal_series(recorded.cycles)
+    if not series.priorities and solver is None and not extra:
+        solver_said = "--no-solver leaves the solver out" if show_solver is False else "the problem solver never worked"
+        _fail(f"{trace} has nothing to plot: no goal was nominated and {solver_said} (--belief LITERAL plots a "
+              "belief's degree, from a run with --trace-beliefs)", 1)
+    if "world" in header and "scenario" not in header:
+        title = title or f"{header.get('program', '')}  world {header.get('world', '')}"
     title = title or f"{header.get('program', '')}  scenario {header.get('scenario', '')}  seed {header.get('seed', '')}"
-    fig = goal_figure(goal_series(recorded.cycles), title=title, size=pixels, beliefs=extra)
+    fig = goal_figure(series, title=title, size=pixels, beliefs=extra, solver=solver, goals=bool(series.priorities))
     _write_figure(fig, out)
     click.echo(f"wrote {out}")
 

@@ -5,7 +5,8 @@ a :class:`GoalSeries`: the cycle numbers, and for each goal instance (its litera
 first nomination) a list with its priority at each cycle, ``None`` where it is not nominated. A
 *nomination* is a cycle where an instance is present and was absent the cycle before (or it is the
 first cycle); a *retraction* is a cycle where it is absent and was present before. Plots and the
-replay page draw from this one computation so that they agree.
+replay page draw from this one computation so that they agree. :func:`solver_series` gives the
+problem solver's stack depth, nodes and failures per cycle (a :class:`SolverSeries`).
 """
 
 from __future__ import annotations
@@ -84,3 +85,44 @@ def _belief_item(item: Any) -> tuple[str | None, float]:
 
 def _normal(text: str) -> str:
     return " ".join(text.lower().replace("(", " ( ").replace(")", " ) ").split())
+
+
+@dataclass
+class SolverSeries:
+    """The problem solver per cycle: stack depth (``None`` in a cycle it did not work), and the
+    nodes and failures of the run so far (over every problem posed, not only the current one)."""
+
+    cycles: list[int]
+    depth: list[int | None] = field(default_factory=list)
+    nodes: list[int | None] = field(default_factory=list)
+    failures: list[int | None] = field(default_factory=list)
+
+
+def solver_series(cycles: Sequence[dict[str, Any]]) -> SolverSeries | None:
+    """The solver's figures over ``cycles`` (their ``solver`` entries, docs/trace.md), or None when
+    it never worked. A step's ``nodes`` and ``failures`` count its root problem's; a new root
+    problem starts from 0, so the totals of the problems before it are added."""
+    if not any(isinstance(c.get("solver"), dict) for c in cycles):
+        return None
+    series = SolverSeries([c["cycle"] for c in cycles])
+    done = {"nodes": 0, "failures": 0}        # the finished problems' totals
+    current = {"nodes": 0, "failures": 0}     # the current problem's, as last recorded
+    for cycle in cycles:
+        step = cycle.get("solver")
+        if not isinstance(step, dict):
+            series.depth.append(None)
+            series.nodes.append(None)
+            series.failures.append(None)
+            continue
+        if any(str(e).startswith("new problem") for e in step.get("events", ()) or ()):
+            for key in done:
+                done[key] += current[key]
+                current[key] = 0
+        for key in done:
+            value = step.get(key)
+            if isinstance(value, int) and not isinstance(value, bool):
+                current[key] = value
+        series.depth.append(len(step.get("stack") or ()))
+        series.nodes.append(done["nodes"] + current["nodes"])
+        series.failures.append(done["failures"] + current["failures"])
+    return series

@@ -1,9 +1,11 @@
 """The self-contained HTML replay page of a recorded run.
 
 Contract: :func:`replay_data` packs a :class:`~icarus.inspect.tracefile.Trace` compactly (the static
-map once; per cycle short arrays with rounded floats; goal literals and signal keys as tables
-referenced by index) and :func:`replay_html` inlines that data, the stylesheet and the script from
-``assets/`` into one HTML file that needs no server and no network. The page's behaviour lives in
+map once; per cycle short arrays with rounded floats; goal literals, signal keys, beliefs and text
+lines as tables referenced by index; for any run the problem solver's stack, as the REPL's
+``:stack`` prints it; for a run outside the city no map, but the world's state and the beliefs)
+and :func:`replay_html` inlines that data, the stylesheet and the script from ``assets/`` into
+one HTML file that needs no server and no network. The page's behaviour lives in
 ``assets/replay.js``; this module only decides what the page is given.
 """
 
@@ -22,6 +24,21 @@ from .tracefile import Trace
 SIGNAL_CODE = {"green": "g", "yellow": "y", "red": "r"}
 
 
+class _Table:
+    """Strings stored once, referenced by index (the page's tables of beliefs and state lines)."""
+
+    def __init__(self) -> None:
+        self.items: list[str] = []
+        self._index: dict[str, int] = {}
+
+    def __call__(self, text: str) -> int:
+        index = self._index.get(text)
+        if index is None:
+            index = self._index[text] = len(self.items)
+            self.items.append(text)
+        return index
+
+
 def replay_data(trace: Trace) -> dict[str, Any]:
     """The page's data (see module docstring); JSON-able."""
     header = trace.header
@@ -30,9 +47,12 @@ def replay_data(trace: Trace) -> dict[str, Any]:
     goal_index = {g: i for i, g in enumerate(goals)}
     signal_at = signal_positions(trace.map)
     signal_keys = sorted(signal_at)
+    city = trace.is_city
+    lines, beliefs = _Table(), _Table()
     frames = []
     for cycle in trace.cycles:
         scene = dynamic_scene(cycle.get("world"))
+        frame = _mind(cycle, city, lines, beliefs)
         frames.append({
             "c": cycle["cycle"],
             "a": scene["agent"],
@@ -47,22 +67,64 @@ def replay_data(trace: Trace) -> dict[str, Any]:
                     for a in cycle.get("actions", [])],
             "ev": [_event_text(e) for e in cycle.get("events", []) or []],
             "lab": goal_labels(cycle, signal_at),
+            **frame,
         })
     return {
         "meta": {"program": str(header.get("program", "")), "scenario": str(header.get("scenario", "")),
-                 "seed": _int(header.get("seed"))},
+                 "seed": _int(header.get("seed")), "world": str(header.get("world", "") or "")},
+        "city": city,
         "map": static_scene(trace.map),
         "signals": [[*signal_at[k], k] for k in signal_keys],
         "goals": goals,
+        "lines": lines.items,
+        "beliefs": beliefs.items,
         "frames": frames,
     }
+
+
+def _mind(cycle: dict[str, Any], city: bool, lines: _Table, beliefs: _Table) -> dict[str, Any]:
+    """The parts of a frame beyond the map: the solver's stack as the REPL's ``:stack`` prints it
+    (``sv``, lines by index; ``d`` its depth), impasses and waiting goals (``imp``, ``wait``), and
+    for a run outside the city the world's state (``w``: its percepts, lines by index) and the
+    beliefs with their degrees (``b``: [[belief, degree]], when the trace recorded them)."""
+    out: dict[str, Any] = {}
+    step = cycle.get("solver")
+    if isinstance(step, dict):
+        from .present import stack_text
+        out["sv"] = [lines(line) for line in stack_text(step, cycle["cycle"]).splitlines()]
+        out["d"] = len(step.get("stack") or ())
+    if cycle.get("impasses"):
+        out["imp"] = [str(g) for g in cycle["impasses"]]
+    if cycle.get("waiting"):
+        out["wait"] = [str(g) for g in cycle["waiting"]]
+    if city:
+        return out
+    world = cycle.get("world")
+    state = world.get("state") if isinstance(world, dict) else None
+    if isinstance(state, list):
+        out["w"] = [lines(_percept_line(p)) for p in state]
+    if isinstance(cycle.get("beliefs"), list):
+        from .goalseries import _belief_item
+        found = [_belief_item(b) for b in cycle["beliefs"]]
+        out["b"] = [[beliefs(text), _num(degree)] for text, degree in found if text is not None]
+    return out
+
+
+def _percept_line(percept: Any) -> str:
+    """A state entry ``["block", "a", "xpos", 0, ...]`` as ``(block a xpos 0 ...)``."""
+    if isinstance(percept, list):
+        return "(" + " ".join("nil" if v is None else _atom(v) for v in percept) + ")"
+    return str(percept)
 
 
 def replay_html(trace: Trace, title: str | None = None) -> str:
     """One self-contained HTML document replaying ``trace``."""
     data = replay_data(trace)
     meta = data["meta"]
-    title = title or f"icarus replay: {meta['program']} on {meta['scenario']} (seed {meta['seed']})"
+    if data["city"]:
+        title = title or f"icarus replay: {meta['program']} on {meta['scenario']} (seed {meta['seed']})"
+    else:
+        title = title or f"icarus replay: {meta['program']} in {meta['world'] or 'its environment'}"
     payload = json.dumps(data, separators=(",", ":"), allow_nan=False)
     # Inside a <script> element, `</script`, `<!--` and `<script` change how the HTML parser reads
     # the rest (a trace string holding `<!--<script>` stopped the page's script). `<` only occurs

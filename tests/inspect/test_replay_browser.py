@@ -65,3 +65,23 @@ def test_page_loads_shows_first_frame_and_steps(trace_file, tmp_path, browser):
     assert red == [0xb0, 0x00, 0x20]
     errors = [entry for entry in browser.get_log("browser") if entry["level"] == "SEVERE"]
     assert errors == []
+
+
+def test_a_run_outside_the_city_shows_its_world_beliefs_and_solver(blocks_trace, tmp_path, browser):
+    page = tmp_path / "blocks.html"
+    assert CliRunner().invoke(cli, ["view", str(blocks_trace), "-o", str(page)]).exit_code == 0
+    browser.get(page.as_uri())
+    assert not browser.find_element("id", "mapbox").is_displayed()      # no map for a classic world
+    assert browser.find_element("id", "mind").is_displayed()
+    world = [li.text for li in browser.find_elements("css selector", "#world li")]
+    assert "(block c xpos 0 ypos 4 width 2 height 2)" in world            # c on a at the start
+    beliefs = [li.text for li in browser.find_elements("css selector", "#beliefs li")]
+    assert "(on c a) 1.000" in beliefs                                     # (spaces collapse in HTML)
+    solver = browser.find_element("id", "solver")
+    assert solver.text.startswith("cycle 1: problem stack, depth 2 (root first)")
+    for _ in range(2):
+        browser.find_element("id", "forward").click()
+    assert browser.find_element("id", "cycle").text == "3"
+    assert "[4] ((not (on ?_other a)))" in solver.text
+    errors = [e for e in browser.get_log("browser") if e["level"] == "SEVERE"]
+    assert errors == []

@@ -2,7 +2,10 @@
 // icarus/inspect/replay.py): map = static scene, signals = [[x, y, key]], goals = literal table,
 // frames = [{c, a: [x, y, heading], s: [speed, status, level], cars: [[x, y, h, crashed]], peds: [[x, y, alive]],
 // sig: one char per signal (g/y/r/-), g: [[goal, priority, degree, satisfied, status, since]],
-// act: [[text, goal]], ev: [text]}]. World metres, x east, y north, compass headings.
+// act: [[text, goal]], ev: [text], and when present sv: [line] (the solver's stack, lines by index
+// into data.lines), d: stack depth, imp/wait: [goal text], w: [line] (a classic world's state),
+// b: [[belief, degree]] (index into data.beliefs)}]. data.city is false for a run outside the city:
+// no map then. World metres, x east, y north, compass headings.
 (function () {
   "use strict";
   const data = JSON.parse(document.getElementById("trace-data").textContent);
@@ -26,6 +29,8 @@
     if (p !== null && p > maxPriority) maxPriority = p;
   }));
   maxPriority = maxPriority > 0 ? maxPriority * 1.1 : 1;
+  const maxDepth = frames.reduce((m, f) => Math.max(m, f.d || 0), 0);
+  const hasSolver = frames.some((f) => f.sv);
 
   // ---------------------------------------------------------------- the map
   function view(canvas, frame) {
@@ -108,7 +113,7 @@
   }
 
   // ---------------------------------------------------------------- the timeline
-  const PAD = { left: 44, right: 12, top: 10, bottom: 22 };
+  const PAD = { left: 52, right: 12, top: 10, bottom: 22 };
   function timelineX(canvas, i) {
     const span = Math.max(1, frames.length - 1);
     return PAD.left + (canvas.width - PAD.left - PAD.right) * i / span;
@@ -124,9 +129,15 @@
     ctx.beginPath();
     ctx.moveTo(PAD.left, PAD.top); ctx.lineTo(PAD.left, canvas.height - PAD.bottom);
     ctx.lineTo(canvas.width - PAD.right, canvas.height - PAD.bottom); ctx.stroke();
-    for (let k = 0; k <= 4; k++) {
-      const p = maxPriority * k / 4;
-      ctx.fillText(p.toFixed(2), 4, timelineY(canvas, p) + 4);
+    const depthY = (d) => canvas.height - PAD.bottom - (canvas.height - PAD.top - PAD.bottom) * d / (maxDepth * 1.1);
+    if (data.goals.length || !maxDepth) {
+      for (let k = 0; k <= 4; k++) {
+        const p = maxPriority * k / 4;
+        ctx.fillText(p.toFixed(2), 4, timelineY(canvas, p) + 4);
+      }
+    } else {                                                    // no goals: the left scale is the depth
+      const step = Math.max(1, Math.ceil(maxDepth / 5));
+      for (let d = 0; d <= maxDepth; d += step) ctx.fillText("depth " + d, 2, depthY(d) + 4);
     }
     if (frames.length) {
       ctx.fillText("cycle " + frames[0].c, PAD.left, canvas.height - 6);
@@ -157,6 +168,18 @@
         ctx.moveTo(x - 4, y + 4); ctx.lineTo(x + 4, y - 4); ctx.stroke();
       });
     });
+    if (maxDepth > 0) {                                         // the problem stack's depth, right scale
+      ctx.strokeStyle = "#888"; ctx.lineWidth = 1.5;
+      ctx.beginPath();
+      frames.forEach((f, i) => {
+        const x = timelineX(canvas, i), y = depthY(f.d || 0);
+        if (i === 0) ctx.moveTo(x, y); else { ctx.lineTo(x, depthY(frames[i - 1].d || 0)); ctx.lineTo(x, y); }
+      });
+      ctx.stroke();
+      ctx.fillStyle = "#666";
+      const label = "depth " + maxDepth;
+      ctx.fillText(label, canvas.width - PAD.right - ctx.measureText(label).width, depthY(maxDepth) - 3);
+    }
     ctx.strokeStyle = "#999"; ctx.lineWidth = 1;                // a tick under each cycle with events
     frames.forEach((f, i) => {
       if (!f.ev.length) return;
@@ -197,6 +220,12 @@
     });
     fillList($("actions"), frame.act.map((a) => a[0] + (a[1] >= 0 ? "  for " + data.goals[a[1]] : "")), "no actions");
     fillList($("events"), frame.ev, "none");
+    fillList($("impasses"), (frame.imp || []).map((g) => "impasse " + g).concat((frame.wait || []).map((g) => "waiting " + g)), "none");
+    $("solver").textContent = frame.sv ? frame.sv.map((k) => data.lines[k]).join("\n") : "(the solver did not work this cycle)";
+    if (!data.city) {
+      fillList($("world"), (frame.w || []).map((k) => data.lines[k]), "no state recorded");
+      fillList($("beliefs"), (frame.b || []).map((b) => data.beliefs[b[0]] + "  " + fmt(b[1])), "none");
+    }
   }
 
   function fillList(list, items, empty) {
@@ -216,7 +245,7 @@
     $("cycle").textContent = String(frame.c);
     $("position").textContent = "(" + (state.index + 1) + " of " + frames.length + ")";
     $("scrub").value = String(state.index);
-    drawMap(frame);
+    if (data.city) drawMap(frame);
     drawSide(frame);
     drawTimeline();
   }
@@ -258,6 +287,14 @@
     else if (e.key === "ArrowLeft") $("back").click();
   });
 
+  if (!data.city) {                                   // no map: the world's state and the beliefs instead
+    ["mapbox", "mapcontrols", "agentbox"].forEach((id) => { $(id).hidden = true; });
+    $("mind").hidden = false;
+    $("beliefbox").hidden = !frames.some((f) => f.b);
+  }
+  $("solverbox").hidden = !hasSolver;
+  if (!data.goals.length && maxDepth) $("timelinetitle").textContent = "the problem stack's depth over the run";
+  $("impassebox").hidden = !frames.some((f) => f.imp || f.wait);
   const legend = $("legend");
   data.goals.forEach((goal, i) => {
     const item = document.createElement("span");
