@@ -351,6 +351,12 @@ def stack_text(step: Mapping | None, cycle: int, results: list[Mapping] = (), qu
                 "subproblem below: its unmet conditions" if depth < len(stack) - 1 else "chosen")
             lines.append(f"{pad}focus {problem.get('focus')}: {problem['skill']}  ({doing})")
             lines.append(f"{pad}bindings {bindings_text(problem.get('bindings'))}")
+            path = problem.get("path")
+            if path:
+                learned = set(path.get("learned", ()))
+                steps = [f"{s} [learned clause {c}]" if c in learned else s
+                         for s, c in zip(path["skills"], path["clauses"])]
+                lines.append(f"{pad}path " + " > ".join(steps))
             made = choices.get(problem.get("id"))
             if made and made.get("rejected"):
                 count = len(made["rejected"])

@@ -36,3 +36,11 @@ def test_learned_without_learning_says_how_to_turn_it_on():
     assert "learning is off in this session: open it with --learn" in repl(script=":learned\n").output
     result = repl("--learn", "--no-solve", script="")
     assert result.exit_code == 2 and "excludes --no-solve" in result.output
+
+
+def test_stack_shows_the_path_of_a_focus_worked_through_skill_memory():
+    # cycle 17: (on a b), undone to put b on c, is worked through the clause learned for it at
+    # cycle 9 (index 7), whose first subgoal (holding a) the pick-up primitive achieves now
+    out = repl("--learn", script=":step 17\n:stack\n").output
+    assert "      focus (on a b): known skills for (on a b)  (executing)\n" in out
+    assert "      path (on a b) [learned clause 7] > (holding a)\n" in out

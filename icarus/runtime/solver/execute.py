@@ -107,6 +107,7 @@ class Known:
         self.goal = goal_key(option.focus)
         self.stall = stall
         self.previous = None
+        self.path = None  # this cycle's path
         self.clauses: set[int] = set()
         self.cycles = 0
         self._seen: set = set()
@@ -132,6 +133,7 @@ class Known:
         if path is None:
             return "failed", "no executable path"
         self.previous = path.steps
+        self.path = path
         self.clauses.update(step.clause for step in path.steps)
         self.cycles += 1
         return "running", list(path.actions)

@@ -720,6 +720,10 @@ class Solver:
                 entry["skill"] = p.choice.label
                 entry["bindings"] = {n: p.choice.bindings[n] for n in sorted(p.choice.bindings)}
                 entry["executing"] = p.intention is not None
+                if isinstance(p.intention, Known) and p.intention.path is not None:
+                    shown = self.skills.describe(p.intention.path)
+                    entry["path"] = {"skills": shown["skills"], "clauses": shown["clauses"],
+                                     "learned": [c for c in shown["clauses"] if c in self.knowledge.ignore]}
             stack.append(entry)
         result = self.current or (self.results[-1] if self.results else None)
         out: dict[str, Any] = {"stack": stack, "events": list(self._log)}
