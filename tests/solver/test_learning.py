@@ -252,3 +252,9 @@ def test_the_clause_docs_learning_md_explains_is_the_one_a_run_learns():
     _, agent, _ = blocks(*SUSSMAN)
     written = text(agent.learner, "blocks-tr.icr")
     assert block in written  # the comment line and the clause, exactly as --learn writes them
+
+
+def test_learning_is_deterministic():
+    a = [r.to_json() for r in blocks(*SUSSMAN)[2]]
+    b = [r.to_json() for r in blocks(*SUSSMAN)[2]]
+    assert a == b and any('"learning"' in line for line in a)
