@@ -64,3 +64,41 @@ def test_generated_gripper_problems(spec, budget):
     world, solver = solve("gripper.icr", spec, budget=budget)
     result = solver.results[0]
     assert result.solved and world.satisfied() and result.failures == 0
+
+
+@pytest.mark.parametrize("spec, budget", [
+    ("depots:crates=4,seed=0", 20),                # measured 13 cycles
+    ("depots:crates=4,seed=7", 60),                # 42, in the second round (one alternative: the
+                                                   # hoist of the crate's own depot loads it)
+    ("depots:crates=6,goals=2,seed=0", 35),        # 24
+    ("depots:crates=6,goals=2,seed=5", 45),        # 32
+])
+def test_generated_depots_problems(spec, budget):
+    # the generator's (on C1 C2) goals, C1 and C2 in different depots: clear both, lift C1, truck
+    # it over, unload and put it down; with two goals one is undone and redone on the way
+    world, solver = solve("depots.icr", spec, budget=budget)
+    assert solver.results[0].solved and world.satisfied()
+
+
+@pytest.mark.parametrize("problem, answer, budget", [("301-7", 294, 20), ("1000-1", 999, 25)])
+def test_subtraction_borrows_across_zeros(problem, answer, budget):
+    # 301 - 7: the units borrow from the tens, whose 0 first borrows from the hundreds (measured
+    # 13 cycles, 7 strokes); 1000 - 1 borrows across two zeros (18 cycles, 10 strokes). The world
+    # checks (all-processed) and the written answer is the difference
+    world, solver = solve("subtraction.icr", f"subtraction:{problem}", budget=budget)
+    assert solver.results[0].solved and world.satisfied() and world.answer() == answer
+    assert not world.refusals
+
+
+@pytest.mark.parametrize("spec, budget", [
+    ("logistics:cities=2,packages=1,seed=2", 50),   # measured 32 cycles
+    ("logistics:cities=2,packages=1,seed=0", 100),  # 71
+    ("logistics:cities=2,packages=2,seed=1", 130),  # 93
+])
+def test_generated_logistics_problems(spec, budget):
+    # the generator's (package-at P L) goals. Each needs the second round of the search: the
+    # vehicle to take is not the one the partial match offers (the airplane already at the
+    # airport, where a truck of the package's city must carry it), an alternative binding
+    world, solver = solve("logistics.icr", spec, budget=budget)
+    result = solver.results[0]
+    assert result.solved and world.satisfied() and result.rounds == 2

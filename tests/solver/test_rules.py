@@ -77,6 +77,27 @@ def test_a_variable_the_goal_leaves_free_takes_each_value_of_its_type_partial_ma
     assert steps(records)[0]["stack"][-1]["goals"] == ["(on a)"]
 
 
+def test_alternative_bindings_wait_for_a_later_round():
+    # (on c) needs a flag ?g that is on and ready (on and a thing). The partial match offers b (it
+    # is on), but b is no thing, so its subproblem (ready b) fails. Giving ?g another value (a)
+    # would undo the condition b met: an alternative, left out of the first round (no
+    # alternative on a path); the second round allows one and solves it through a
+    extra = "(create-concepts ((ready ?g) :relations ((on ?g) (thing ?g))))"
+    skills = """((on c) :percepts ((flag ?g)) :start ((on ?g) (ready ?g)) :actions ((*set c)))
+                ((on a) :actions ((*set a)))"""
+    agent, world = agent_for(skills, {"a": False, "b": True, "c": False}, ["(on c)"], things=["a"], extra=extra)
+    records = run(agent)
+    result = agent.solver.results[0]
+    assert result.solved and result.rounds == 2 and world.history == [("*set", ("a",)), ("*set", ("c",))]
+    first = steps(records)[0]
+    assert first["stack"][-1]["goals"] == ["(ready b)"]
+    pruned = [r for s in steps(records) if "choice" in s for r in s["choice"]["rejected"]
+              if r["reason"].startswith("an alternative binding")]
+    assert pruned and pruned[0]["reason"] == "an alternative binding: at most 0 on a path in this round"
+    events = [e for s in steps(records) for e in s["events"]]
+    assert "no way with at most 0 alternatives: round 2 allows 1" in events
+
+
 def test_a_condition_naming_an_object_of_the_wrong_type_is_dropped():
     # (on ?f)'s argument is a flag; readying the thing x would need (on x), which no skill can
     # make hold: the candidate is dropped at once instead of being posed as a subproblem

@@ -65,6 +65,7 @@ class Problem:
     achieved: list[str] = field(default_factory=list)
     held_at_start: list[str] = field(default_factory=list)
     status: str = "open"
+    alternatives: int = 0  # alternative options taken on the path from the root (docs/solving.md)
 
     def note_achieved(self, relations) -> None:
         """Append goals that hold now and did not at the start, in the order they came to hold."""
@@ -119,10 +120,11 @@ class RootResult:
     failures: int = 0
     backtracks: int = 0
     restarts: int = 0
+    rounds: int = 1
     solved: bool | None = None
     reason: str = ""
 
     def as_dict(self) -> dict:
         return {"problem": self.goals, "source": self.source, "solved": bool(self.solved), "reason": self.reason,
                 "cycles": self.cycles, "nodes": self.nodes, "failures": self.failures, "backtracks": self.backtracks,
-                "restarts": self.restarts, "first-cycle": self.first_cycle, "last-cycle": self.last_cycle}
+                "restarts": self.restarts, "rounds": self.rounds, "first-cycle": self.first_cycle, "last-cycle": self.last_cycle}

@@ -88,6 +88,8 @@ class Solver:
         self._log: list[str] = []
         self._considered: dict | None = None
         self._shown: dict[int, int] = {}  # id of an option listed as a candidate -> its position there
+        self.limit = 0  # alternatives allowed on a path from the root in this round
+        self._pruned = False  # an alternative was left out for the limit in this round
 
     def update_program(self, program: Program, ignore=frozenset()) -> None:
         """Skill memory changed (a clause learned or dropped): index ``program``'s skills afresh,
@@ -124,6 +126,8 @@ class Solver:
                 return [], None
             goals, source = self.queue.pop(0)
             self.current = RootResult(text_goals(goals), source, cycle)
+            self.limit, self._pruned = 0, False
+            self._memory.clear()
             self._push(goals, "all", None, None, cycle)
             self._log.append(f"new problem {_goals_text(goals)}")
         root = self.current
@@ -218,6 +222,8 @@ class Solver:
         else:
             memory = set()
         problem = Problem(next(self._ids), list(goals), kind, parent, option, cycle, memory)
+        if parent is not None:
+            problem.alternatives = parent.alternatives + (option.score[0] if option is not None else 0)
         problem.seen.add(self._state)
         problem.held_at_start = [text(g) for g in goals if holds(self._rel, g)]
         self.stack.append(problem)
@@ -259,6 +265,15 @@ class Solver:
         problem.status = "failed"
         self._log.append(f"no way to solve {_goals_text(problem.goals, problem.kind)}")
         if problem.parent is None:
+            if self._pruned:  # a new round, one more alternative allowed, from the state the world is in now
+                self.limit += 1
+                self._pruned = False
+                self._memory.clear()
+                self.current.rounds += 1
+                self._log.append(f"no way with at most {self.limit - 1} alternatives: round {self.current.rounds} "
+                                 f"allows {self.limit}")
+                self._push(problem.goals, problem.kind, None, None, cycle)
+                return
             self._finish(False, "no candidate left (every choice failed)", cycle)
             return
         self.current.backtracks += 1
@@ -434,7 +449,10 @@ class Solver:
                     if option.score[0] != alternative:
                         continue
                     reason = None
-                    if (self._state, text(ground), option.key) in problem.memory:
+                    if option.score[0] and problem.alternatives + option.score[0] > self.limit:
+                        reason = f"an alternative binding: at most {self.limit} on a path in this round"
+                        self._pruned = True
+                    elif (self._state, text(ground), option.key) in problem.memory:
                         reason = "failed before in this problem" if option.method == "skill" else "tried before"
                     elif option.unmet and self._repeats_ancestor(problem, option.unmet):
                         reason = "loop: its subproblem repeats an ancestor's goals"
@@ -595,18 +613,22 @@ class Solver:
                 considered["rejected"].append({"skill": _label(label_base, k.head(index), bindings), "focus": text(focus),
                                                "reason": "an unchainable condition does not hold"})
                 continue
-            partial, _ = match
+            partial = dict(match[0])
             # variables the goal does not bind: every value of their type, the one the best partial
             # match gives first; a variable no concept types takes the partial match's value
+            # (the partial match knows no types: a value of the wrong type is no value for the variable)
             missing = sorted(v for v in k.must_bind[index] if v not in bindings)
             domains = []
             for v in missing:
                 if not k.var_types(index, v):
                     domains.append([partial[v]] if v in partial else self._all_names)
-                elif v in partial:
-                    domains.append([partial[v], *(x for x in self._domain(index, v) if x != partial[v])])
+                    continue
+                domain = self._domain(index, v)
+                if v in partial and partial[v] in domain:
+                    domains.append([partial[v], *(x for x in domain if x != partial[v])])
                 else:
-                    domains.append(self._domain(index, v))
+                    partial.pop(v, None)
+                    domains.append(domain)
             free = any(v not in partial for v in missing)
             for values in itertools.islice(itertools.product(*domains), MAX_EXPANSIONS):
                 full = dict(bindings)
@@ -642,8 +664,9 @@ class Solver:
                 key = (index, tuple(sorted(((n, v) for n, v in full.items() if n in k.must_bind[index]),
                                            key=sort_key)))
                 tie = self.rng.random() if self.rng is not None else 0.0
-                alt = int(any(full[v] != partial[v] for v in missing if v in partial))
-                score = (alt, -covered, clobbers, len(unmet), tie, index, sort_key(key[1]))
+                # an *alternative*: a variable the partial match bound takes another value (tried after the others)
+                alternative = int(any(full[v] != partial[v] for v in missing if v in partial))
+                score = (alternative, -covered, clobbers, len(unmet), tie, index, sort_key(key[1]))
                 found.append(Option(focus, "skill", index, full, unmet, held, score, "all", key, label))
         found.sort(key=lambda o: o.score)
         for option in found[:12]:
