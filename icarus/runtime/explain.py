@@ -21,7 +21,6 @@ from ..lang.ir import ConceptClause, Literal, Negation, Var, expr_vars
 from .degrees import MIRROR
 from .errors import location
 from .functions import UNBOUND, EvalFailure, compile_expr
-from .goals import is_satisfied
 from .inference import body_of
 from .plan import Body, compile_plan
 from .query import parse_literal
@@ -260,13 +259,7 @@ def skills_tried(agent, goal: tuple, depth: int = 0, on_path: frozenset = frozen
         for bindings in solutions[:IMPASSE_BINDINGS]:
             attempt: dict[str, Any] = {"bindings": {k: format_term(v) for k, v in sorted(bindings.items())}}
             entry["tries"].append(attempt)
-            subgoal = None
-            for sub in clause.subgoals:
-                lit = _lit_of(sub)
-                args = tuple(bindings.get(a.name, a.name) if isinstance(a, Var) else const_value(a) for a in lit.args)
-                if not is_satisfied(relations, lit.pred, args, isinstance(sub, Negation)):
-                    subgoal = (isinstance(sub, Negation), (lit.pred, *args))
-                    break
+            subgoal = skills.first_unsatisfied(clause, bindings, relations)
             if subgoal is None:
                 attempt["outcome"] = "every subgoal holds: nothing to do, so no path through it"
                 continue
@@ -289,10 +282,6 @@ def skills_tried(agent, goal: tuple, depth: int = 0, on_path: frozenset = frozen
         else:
             entry["failed"] = _first_failed(agent, clause, bindings)
     return tried
-
-
-def _lit_of(cond):
-    return cond.literal if isinstance(cond, Negation) else cond
 
 
 def _impasse(agent, goal) -> dict | None:

@@ -210,13 +210,7 @@ class SkillRunner:
                 if avoid is not None and avoid(clause, bindings, steps):
                     continue
                 return Path(steps, [self._action(clause, a, bindings) for a in clause.actions])
-            subgoal = None
-            for sub in clause.subgoals:
-                literal = _lit(sub)
-                args = tuple(bindings.get(t.name, t.name) if isinstance(t, Var) else const_value(t) for t in literal.args)
-                if not is_satisfied(relations, literal.pred, args, isinstance(sub, Negation)):
-                    subgoal = (isinstance(sub, Negation), (literal.pred, *args))
-                    break
+            subgoal = self.first_unsatisfied(clause, bindings, relations)
             if subgoal is None or subgoal in on_path:
                 continue  # nothing left to do here, or the goal is already on the path: not executable
             if len(frames) >= self.max_depth:
@@ -228,6 +222,17 @@ class SkillRunner:
                 below = None
             frames.append((subgoal, self._candidates(subgoal, old, below, keep)))
             on_path.add(subgoal)
+        return None
+
+    @staticmethod
+    def first_unsatisfied(clause: SkillClause, bindings: dict[str, Any], relations) -> tuple | None:
+        """The first of ``clause``'s subgoals, instantiated by ``bindings``, that does not hold now
+        (``(negated, literal)``; unbound variables stay their names), or None when all hold."""
+        for sub in clause.subgoals:
+            literal = _lit(sub)
+            args = tuple(bindings.get(t.name, t.name) if isinstance(t, Var) else const_value(t) for t in literal.args)
+            if not is_satisfied(relations, literal.pred, args, isinstance(sub, Negation)):
+                return (isinstance(sub, Negation), (literal.pred, *args))
         return None
 
     def _candidates(self, goal: tuple, previous: list[PathStep], level: int | None, keep: bool):
