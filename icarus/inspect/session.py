@@ -299,7 +299,11 @@ class Session:
                  for g in self.agent.goals]
         record = getattr(self.agent, "last_record", None)
         actions = [present.action_text(a) for a in (record.actions if record is not None else [])]
-        return f"cycle {self.cycle}: goals {'; '.join(goals) or 'none'} | actions {' '.join(actions) or 'none'}"
+        line = f"cycle {self.cycle}: goals {'; '.join(goals) or 'none'} | actions {' '.join(actions) or 'none'}"
+        step = getattr(record, "solver", None) if record is not None else None
+        if isinstance(step, dict):   # the problem solver's step, as the run narrates it
+            line += f" | solver depth {len(step.get('stack') or ())}: " + "; ".join(step.get("events") or ["no change"])
+        return line
 
     def _trace(self, rest: str) -> str:
         if rest.lower() not in ("on", "off"):

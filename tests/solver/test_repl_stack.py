@@ -126,3 +126,11 @@ def test_rejected_says_a_candidate_failed_before_and_one_was_rejected_before_ran
         "  rejected before ranking:",
         "    skill (on a) for (on a): an unchainable condition does not hold",
     ]
+
+
+def test_trace_on_shows_the_solvers_depth_and_steps():
+    # the first two steps of the Sussman anomaly (docs/solving.md's walk-through, operator version)
+    out = repl("--world", "blocksworld:task=1", script=":trace on\n:step 2\n").output.splitlines()
+    assert out[2] == ("cycle 1: goals none | actions none | solver depth 2: new problem ((on a b) (on b c)); "
+                      "(on a b): operator (stack a b); subproblem ((holding a))")
+    assert out[3].endswith("solver depth 3: (holding a): operator (pick-up a t1); subproblem ((clear a))")
