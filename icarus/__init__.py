@@ -4,6 +4,7 @@ The public API (see docs/api.md)::
 
     program = icarus.load("path.icr")      # ProgramError(.diagnostics) when it has errors
     program = icarus.load("path.icr", environment=env)  # also checked against env.vocabulary()
+    program = icarus.load("path.icr", with_files=["learned.icr"])  # several files, one program
     program = icarus.loads(text, name="<string>")
     beliefs = icarus.infer(program, percepts)   # list of Belief(.literal, .degree)
     agent = icarus.Agent(program, environment)  # .step(), .run(), .beliefs, .goals, .query(), .explain()
@@ -51,11 +52,13 @@ def _vocabulary(environment):
     return Vocabulary.from_mapping(offered(), type(environment).__name__)
 
 
-def load(path: str | Path, environment=None) -> Program:
+def load(path: str | Path, environment=None, with_files=()) -> Program:
     """Load and check a program file; raise :class:`ProgramError` when it has errors. With an
     ``environment`` that has ``vocabulary()``, its percept types, attributes and actions are
-    checked too (E0310-E0313), as ``icarus check --env`` does for the city."""
-    return _program_or_raise(check_file(path, _vocabulary(environment)))
+    checked too (E0310-E0313), as ``icarus check --env`` does for the city. ``with_files`` are
+    more program files loaded beside it as one program (``icarus run --with``; docs/language.md)."""
+    from .lang.loader import load_program
+    return _program_or_raise(load_program([path, *with_files], _vocabulary(environment)))
 
 
 def loads(text: str, name: str = "<string>", environment=None) -> Program:

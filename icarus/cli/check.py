@@ -16,7 +16,8 @@ import click
 from ..lang.analyze import Vocabulary
 from ..lang.codes import CODES
 from ..lang.diagnostics import Diagnostic, did_you_mean
-from ..lang.loader import CheckResult, check_file, check_text
+from ..lang.loader import CheckResult, check_sources, check_text, load_program, read_source
+from ..lang.source import Source
 from ..lang.annotations import render_github, render_sarif
 from ..lang.render import render_all_concise, render_all_text, render_json, render_text
 from .. import __version__
@@ -46,11 +47,16 @@ PROGRAM_SUFFIXES = (".icr", ".lisp")
               help="Check percept types, attributes and actions against this environment's vocabulary: "
                    f"{', '.join(ENVIRONMENT_NAMES)}, or your own environment (module:factory[:key=value,...]) "
                    "(default: the one the program's (options :environment ...) names, if any).")
+@click.option("--with", "with_files", multiple=True, metavar="FILE.icr", type=click.Path(dir_okay=False),
+              help="Check each FILE together with this program file, as one program (repeatable): "
+                   "e.g. learned skills that use another file's concepts.")
 def check(files: tuple[str, ...], output_format: str | None, strict: bool | None, ignored: tuple[str, ...],
-          env: str | None) -> None:
+          env: str | None, with_files: tuple[str, ...]) -> None:
     """Check ICARUS programs and report every problem found (use `-` for standard input; a directory
     is checked recursively, every .icr and .lisp file in it; a shipped program's name, such as
-    `driving`, is checked from where icarus is installed). Settings: [tool.icarus] in pyproject.toml."""
+    `driving`, is checked from where icarus is installed). With --with, each FILE is checked as one
+    program together with those files (their problems are reported once). Settings: [tool.icarus]
+    in pyproject.toml."""
     try:
         settings = find_settings()
     except SettingsError as error:
@@ -63,12 +69,14 @@ def check(files: tuple[str, ...], output_format: str | None, strict: bool | None
     environments = ENVIRONMENTS
     vocabulary = _vocabulary(env) if env else None
     names = [n for name in files for n in _expand(name)]
-    results = [_check_one(name, vocabulary, environments) for name in names]
-    diagnostics = [d for r in results for d in r.diagnostics if d.code not in ignore]
+    results = [_check_one(name, vocabulary, environments, with_files) for name in names]
+    # a --with file's problems show in every result that loads it: report each once
+    diagnostics = list(dict.fromkeys(d for r in results for d in r.diagnostics if d.code not in ignore))
+    names += [program_path(f) for f in with_files if program_path(f) not in names]
     # a file that cannot be read (E0001) is reported like any other problem, and makes the exit code 2
     io_failed = any(d.code in IO_CODES for d in diagnostics)
     failed = any(d.is_error for d in diagnostics) or (strict and bool(diagnostics))
-    sources = {r.source.name: r.source for r in results if r.source is not None}
+    sources = {source.name: source for r in results for source in r.sources}
     if output_format == "json":
         click.echo(render_json(diagnostics, names, failed or io_failed), nl=False)
     elif output_format == "concise":
@@ -131,7 +139,8 @@ def _expand(name: str) -> list[str]:
     return found or [name]
 
 
-def _check_one(name: str, vocabulary: Vocabulary | None, environments: Mapping[str, Vocabulary]) -> CheckResult:
+def _check_one(name: str, vocabulary: Vocabulary | None, environments: Mapping[str, Vocabulary],
+               with_files: tuple[str, ...] = ()) -> CheckResult:
     if name == "-":
         try:
             data = click.get_binary_stream("stdin").read()
@@ -144,8 +153,23 @@ def _check_one(name: str, vocabulary: Vocabulary | None, environments: Mapping[s
             diagnostic = Diagnostic("E0002", "error", f"the input is not UTF-8 text (byte {error.start} is "
                                     f"0x{data[error.start]:02x})", "<stdin>", None, ("save the file as UTF-8",))
             return CheckResult(None, None, (diagnostic,))
+        if with_files:
+            return _check_beside(Source("<stdin>", text), with_files, vocabulary, environments)
         return check_text(text, "<stdin>", vocabulary, environments)
-    return check_file(program_path(name), vocabulary, environments)
+    return load_program([program_path(name), *(program_path(f) for f in with_files)], vocabulary, environments)
+
+
+def _check_beside(source: Source, with_files: tuple[str, ...], vocabulary: Vocabulary | None,
+                  environments: Mapping[str, Vocabulary]) -> CheckResult:
+    """Standard input checked as one program with the --with files."""
+    sources, problems = [source], []
+    for name in with_files:
+        read, unreadable = read_source(program_path(name))
+        sources += [read] if read is not None else []
+        problems += unreadable
+    if problems:
+        return CheckResult(source, None, tuple(problems), tuple(sources))
+    return check_sources(sources, vocabulary, environments)
 
 
 @cli.command()

@@ -4,20 +4,21 @@
 (or ``icarus check --env NAME``) to their vocabularies, each loaded only when asked for, so that
 every command checks a program the same way. ``load_or_exit`` is how ``run`` gets a program:
 it prints the full diagnostics (source line and caret) and exits 1 when there are errors, 2
-when the file cannot be read. Every command that takes a PROGRAM accepts a shipped program's
+when the file cannot be read; ``--with FILE.icr`` (:func:`with_option`) loads more files beside
+the program (:func:`icarus.lang.loader.load_program`). Every command that takes a PROGRAM accepts a shipped program's
 name as well as a path (:func:`program_path`; ``icarus programs`` lists the names).
 """
 
 from __future__ import annotations
 
 import sys
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 import click
 
 from ..lang.analyze import Vocabulary
 from ..lang.ir import Program
-from ..lang.loader import CheckResult, check_file
+from ..lang.loader import CheckResult, load_program
 from ..lang.render import render_all_text
 from ..shipped import program_names, resolve
 
@@ -61,28 +62,39 @@ def not_found_hint(argument: str) -> str:
     return f" (nor a shipped program: {', '.join(program_names())}; `icarus programs` lists them)"
 
 
-def check_program(path: str, vocabulary: Vocabulary | None = None) -> CheckResult:
-    """Check one program (a file, or a shipped program's name) against the environment it names
-    (or ``vocabulary``)."""
-    return check_file(program_path(path), vocabulary, ENVIRONMENTS)
+def with_option(command):
+    """The ``--with FILE.icr`` option (repeatable) of every command that loads a PROGRAM: more
+    program files loaded beside it as one program (docs/cli.md)."""
+    return click.option("--with", "with_files", multiple=True, metavar="FILE.icr", type=click.Path(dir_okay=False),
+                        help="Another program file loaded beside PROGRAM as one program (repeatable; its "
+                             "concepts, skills, goals and problems after PROGRAM's), e.g. learned skills.")(command)
+
+
+def check_program(path: str, vocabulary: Vocabulary | None = None, with_files: Sequence[str] = ()) -> CheckResult:
+    """Check one program (a file, or a shipped program's name), with the files ``with_files``
+    loaded beside it, against the environment it names (or ``vocabulary``)."""
+    return load_program([program_path(path), *(program_path(f) for f in with_files)], vocabulary, ENVIRONMENTS)
 
 
 def echo_diagnostics(result: CheckResult) -> None:
     """Print a result's diagnostics in the text form, with the summary, on stderr."""
-    sources = {result.source.name: result.source} if result.source is not None else {}
+    sources = {source.name: source for source in result.sources}
     from .style import colour_wanted, paint_diagnostics
-    text = render_all_text(list(result.diagnostics), sources, 1).rstrip("\n")
+    text = render_all_text(list(result.diagnostics), sources, max(1, len(sources))).rstrip("\n")
     click.echo(paint_diagnostics(text, sys.stderr), err=True, color=colour_wanted(sys.stderr))
 
 
-def load_or_exit(command: str, path: str, vocabulary: Vocabulary | None = None) -> Program:
-    """The checked program (against ``vocabulary`` when given), or print why not and exit (2: cannot
-    read the file; 1: errors in it)."""
-    result = check_program(path, vocabulary)
+def load_or_exit(command: str, path: str, vocabulary: Vocabulary | None = None,
+                 with_files: Sequence[str] = ()) -> Program:
+    """The checked program (against ``vocabulary`` when given; with ``with_files`` beside it), or
+    print why not and exit (2: cannot read a file; 1: errors in them)."""
+    result = check_program(path, vocabulary, with_files)
     io_errors = [d for d in result.diagnostics if d.code in IO_CODES]
     if io_errors:
-        hint = not_found_hint(path) if resolve(path) is None else ""
-        click.echo(f"icarus {command}: {path}: {io_errors[0].message}{hint}", err=True)
+        named = io_errors[0].path
+        argument = next((a for a in (path, *with_files) if program_path(a) == named), named)
+        hint = not_found_hint(argument) if resolve(argument) is None else ""
+        click.echo(f"icarus {command}: {argument}: {io_errors[0].message}{hint}", err=True)
         sys.exit(2)
     if not result.ok:
         echo_diagnostics(result)

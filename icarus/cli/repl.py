@@ -1,4 +1,4 @@
-"""``icarus repl PROGRAM [--scenario NAME|FILE|none | --world NAME[:ARGS] [--state FILE]] [--seed N] [--problem ...]``.
+"""``icarus repl PROGRAM [--with FILE.icr ...] [--scenario NAME|FILE|none | --world NAME[:ARGS] [--state FILE]] [--seed N] [--problem ...]``.
 
 The interpreter is :class:`icarus.inspect.session.Session`; this module only reads input and
 prints answers. With a terminal it uses prompt_toolkit (line editing, history in the user's data
@@ -23,6 +23,7 @@ import click
 
 from . import cli
 from ..inspect.session import Balance, EmptyEnvironment, Factories, Session, needs_more
+from .programs import with_option
 
 
 def history_path() -> Path:
@@ -33,14 +34,15 @@ def history_path() -> Path:
 
 def _factories(program: str, scenario: str, seed: int | None, world: str | None = None,
                state: list | None = None, env_spec: str | None = None, problems: list | None = None,
-               solve: bool | None = None, overrides: dict | None = None, learn: bool = False) -> Factories:
+               solve: bool | None = None, overrides: dict | None = None, learn: bool = False,
+               with_files: tuple[str, ...] = ()) -> Factories:
     from .programs import check_program
 
     def load():
         if env_spec is not None:
             from ..userenv import load_env, vocabulary_of
-            return check_program(program, vocabulary_of(load_env(env_spec), env_spec))
-        return check_program(program)
+            return check_program(program, vocabulary_of(load_env(env_spec), env_spec), with_files)
+        return check_program(program, with_files=with_files)
 
     def environment():
         if env_spec is not None:
@@ -66,6 +68,7 @@ def _factories(program: str, scenario: str, seed: int | None, world: str | None 
 
 @cli.command()
 @click.argument("program", type=click.Path(dir_okay=False))
+@with_option
 @click.option("--scenario", default=None,
               help="City scenario name or .toml file (default: `default`); `none` for an environment "
                    "without percepts.")
@@ -89,15 +92,16 @@ def _factories(program: str, scenario: str, seed: int | None, world: str | None 
 @click.option("--learn", is_flag=True,
               help="Learn skill clauses from what the solver solves and use them at once (:learned lists them; "
                    "docs/learning.md). Turns solving on.")
-def repl(program: str, scenario: str | None, world: str | None, state_path: str | None, env_spec: str | None,
+def repl(program: str, with_files: tuple[str, ...], scenario: str | None, world: str | None, state_path: str | None, env_spec: str | None,
          seed: int | None, settings: tuple[str, ...], problem_texts: tuple[str, ...], solve: bool | None,
          learn: bool) -> None:
     """Explore a program interactively: query beliefs, step cycles, ask why (and why not)."""
     from .programs import not_found_hint, program_path
     from .solving import read_problems
-    if not Path(program_path(program)).is_file():
-        click.echo(f"icarus repl: cannot read {program}: no such file{not_found_hint(program)}", err=True)
-        sys.exit(2)
+    for name in (program, *with_files):
+        if not Path(program_path(name)).is_file():
+            click.echo(f"icarus repl: cannot read {name}: no such file{not_found_hint(name)}", err=True)
+            sys.exit(2)
     problems = read_problems(problem_texts, "repl")   # a malformed problem is a usage error (exit 2)
     if learn and solve is False:
         click.echo("icarus repl: --learn learns from what the solver solves; it excludes --no-solve", err=True)
@@ -134,7 +138,8 @@ def repl(program: str, scenario: str | None, world: str | None, state_path: str 
         except sim.ScenarioError as error:
             click.echo(f"icarus repl: scenario error: {error}", err=True)
             sys.exit(1)
-    session = Session(_factories(program, scenario, seed, world, state, env_spec, problems, solve, overrides, learn))
+    session = Session(_factories(program, scenario, seed, world, state, env_spec, problems, solve, overrides, learn,
+                                 with_files))
     interactive = sys.stdin is not None and sys.stdin.isatty() and sys.stdout.isatty()
     if interactive:
         _interactive(session)

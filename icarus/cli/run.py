@@ -30,7 +30,7 @@ import click
 
 from . import cli
 from ..runtime.trace import LineFile, TraceWriteError
-from .programs import load_or_exit
+from .programs import load_or_exit, with_option
 from .style import color_option, colour_wanted, paint_account
 
 DEFAULT_CYCLES = 1000
@@ -41,6 +41,7 @@ TIMINGS = ("cycles-per-second", "agent-seconds", "sim-seconds")  # kept out of t
 @cli.command()
 @color_option
 @click.argument("program", type=click.Path(dir_okay=False))
+@with_option
 @click.option("--scenario", default="default", show_default=True, metavar="NAME|FILE",
               help="A shipped scenario (default, cruiser, ambulance) or a scenario .toml file.")
 @click.option("--world", "world_spec", default=None, metavar="NAME[:ARGS]",
@@ -76,7 +77,7 @@ TIMINGS = ("cycles-per-second", "agent-seconds", "sim-seconds")  # kept out of t
 @click.option("-q", "--quiet", is_flag=True, help="Only the summary (and a progress bar on a terminal).")
 @click.option("-v", "--verbose", count=True,
               help="Every cycle's goals and actions (-vv: also the number of beliefs and each goal's skill path).")
-def run(program: str, scenario: str, world_spec: str | None, env_spec: str | None, state_path: str | None, seed: int | None, settings: tuple[str, ...],
+def run(program: str, with_files: tuple[str, ...], scenario: str, world_spec: str | None, env_spec: str | None, state_path: str | None, seed: int | None, settings: tuple[str, ...],
         cycles: int, problem_texts: tuple[str, ...], solve: bool | None, learn_path: str | None, output_format: str,
         trace_path: str | None, trace_beliefs: bool, force: bool, quiet: bool, verbose: int) -> None:
     """Run PROGRAM in the city simulator (or a classic --world) and narrate the run."""
@@ -96,10 +97,10 @@ def run(program: str, scenario: str, world_spec: str | None, env_spec: str | Non
                        "--scenario and --set", err=True)
             sys.exit(2)
         world, vocabulary = user_world_or_exit("run", env_spec)
-        loaded = load_or_exit("run", program, vocabulary)
+        loaded = load_or_exit("run", program, vocabulary, with_files)
         classic = True
     else:
-        loaded = load_or_exit("run", program)
+        loaded = load_or_exit("run", program, with_files=with_files)
         classic = world_spec is not None or state_path is not None
     if env_spec is not None:
         from .worlds import trace_header
@@ -142,10 +143,11 @@ def run(program: str, scenario: str, world_spec: str | None, env_spec: str | Non
     writer = TraceWriter(trace_file) if trace_file is not None else None
     ended = 0  # the exit code: 0 done, 130 interrupted, 2 the trace could not be written
     try:
+        loaded_with = {"with": list(with_files)} if with_files else {}
         if writer is not None and classic:
-            writer.header(program=str(program), **trace_header(world))
+            writer.header(program=str(program), **loaded_with, **trace_header(world))
         elif writer is not None:
-            writer.header(program=str(program), scenario=world.config["name"], seed=world.config["seed"],
+            writer.header(program=str(program), **loaded_with, scenario=world.config["name"], seed=world.config["seed"],
                           config=world.config, map=world.map_data())
         out.start(program, world, cycles)
         with _progress(cycles, enabled=quiet and not to_stdout and sys.stderr.isatty()) as bar, \
@@ -159,11 +161,10 @@ def run(program: str, scenario: str, world_spec: str | None, env_spec: str | Non
                 out.cycle(outcome, session)
                 executed.extend(outcome.record.get("actions", []))
                 bar.update(1)
-                if classic and world.finished() and (solver is None or not solver.active):
-                    out.finished(world, outcome.cycle)
-                    break
-                if solver is not None and solver.results and not solver.active and (not classic or not loaded.goals):
-                    break  # every problem is solved or given up, and no goal keeps the agent busy
+                if solving.finished(session.agent, world, loaded, classic):
+                    if classic and world.finished():
+                        out.finished(world, outcome.cycle)
+                    break  # the world's goals hold, or every problem is solved or given up
     except icarus.RuntimeProblem as problem:
         click.echo(f"icarus run: {problem}", err=True)
         _finish_trace(writer, trace_file, driving.summary(session))

@@ -123,7 +123,7 @@ class Session:
         self.agent, self.cycles_run = None, 0
         self.choices, self.last_choice = {}, None
         result = self.factories.load()
-        shown = [render_text(d, result.source) for d in result.diagnostics]
+        shown = [render_text(d, result.source_named(d.path)) for d in result.diagnostics]
         if not result.ok:
             self.program = result.program
             shown.append("the program has errors: no agent; fix the file and :reload")
@@ -136,7 +136,8 @@ class Session:
             shown.append(f"error: cannot build the agent: {_message(error)}")
             return "\n\n".join(shown)
         concepts = len({c.head.pred for c in result.program.concepts})
-        shown.append(f"loaded {result.program.path}: {concepts} concepts, {len(result.program.skills)} skill "
+        beside = "".join(f" with {s.name}" for s in result.sources[1:])
+        shown.append(f"loaded {result.program.path}{beside}: {concepts} concepts, {len(result.program.skills)} skill "
                      f"clauses, {len(result.program.goals)} goals; no cycle run yet (:step, :help)")
         return "\n\n".join(shown)
 

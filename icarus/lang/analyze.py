@@ -15,7 +15,7 @@ from typing import Iterable, Iterator, Mapping
 
 from . import bindings, lints
 from .deps import strata
-from .diagnostics import Diagnostic, DiagnosticSink, did_you_mean
+from .diagnostics import Diagnostic, DiagnosticSink, did_you_mean, line_of
 from .functions import FUNCTIONS
 from .ir import Action, Call, Condition, ConceptClause, Expr, Literal, Negation, PerceptPattern, Program
 
@@ -88,14 +88,14 @@ class _Analyzer:
                 self.sink.error("E0303", f"concept `{clause.name}` is defined here with {_args(clause.head.arity)}, "
                                 f"but its first clause has {_args(original.head.arity)}", clause.head.span,
                                 "clauses with one name are alternatives of one concept and must take the same arguments",
-                                notes=[f"the first clause is at line {original.head.span.line}: `{original.head}`"])
+                                notes=[f"the first clause is at {line_of(original.head.span, clause.head.span)}: `{original.head}`"])
         for skill in self.program.operators:
             original = self.operator[skill.name]
             if skill.head.arity != original.arity:
                 self.sink.error("E0303", f"operator `{skill.name}` is defined here with {_args(skill.head.arity)}, "
                                 f"but its first clause has {_args(original.arity)}", skill.head.span,
                                 "clauses with one name are alternatives of one operator and must take the same arguments",
-                                notes=[f"the first clause is at line {original.span.line}: `{original}`"])
+                                notes=[f"the first clause is at {line_of(original.span, skill.head.span)}: `{original}`"])
 
     # ---------------------------------------------------------------- references
 
@@ -145,7 +145,7 @@ class _Analyzer:
             return
         if call.arity != head.arity:
             self.sink.error("E0302", f"operator `{call.pred}` takes {_args(head.arity)}, but is given {call.arity}",
-                            call.span, notes=[f"`{head}` is defined at line {head.span.line}"])
+                            call.span, notes=[f"`{head}` is defined at {line_of(head.span, call.span)}"])
 
     def reference(self, condition: Condition, role: str) -> None:
         literal = _literal(condition)
@@ -169,7 +169,7 @@ class _Analyzer:
         if literal.arity != expected:
             head = self.definition[literal.pred]
             self.sink.error("E0302", f"concept `{literal.pred}` takes {_args(expected)}, but is given {literal.arity}",
-                            literal.span, notes=[f"`{head}` is defined at line {head.span.line}"])
+                            literal.span, notes=[f"`{head}` is defined at {line_of(head.span, literal.span)}"])
 
     def name_helps(self, name: str) -> list[str]:
         helps = [did_you_mean(name, self.arity, "a concept")]

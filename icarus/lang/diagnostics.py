@@ -46,16 +46,17 @@ def shorten(text: str, limit: int = MAX_TEXT) -> str:
 
 @dataclass
 class DiagnosticSink:
-    """Collects diagnostics for one source file in the order they are found.
+    """Collects diagnostics in the order they are found, for ``path`` or, when a diagnostic's
+    span names its file (:attr:`Span.file`), for that file.
 
     Guards against hostile input: texts are cut to ``MAX_TEXT`` characters, and after
-    ``MAX_REPEATS`` diagnostics of one code the rest are only counted, in a note on the last one
+    ``MAX_REPEATS`` diagnostics of one code in one file the rest are only counted, in a note on the last one
     shown (30,000 stray ``)`` give 50 diagnostics, not 30,000).
     """
 
     path: str
     items: list[Diagnostic] = field(default_factory=list)
-    _counts: dict = field(default_factory=dict, repr=False)  # code -> [shown, hidden, index of the last shown]
+    _counts: dict = field(default_factory=dict, repr=False)  # (path, code) -> [shown, hidden, index of the last shown]
 
     def error(self, code: str, message: str, span: Span | None, *helps: str, notes: Iterable[str] = ()) -> None:
         self._add(code, ERROR, message, span, helps, notes)
@@ -64,7 +65,8 @@ class DiagnosticSink:
         self._add(code, WARNING, message, span, helps, notes)
 
     def _add(self, code: str, severity: str, message: str, span: Span | None, helps, notes) -> None:
-        count = self._counts.setdefault(code, [0, 0, -1])
+        path = span.file if span is not None and span.file else self.path  # a program of several files
+        count = self._counts.setdefault((path, code), [0, 0, -1])
         if count[0] >= MAX_REPEATS and 0 <= count[2] < len(self.items) and self.items[count[2]].code == code:
             count[1] += 1
             last = self.items[count[2]]
@@ -74,7 +76,7 @@ class DiagnosticSink:
             return
         count[0] += 1
         count[2] = len(self.items)
-        self.items.append(Diagnostic(code, severity, shorten(message), self.path, span,
+        self.items.append(Diagnostic(code, severity, shorten(message), path, span,
                                      tuple(shorten(h) for h in helps if h), tuple(shorten(n) for n in notes)))
 
     @property
@@ -88,6 +90,14 @@ def did_you_mean(word: str, candidates: Iterable[str], what: str = "a name") -> 
     if not matches:
         return ""
     return f"{what} with a similar name exists: `{matches[0]}`"
+
+
+def line_of(span: Span, beside: Span | None = None) -> str:
+    """``line 12`` for a note about ``span``; ``line 12 of base.icr`` when the diagnostic it is
+    noted on (at ``beside``) is in another file."""
+    if beside is not None and span.file and beside.file and span.file != beside.file:
+        return f"line {span.line} of {span.file}"
+    return f"line {span.line}"
 
 
 def sort_key(diagnostic: Diagnostic) -> tuple:

@@ -2,29 +2,46 @@
 
 Nothing here raises for a user's mistake: every function returns what it could build together
 with the diagnostics it collected.
+
+A program may come from several files (``icarus run PROGRAM --with more.icr``):
+:func:`load_program` reads them as one program, as if their texts were one file in the order
+given (concepts, skills, goals and problems of all files together, in file order; a name defined
+in two files is two clauses of one definition, as within one file; an ``(options ...)`` form sets
+the fields it gives over those of the files before). Every node's span and every diagnostic names
+the file it is in (:attr:`Span.file`), so messages point into their own file.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Mapping
+from typing import Iterable, Mapping, Sequence
 
 from .analyze import Vocabulary, analyze
 from .diagnostics import Diagnostic, DiagnosticSink, did_you_mean, sort_key
 from .ir import Condition, Program
-from .lower import lower, lower_condition
+from .lower import lower_condition, lower_files
 from .reader import MAX_SOURCE_CHARS, read
+from .sexpr import SList, Symbol
 from .source import Source
 
 
 @dataclass(frozen=True)
 class CheckResult:
-    """What the front end made of one file: the program (None if it could not be built)."""
+    """What the front end made of a program: the program (None if it could not be built).
+
+    ``source`` is the program's (first) file; ``sources`` every file read, that one first (the
+    files given with it follow, in order); a diagnostic's ``path`` is one of their names.
+    """
 
     source: Source | None
     program: Program | None
     diagnostics: tuple[Diagnostic, ...]
+    sources: tuple[Source, ...] = ()
+
+    def __post_init__(self) -> None:
+        if not self.sources and self.source is not None:
+            object.__setattr__(self, "sources", (self.source,))
 
     @property
     def errors(self) -> list[Diagnostic]:
@@ -37,6 +54,10 @@ class CheckResult:
     @property
     def ok(self) -> bool:
         return self.program is not None and not self.errors
+
+    def source_named(self, name: str) -> Source | None:
+        """The source a diagnostic's ``path`` names (for quoting its line), or None."""
+        return next((s for s in self.sources if s.name == name), None)
 
 
 def read_source(path: str | Path) -> tuple[Source | None, list[Diagnostic]]:
@@ -70,15 +91,27 @@ def read_source(path: str | Path) -> tuple[Source | None, list[Diagnostic]]:
 
 def parse_source(source: Source) -> tuple[Program | None, list[Diagnostic]]:
     """Read and lower a source (no cross-reference analysis)."""
-    sink = DiagnosticSink(source.name)
-    forms = read(source, sink)
-    if forms is None:
-        return None, sink.items
-    if not forms:
-        sink.error("E0004", "the file holds no program (only whitespace and comments)", None,
-                   "a program has at least one (create-concepts ...), (create-skills ...) or (create-goals ...) form")
-        return None, sink.items
-    return lower(forms, sink), sink.items
+    return parse_sources([source])
+
+
+def parse_sources(sources: Sequence[Source]) -> tuple[Program | None, list[Diagnostic]]:
+    """Read and lower several sources as one program (no cross-reference analysis); None when any
+    of them cannot be read (every one is still read, so that all their syntax errors are reported)."""
+    parts, sinks, readable = [], [], True
+    for source in sources:
+        sink = DiagnosticSink(source.name)
+        sinks.append(sink)
+        forms = read(source, sink)
+        if forms is None:
+            readable = False
+        elif not forms:
+            sink.error("E0004", "the file holds no program (only whitespace and comments)", None,
+                       "a program has at least one (create-concepts ...), (create-skills ...) or (create-goals ...) form")
+            readable = False
+        else:
+            parts.append((forms, sink))
+    program = lower_files(parts) if readable and parts else None
+    return program, [d for sink in sinks for d in sink.items]
 
 
 def check_source(source: Source, vocabulary: Vocabulary | None = None,
@@ -89,13 +122,22 @@ def check_source(source: Source, vocabulary: Vocabulary | None = None,
     given (the CLI passes the environments it knows) and the program's ``(options :environment
     NAME)`` names one, that one is used; a name not among them is E0211.
     """
-    program, diagnostics = parse_source(source)
+    return check_sources([source], vocabulary, environments)
+
+
+def check_sources(sources: Sequence[Source], vocabulary: Vocabulary | None = None,
+                  environments: Mapping[str, Vocabulary] | None = None) -> CheckResult:
+    """Parse and analyze several sources as one program (:func:`check_source` for one); the
+    diagnostics are sorted by file (in the order given), then position."""
+    program, diagnostics = parse_sources(sources)
     if program is not None:
         if vocabulary is None and environments is not None and program.options.environment is not None:
             vocabulary, problems = _named_environment(program, environments)
             diagnostics = diagnostics + problems
         diagnostics = diagnostics + analyze(program, vocabulary)
-    return CheckResult(source, program, tuple(sorted(diagnostics, key=sort_key)))
+    order = {source.name: i for i, source in enumerate(sources)}
+    ordered = sorted(diagnostics, key=lambda d: (order.get(d.path, len(order)), *sort_key(d)))
+    return CheckResult(sources[0] if sources else None, program, tuple(ordered), tuple(sources))
 
 
 def _named_environment(program: Program, environments: Mapping[str, Vocabulary]) -> tuple[Vocabulary | None, list[Diagnostic]]:
@@ -116,10 +158,39 @@ def check_text(text: str, name: str = "<string>", vocabulary: Vocabulary | None 
 
 def check_file(path: str | Path, vocabulary: Vocabulary | None = None,
                environments: Mapping[str, Vocabulary] | None = None) -> CheckResult:
-    source, diagnostics = read_source(path)
-    if source is None:
-        return CheckResult(None, None, tuple(diagnostics))
-    return check_source(source, vocabulary, environments)
+    return load_program([path], vocabulary, environments)
+
+
+def load_program(paths: Iterable[str | Path], vocabulary: Vocabulary | None = None,
+                 environments: Mapping[str, Vocabulary] | None = None) -> CheckResult:
+    """Read and check the files ``paths`` (the program first) as one program (module docstring).
+
+    A file named twice (the same file, however its path is spelled) is read once, where it first
+    appears. When a file cannot be read, the result has no program and the diagnostics of every
+    file (the others are still read and parsed, for their syntax errors).
+    """
+    sources, diagnostics, seen, first = [], [], set(), None
+    for path in paths:
+        key = _identity(path)
+        if key in seen:
+            continue
+        seen.add(key)
+        source, problems = read_source(path)
+        diagnostics += problems
+        if source is not None:
+            sources.append(source)
+            first = source if len(seen) == 1 else first
+    if diagnostics:  # a file could not be read: report it, and whatever the others' texts hold
+        parsed = [d for source in sources for d in parse_source(source)[1]]
+        return CheckResult(first, None, tuple(diagnostics + parsed), tuple(sources))
+    return check_sources(sources, vocabulary, environments)
+
+
+def _identity(path: str | Path):
+    try:
+        return Path(path).resolve()
+    except (OSError, RuntimeError):
+        return str(path)
 
 
 def parse_condition(text: str, name: str = "<input>") -> tuple[Condition | None, list[Diagnostic]]:
@@ -138,3 +209,28 @@ def parse_condition(text: str, name: str = "<input>") -> tuple[Condition | None,
         sink.error("E0204", f"expected one literal such as `(on ?x ?y)`, found {len(forms)} forms", where)
         return None, sink.items
     return lower_condition(forms[0], sink), sink.items
+
+
+PROBLEM_SHAPE = "give one list of literals, e.g. '((on a b) (on b c))'"
+
+
+def parse_problem(text: str, name: str = "--problem") -> tuple[list[Condition] | None, list[Diagnostic]]:
+    """Read one problem typed by a user: a list of literals ``((on a b) (not (on ?any c)))``, or one
+    literal on its own; None (with an error, ``PROBLEM_SHAPE`` when it is not such a list) otherwise."""
+    sink = DiagnosticSink(name)
+    forms = read(Source(name, text), sink)
+    if not forms or len(forms) != 1 or not isinstance(forms[0], SList) or not forms[0].items:
+        sink.error("E0204", PROBLEM_SHAPE, None)
+        return None, sink.items
+    items = forms[0].items
+    if isinstance(items[0], Symbol):  # one literal on its own: (on a b)
+        items = (forms[0],)
+    goals = []
+    for item in items:
+        condition = lower_condition(item, sink)
+        if condition is None:
+            if not sink.has_errors:
+                sink.error("E0204", "not a literal", item.span)
+            return None, sink.items
+        goals.append(condition)
+    return goals, sink.items

@@ -7,6 +7,8 @@ is the analyzer's job (:mod:`icarus.lang.analyze`).
 
 from __future__ import annotations
 
+from typing import Sequence
+
 from .diagnostics import DiagnosticSink, did_you_mean
 from .ir import (BINDINGS_CONSTRAINT, COMBINERS, CONSTRAINT_TYPES, GOAL_CONSTRAINT, OPERATOR, Action, Call, Condition,
                  ConceptClause, Const, Constraint, Expr, GoalDef, Literal, Negation, Options, PerceptPattern, Problem,
@@ -41,7 +43,20 @@ class _Skip(Exception):
 
 def lower(forms: list[SExpr], sink: DiagnosticSink) -> Program:
     """Lower every top-level form into one :class:`Program`; problems go to ``sink``."""
-    return _Lowerer(sink).program(forms)
+    return lower_files([(forms, sink)])
+
+
+def lower_files(parts: Sequence[tuple[list[SExpr], DiagnosticSink]]) -> Program:
+    """Lower the forms of several files into one :class:`Program`, as if they were one file read in
+    order: clauses, goals and problems in file order, and each ``(options ...)`` form setting the
+    fields it gives over those set before. Each file's problems go to its own sink; the program's
+    ``path`` is the first file's."""
+    lowerer = _Lowerer(parts[0][1])
+    for forms, sink in parts:
+        lowerer.sink = sink
+        for form in forms:
+            lowerer.top_level(form)
+    return lowerer.build(parts[0][1].path)
 
 
 def lower_condition(expr: SExpr, sink: DiagnosticSink) -> Condition | None:
@@ -80,10 +95,8 @@ class _Lowerer:
 
     # ----------------------------------------------------------------- top level
 
-    def program(self, forms: list[SExpr]) -> Program:
-        for form in forms:
-            self.top_level(form)
-        return Program(tuple(self.concepts), tuple(self.skills), tuple(self.goals), self.options, self.sink.path,
+    def build(self, path: str) -> Program:
+        return Program(tuple(self.concepts), tuple(self.skills), tuple(self.goals), self.options, path,
                        tuple(self.malformed_concepts), tuple(self.problems), tuple(self.constraints),
                        tuple(self.malformed_operators))
 

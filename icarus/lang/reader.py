@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import re
+from dataclasses import replace
 from functools import lru_cache
 from importlib import resources
 
@@ -31,8 +32,8 @@ _NUMBER = re.compile(r"[+-]?(\d+\.?\d*([eE][+-]?\d+)?|\.\d+([eE][+-]?\d+)?)\Z")
 _ESCAPE = re.compile(r"\\(.)", re.DOTALL)
 
 
-def _token_span(token: Token) -> Span:
-    return Span(token.line, token.column, token.end_line, token.end_column, token.start_pos, token.end_pos)
+def _token_span(token: Token, file: str = "") -> Span:
+    return Span(token.line, token.column, token.end_line, token.end_column, token.start_pos, token.end_pos, file)
 
 
 class Unreadable(Exception):
@@ -64,24 +65,30 @@ def atom_value(text: str, span: Span) -> SExpr:
 
 
 class _ToSExpr(Transformer):
-    """Builds s-expressions while the LALR parser reduces (no recursion, so deep nesting is fine)."""
+    """Builds s-expressions while the LALR parser reduces (no recursion, so deep nesting is fine);
+    every span names ``file``."""
+
+    def __init__(self, file: str = "") -> None:
+        super().__init__()
+        self.file = file
 
     def ATOM(self, token: Token) -> SExpr:  # noqa: N802 - Lark's naming
-        return atom_value(str(token), _token_span(token))
+        return atom_value(str(token), _token_span(token, self.file))
 
     def STRING(self, token: Token) -> String:  # noqa: N802
         body = str(token)[1:-1]
-        return String(_ESCAPE.sub(lambda m: m.group(1), body), _token_span(token))
+        return String(_ESCAPE.sub(lambda m: m.group(1), body), _token_span(token, self.file))
 
     def list(self, items) -> SList:
         opening, closing = items[0], items[-1]
-        span = Span(opening.line, opening.column, closing.end_line, closing.end_column, opening.start_pos, closing.end_pos)
+        span = Span(opening.line, opening.column, closing.end_line, closing.end_column, opening.start_pos,
+                    closing.end_pos, self.file)
         return SList(tuple(items[1:-1]), span)
 
     def quoted(self, items) -> Quote:
         mark, datum = items
         end = datum.span
-        return Quote(datum, Span(mark.line, mark.column, end.end_line, end.end_col, mark.start_pos, end.end))
+        return Quote(datum, Span(mark.line, mark.column, end.end_line, end.end_col, mark.start_pos, end.end, self.file))
 
     def start(self, items):
         return list(items)
@@ -105,7 +112,7 @@ def read(source: Source, sink: DiagnosticSink) -> list[SExpr] | None:
         sink.error("E0003", f"file is too large to be a program ({len(source.text):,} characters; the limit is {MAX_SOURCE_CHARS:,})", None)
         return None
     try:
-        forms = _read_fast(source.text)
+        forms = _read_fast(source.text, source.name)
         if forms is not None:
             return forms
         try:  # the text has a problem (or is unusual): the LALR parser finds and classifies it
@@ -118,6 +125,7 @@ def read(source: Source, sink: DiagnosticSink) -> list[SExpr] | None:
                 raise error.orig_exc from None
             raise
         _check_depth(forms)
+        forms = [_in_file(form, source.name) for form in forms]
     except Unreadable as problem:
         sink.error(problem.code, problem.message, problem.span, problem.help)
         return None
@@ -141,14 +149,25 @@ def _check_depth(forms: list[SExpr]) -> None:
             stack.extend((item, depth + 1) for item in inner)
 
 
-def _read_fast(text: str) -> list[SExpr] | None:
+def _in_file(form: SExpr, file: str) -> SExpr:
+    """``form`` with every span naming ``file`` (the parser's path builds spans without it; the
+    depth is already checked, so recursion is bounded)."""
+    span = replace(form.span, file=file)
+    if isinstance(form, SList):
+        return SList(tuple(_in_file(item, file) for item in form.items), span)
+    if isinstance(form, Quote):
+        return Quote(_in_file(form.datum, file), span)
+    return replace(form, span=span)
+
+
+def _read_fast(text: str, file: str = "") -> list[SExpr] | None:
     """Build the forms from Lark's token stream with a stack; None on any irregularity.
 
     The same structure the LALR parser builds, several times faster on well-formed programs
     (the parser's tree builder dominated load time). Errors are left to the parser's path, except
     nesting deeper than ``MAX_DEPTH`` (lists and pending quotes), which raises :class:`Unreadable`.
     """
-    convert = _ToSExpr()
+    convert = _ToSExpr(file)
     levels: list[list] = [[]]
     opens: list[Token] = []
     quotes = 0  # quotes waiting for their datum, which nest like lists

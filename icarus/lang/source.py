@@ -10,7 +10,10 @@ from dataclasses import dataclass, field
 class Span:
     """A region of source text: 1-based line and column of its start and end, and offsets.
 
-    ``end_line``/``end_col`` point just past the last character, as Lark reports them.
+    ``end_line``/``end_col`` point just past the last character, as Lark reports them. ``file``
+    names the source the span is in (its :attr:`Source.name`; '' when unknown), so that a program
+    loaded from several files (:func:`icarus.lang.loader.load_program`) locates every node and
+    diagnostic in its own file. Spans compare by position only.
     """
 
     line: int
@@ -19,6 +22,7 @@ class Span:
     end_col: int
     start: int
     end: int
+    file: str = field(default="", compare=False, repr=False)
 
     def __str__(self) -> str:
         return f"{self.line}:{self.col}"
@@ -60,7 +64,7 @@ class Source:
             end = min(start + 1, len(self.text)) if self.text else start
         line, col = self.position(start)
         end_line, end_col = self.position(end)
-        return Span(line, col, end_line, end_col, start, end)
+        return Span(line, col, end_line, end_col, start, end, self.name)
 
     def position(self, offset: int) -> tuple[int, int]:
         """1-based (line, column) of a character offset."""

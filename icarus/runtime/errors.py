@@ -20,7 +20,8 @@ class RuntimeProblem(Exception):
 
 
 def location(path: str, span) -> str:
-    """``path:line:col`` for a node's span (just the path when the span is unknown)."""
+    """``file:line:col`` for a node's span: the file the span names (a program loaded from several
+    files), else ``path``; just that when the span is unknown."""
     if span is None or (span.line, span.col, span.start, span.end) == (1, 1, 0, 0):
         return path
-    return f"{path}:{span.line}:{span.col}"
+    return f"{getattr(span, 'file', '') or path}:{span.line}:{span.col}"

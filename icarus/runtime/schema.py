@@ -89,6 +89,7 @@ def trace_schema() -> dict:
     """The schema of one trace line (see the module docstring)."""
     header = {"type": "object", "required": ["type"], "properties": {
         "type": {"const": "header"}, "version": {"type": "integer"}, "program": {"type": "string"},
+        "with": {"type": "array", "items": {"type": "string"}},
         "scenario": {"type": "string"}, "seed": {"type": "integer"}, "config": {"type": "object"},
         "map": {"type": "object"}}}
     summary = {"type": "object", "required": ["type"], "properties": {"type": {"const": "summary"}}}
