@@ -175,7 +175,8 @@ def explanation_text(explanation: Any) -> str:
                      + ("  (satisfied)" if goal.get("satisfied") else ""))
         impasse = goal.get("impasse")
         if impasse:
-            lines.append(f"  at an impasse (cycle {impasse.get('cycle')}): no skill clause gives it an executable path")
+            lines.append(f"  at an impasse (cycle {impasse.get('cycle')}): no skill clause or operator gives it an "
+                         "executable path")
             clauses = impasse.get("clauses") or []
             if not clauses:
                 lines.append(f"    no skill clause has the head {goal['goal']}")
@@ -207,8 +208,10 @@ def _tried_lines(clauses: list[Mapping], pad: str) -> list[str]:
             if failed.get("kind") == "conditions":
                 lines.append(f"{inner}{failed.get('condition')}")
             else:
-                lines.append(f"{inner}first failed {FAILED_KIND.get(failed.get('kind'), 'condition')} "
-                             f"{failed.get('condition')}")
+                said = FAILED_KIND.get(failed.get("kind"), "condition")
+                if c.get("operator") and failed.get("kind") == "start":
+                    said = "condition"   # an operator's :conditions
+                lines.append(f"{inner}first failed {said} {failed.get('condition')}")
         if c.get("executable"):
             lines.append(f"{inner}its conditions hold now: it can start")
         for attempt in c.get("tries", ()):

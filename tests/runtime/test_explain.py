@@ -107,7 +107,7 @@ def test_a_goal_at_an_impasse_lists_each_clause_tried_and_what_failed():
     # unsatisfied subgoal (on a), for which clause 1 needs a thing, clause 3 needs (on d) every
     # cycle, clause 4's subgoal (lit a) has no skill, and clause 5's subgoal (on c) is the goal itself
     assert lines[4:] == [
-        "  at an impasse (cycle 1): no skill clause gives it an executable path",
+        "  at an impasse (cycle 1): no skill clause or operator gives it an executable path",
         "    skill clause at impasse.icr:7:3: (on ?f)",
         "      bindings ?f = c",
         "      first failed start condition (thing c)",
@@ -146,3 +146,21 @@ def test_a_goal_with_a_path_or_the_solver_on_it_says_so():
     assert "impasse" not in agent.explain("(on d)")["goal"]
     # the solver took the first impasse as its problem
     assert agent.explain("(on c)")["goal"]["impasse"]["solver"] == "the problem solver is working on it (:stack shows how)"
+
+
+def test_an_operator_that_could_achieve_a_goal_at_an_impasse_says_which_condition_fails():
+    from icarus.inspect.present import explanation_text
+    program = icarus.loads("""
+      (create-concepts ((on ?f) :percepts ((flag ?f on t))) ((thing ?t) :percepts ((thing ?t))))
+      (create-skills ((turn-on ?f) :percepts ((flag ?f)) :conditions ((thing ?f)) :effects ((on ?f))
+                      :action (*set ?f)))
+      (create-goals ((on a) :priority 1))""", "ops.icr")
+    world = ScriptedEnv(lambda c: [("flag", "a", {"on": None}), ("thing", "x", {})], {"*set": ("hand",)})
+    agent = icarus.Agent(program, world)
+    agent.step()
+    # turn-on achieves (on a) by its effect, but a is no thing (only x is)
+    assert explanation_text(agent.explain("(on a)")).splitlines()[5:8] == [
+        "    operator at ops.icr:3:22: (turn-on ?f)",             # 6 spaces, "(create-skills ", then the clause
+        "      bindings ?f = a",
+        "      first failed condition (thing a)",
+    ]
