@@ -84,3 +84,21 @@ def test_the_trace_records_each_learning_event_and_stays_valid(tmp_path):
     # the seven clauses of the first test, in the cycles they were learned
     assert [c for c, _ in learned] == [5, 5, 7, 8, 8, 9, 9]
     assert learned[1] == (5, "(clear ?block)")
+
+
+def test_a_learned_file_passes_check_with_its_program_and_is_reused_with_with(tmp_path):
+    # `icarus check learned.icr --with PROGRAM` accepts the file unchanged; loaded back with
+    # --with, its clauses are the ones learned (printed the same); and run with --with on the
+    # 8-block problem of tests/solver/test_learning.py (blocks-tr.icr, where learned clauses are
+    # tried first), the problem needs no search: 0 nodes, as that test measured (21 cycles).
+    program = PROGRAMS / "blocks-tr.icr"
+    target = tmp_path / "learned.icr"
+    out = json.loads(run(program, "--world", "blocks:towers=a,c/b", "--problem", "((on a b) (on b c))",
+                         "--learn", target, "--format", "json").stdout)
+    check = CliRunner().invoke(cli, ["check", str(target), "--with", str(program)])
+    assert check.exit_code == 0 and "no problems found" in check.output
+    loaded = icarus.load(program, with_files=[target])
+    assert [format_skill(s) for s in loaded.skills[4:]] == [c["clause"] for c in out["learned"]["clauses"]]
+    again = json.loads(run(program, "--with", target, "--world", "blocks:towers=d,g/b/f,h,a/e,c", "--problem",
+                           "((on d g) (on e d) (on a e) (on b a) (on f b) (on c f) (on h c))", "--format", "json").stdout)
+    assert again["solved"] and (again["nodes"], again["cycles"]) == (0, 21)
