@@ -259,3 +259,41 @@ def test_program_problems_are_posed_in_order():
     run(agent)
     assert [r.goals for r in agent.solver.results] == [["(on b)"], ["(on a)"]]
     assert all(r.solved for r in agent.solver.results) and world.history == [("*set", ("b",)), ("*set", ("a",))]
+
+
+def test_a_candidate_that_would_undo_a_goal_that_holds_is_ranked_later():
+    # ((on a) (on b)) with a on: the first way to (on b) is immediate but clears a (a clobber:
+    # its effects undo a goal that holds); the second needs (on c) first and undoes nothing
+    skills = """((on b) :actions ((*set b) (*clear a)) :effects ((not (on a))))
+                ((on b) :start ((on c)) :actions ((*set b)))
+                ((on c) :actions ((*set c)))"""
+    agent, world = agent_for(skills, {"a": True, "b": False, "c": False}, ["(on a)", "(on b)"])
+    records = run(agent)
+    assert agent.solver.results[0].solved and world.history == [("*set", ("c",)), ("*set", ("b",))]
+    candidates = steps(records)[0]["choice"]["candidates"]
+    assert [(c["clobbers"], c["unmet"]) for c in candidates] == [(0, ["(on c)"]), (1, [])]
+
+
+def test_a_goal_at_an_impasse_is_posed_as_a_problem_and_a_waiting_goal_is_not():
+    # the goal (on b) has one skill, which needs (on a) to start: no executable path, an impasse;
+    # the solver poses ((on b)) and achieves (on a); then the goal has a path of its own, which
+    # acts (a goal keeps priority over the solver), and once it holds its problem is dropped.
+    # With a skill that waits instead (`:actions ()`: an executable path with nothing to do yet,
+    # docs/solving.md), nothing is posed.
+    program = icarus.loads(CONCEPTS + """(create-skills ((on b) :start ((on a)) :actions ((*set b)))
+                                                        ((on a) :actions ((*set a))))
+                                         (create-goals (on b))""")
+    world = FlagWorld({"a": False, "b": False})
+    agent = icarus.Agent(program, world, solve=True)
+    records = agent.run(max_cycles=10, until=lambda a: world.flags["b"] and not a.solver.active)
+    assert steps(records)[0]["events"] == ["new problem ((on b))", "(on b): skill (on b); subproblem ((on a))"]
+    assert [a["goal"] for r in records for a in r.as_dict().get("actions", [])] == ["solver: (on a)", "(on b)"]
+    assert world.history == [("*set", ("a",)), ("*set", ("b",))]
+    assert [(r.source, r.reason) for r in agent.solver.results] == [
+        ("goal (on b)", "abandoned: the goal is no longer nominated")]
+    waiting = icarus.loads(CONCEPTS + """(create-skills ((on b) :actions ()))
+                                         (create-goals (on b))""")
+    world = FlagWorld({"b": False})
+    agent = icarus.Agent(waiting, world, solve=True)
+    agent.run(max_cycles=5)
+    assert agent.solver.results == [] and not agent.solver.active and world.history == []
