@@ -117,6 +117,7 @@ def percepts(world, ctx: Context) -> list:
         "stop-distance": ctx.stop_dist, "speed-limit": float(city.speed_limit),
         "ped-hits": world.m_ped_hits, "collisions": world.m_collisions,
         "status": world.status, "level": world.level, "x": ax, "y": ay, "time": world.t,
+        "waiting": world.t - world.stop_wait[1] if world.stop_wait is not None else 0.0,
     }))
     th_deg = math.degrees(th)
     cos_t, sin_t = math.cos(th), math.sin(th)
@@ -147,6 +148,8 @@ def percepts(world, ctx: Context) -> list:
     if n_vc:
         vc = vi[:n_vc]
         hd_l, v_l, cr_l = tr.hdg[vc].tolist(), tr.v[vc].tolist(), tr.crashed[vc].tolist()
+        t_now = world.t
+        wt_l = [t_now - a if a != math.inf else 0.0 for a in tr.stopped_at[vc].tolist()]
         if on_seg:
             path_l, x_l, y_l = tr.path[vc].tolist(), px[vc].tolist(), py[vc].tolist()
             where, lane0, path_seg, path_kind = ctx.where, ctx.lane, st.path_seg, st.path_kind
@@ -161,7 +164,7 @@ def percepts(world, ctx: Context) -> list:
             out.append(("car", car_names[i], {"distance": dist_l[j], "angle": degrees(atan2(la, f)),
                                               "heading": (degrees(hd_l[j]) - th_deg + 180.0) % 360.0 - 180.0,
                                               "speed": v_l[j], "forward": f, "lateral": la, "lane": ln,
-                                              "crashed": cr_l[j]}))
+                                              "crashed": cr_l[j], "waiting": wt_l[j]}))
     # pedestrians
     if n_vp > n_vc:
         vp = [i - nc for i in vi[n_vc:n_vp]]

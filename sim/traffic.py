@@ -53,6 +53,7 @@ class Traffic:
         self.violate = np.zeros(n, dtype=bool)
         self.granted = np.zeros(n, dtype=bool)
         self.stopped_ok = np.zeros(n, dtype=bool)
+        self.stopped_at = np.full(n, np.inf)      # time of that full stop at the line (inf: none yet)
         self.broke_rule = np.zeros(n, dtype=bool)   # ran a red, rolled a stop or turned illegally on this movement
         self.crashed = np.zeros(n, dtype=bool)
         self.crash_t = np.zeros(n)
@@ -115,6 +116,7 @@ class Traffic:
             self.crashed[i] = False
             self.granted[i] = False
             self.stopped_ok[i] = False
+            self.stopped_at[i] = np.inf
         self._plan(np.asarray(idx, dtype=np.int64))
         self.update_pose()
 
@@ -139,6 +141,7 @@ class Traffic:
         self.violate[idx] = self.rng_v.random(len(idx)) < self.p_illegal
         self.granted[idx] = False
         self.stopped_ok[idx] = False
+        self.stopped_at[idx] = np.inf
         self.broke_rule[idx] = False
         self.stats["approaches"] += len(idx)
         self.stats["violating_approaches"] += int(self.violate[idx].sum())
@@ -150,13 +153,17 @@ class Traffic:
         self.hdg = h
 
     # ------------------------------------------------------------------ one tick
-    def step(self, t, dt, colors, obstacles, agent_int: int, agent_approach=None, agent_parked=None):
+    def step(self, t, dt, colors, obstacles, agent_int: int, agent_approach=None, agent_parked=None,
+             agent_waiting=None):
         """obstacles: (path, s, v, half_len, car_like) arrays of virtual leaders (agent, pedestrians);
         agent_int: the intersection the agent is in, else -1; agent_approach: (intersection, direction)
         the agent is approaching within 35 m of its stop line, else None (left-turners yield to it);
         agent_parked: (x, y, heading) of the agent's car when it has stood still for PATIENCE s, else
         None: it is then an obstacle, not traffic -- drones go round it (lane changes) and cross an
-        intersection it stands in when their movement passes clear of its body."""
+        intersection it stands in when their movement passes clear of its body; agent_waiting:
+        (intersection, time) when the agent's car stands at the line of an all-way stop since that
+        time and is not parked -- drones that stopped there later wait for it (first come, first
+        served)."""
         city = self.city
         self.t = t
         ev = []
@@ -193,7 +200,8 @@ class Traffic:
         lead_is_car = has & np.concatenate([self._true, ob_like])[lead]
 
         # ---------------------------------------------------- intersection permissions
-        stop_gap = self._permissions(on_lane, has, colors, agent_int, ev, agent_approach, agent_parked)
+        stop_gap = self._permissions(on_lane, has, colors, agent_int, ev, agent_approach, agent_parked,
+                                     agent_waiting)
         use_stop = stop_gap < gap
         gap = np.where(use_stop, stop_gap, gap)
         vl = np.where(use_stop, 0.0, vl)
@@ -207,6 +215,7 @@ class Traffic:
         self.v = v_new
         # stop sign: a full stop near the line counts
         near = on_lane & (city.stop_s - old_s - HALF_LEN < 4.0) & (self.v < 0.3)
+        self.stopped_at[near & ~self.stopped_ok] = t
         self.stopped_ok |= near
         self._cross_stop_line(on_lane, old_s, colors, ev)
         self._transitions(on_lane, ev)
@@ -219,7 +228,7 @@ class Traffic:
         return ev
 
     def _permissions(self, on_lane, has_same_lane_leader, colors, agent_int, ev, agent_approach=None,
-                     agent_parked=None):
+                     agent_parked=None, agent_waiting=None):
         city = self.city
         n = self.n
         inter = city.path_int[self.path]
@@ -249,6 +258,16 @@ class Traffic:
         violate, turn, stopped_ok = self.violate.tolist(), self.turn.tolist(), self.stopped_ok.tolist()
         control, colors, occ_l, b = self._control, colors.tolist(), occ.tolist(), self.b
         grant, left_go, waiting_left, stop_ints = [], [], [], set()
+        # first come, first served: at an all-way stop the car that stopped first is considered
+        # first (index order among equals and among cars that have not stopped)
+        stopped_at = self.stopped_at.tolist()
+        front.sort(key=lambda i: (stopped_at[i], i))
+        if agent_waiting is not None and control[agent_waiting[0]] == 1:
+            # the agent's car stopped at this all-way stop before any drone waiting there: the
+            # turn is its own, so no drone is granted there this tick
+            wait_int, since = agent_waiting
+            if not any(inter_l[i] == wait_int and stopped_ok[i] and stopped_at[i] <= since for i in front):
+                stop_ints.add(wait_int)
         for i in front:
             it, di, ds, vi = inter_l[i], d_l[i], ds_l[i], v_l[i]
             ctl = control[it]
@@ -289,6 +308,17 @@ class Traffic:
         self.granted[grant] = True
         must_stop = approaching & ~self.granted & (d_stop < 60.0)
         return np.where(must_stop, np.maximum(d_stop, 0.0), np.inf)
+
+    def first_at_stop(self, it: int, since: float) -> bool:
+        """Whether an agent's car that came to a stop at a line of all-way stop `it` at time `since`
+        has the turn there: no drone is inside that box or granted into it, and none stopped at one
+        of its lines at or before `since` (that one goes first)."""
+        city = self.city
+        here = (city.path_int[self.path] == it) & ~self.crashed
+        on_lane = city.path_kind[self.path] == 0
+        busy = here & (~on_lane | self.granted)
+        earlier = here & on_lane & self.stopped_ok & (self.stopped_at <= since)
+        return not bool((busy | earlier).any())
 
     def _clear_of(self, i: int, body) -> bool:
         """Whether car i's movement through its next intersection (the connector of its planned

@@ -19,9 +19,9 @@ PERCEPTS: dict[str, tuple[str, ...]] = {
         "speed", "heading", "steering", "throttle", "max-throttle", "brake",
         "segment", "street", "lane", "lanes", "lane-offset", "lane-angle", "lane-width",
         "in-intersection", "intersection", "next-intersection", "stop-distance",
-        "speed-limit", "ped-hits", "collisions", "status", "level", "x", "y", "time",
+        "speed-limit", "ped-hits", "collisions", "status", "level", "x", "y", "time", "waiting",
     ),
-    "car": ("distance", "angle", "heading", "speed", "forward", "lateral", "lane", "crashed"),
+    "car": ("distance", "angle", "heading", "speed", "forward", "lateral", "lane", "crashed", "waiting"),
     "pedestrian": (
         "distance", "angle", "heading", "speed", "alive", "forward", "lateral", "in-road", "in-path",
     ),
@@ -65,6 +65,9 @@ UNITS: dict[str, dict[str, str]] = {
         "x": "m, world east coordinate of the car's centre (for logs; programs should not need it)",
         "y": "m, world north coordinate",
         "time": "s of simulated time",
+        "waiting": "s since the car came to a stop (under 0.3 m/s) within 6 m of the line of the all-way "
+                   "stop ahead, on this segment; 0 otherwise (first come, first served: drones that "
+                   "stopped later wait for it)",
     },
     "car": {
         "distance": "m, centre to centre",
@@ -76,6 +79,7 @@ UNITS: dict[str, dict[str, str]] = {
         "lane": "int: its lane relative to the agent's lane across the road, + left (0 = same lane, +1 = one "
                 "lane to the left, which may be an oncoming lane); None unless both are on the same segment",
         "crashed": "bool: crashed and waiting to be removed",
+        "waiting": "s since it made its full stop at the stop line it is at or has just crossed; 0 otherwise",
     },
     "pedestrian": {
         "distance": "m", "angle": "degrees, + left",

@@ -29,6 +29,7 @@ from .vocabulary import ACTIONS, vocabulary as _vocabulary
 
 CAR_W = 1.8
 STILL = 0.1              # m/s: a car slower than this stands still (it hits nobody; see _collisions)
+STOP_LINE_WAIT = 6.0     # m: standing this close to an all-way stop's line is waiting for the turn
 PATIENCE = 20.0          # s: the agent's car standing still this long is parked (traffic.step)
 
 
@@ -81,6 +82,8 @@ class World:
         self._bld_near = None
         self._min_v_approach = math.inf
         self._still_since = None               # time the agent's car last came to a stand (speed < 0.3 m/s)
+        self.stop_wait = None                  # (segment, time) it came to a stop at the line of an all-way stop
+        self._turn_since = None                # since when that stop has had the turn there
         self._prev_ctx = None
         self.ctx = perception.localise(self)
         self._wall0 = None
@@ -173,7 +176,26 @@ class World:
         # starts when the agent could go
         at_light = (ctx.kind == "seg" and ctx.next_int is not None and self.city.control[ctx.next_int] == 2
                     and self.colors[ctx.next_int, ctx.d % 2] != 0)
-        if car.v >= 0.3 or at_light:
+        # at an all-way stop: the time it came to a stop at the line (first come, first served);
+        # waiting there for the drones that stopped first is waiting too, not parking
+        wait = self.stop_wait
+        if wait is not None and (ctx.kind != "seg" or ctx.where != wait[0]):
+            wait = None
+        if (wait is None and ctx.kind == "seg" and ctx.next_int is not None and car.v < 0.3
+                and self.city.control[ctx.next_int] == 1 and 0.0 <= ctx.stop_dist < STOP_LINE_WAIT):
+            wait = (ctx.where, self.t)
+        their_turn = wait is not None and not self.traffic.first_at_stop(ctx.next_int, wait[1])
+        if wait is None or their_turn:
+            self._turn_since = None
+        elif self._turn_since is None:
+            self._turn_since = self.t
+        elif self.t - self._turn_since >= PATIENCE - 1e-9:
+            # it has had the turn for PATIENCE s without taking it: to the back of the queue (its
+            # `waiting` starts again from 0, so the program sees the drones' turn as the drones do)
+            wait, self._turn_since = (wait[0], self.t), None
+            their_turn = not self.traffic.first_at_stop(ctx.next_int, wait[1])
+        self.stop_wait = wait
+        if car.v >= 0.3 or at_light or their_turn:
             self._still_since = None
         elif self._still_since is None:
             self._still_since = self.t
@@ -184,7 +206,8 @@ class World:
         if (ctx.kind == "seg" and ctx.next_int is not None and ctx.stop_dist < max(35.0, 4.0 * self.agent.v)
                 and not self.agent.crashed and parked is None):
             approach = (ctx.next_int, ctx.d)
-        ev += self.traffic.step(self.t, dt, self.colors, ob, agent_int, approach, parked)
+        waiting = (ctx.next_int, wait[1]) if wait is not None and parked is None else None
+        ev += self.traffic.step(self.t, dt, self.colors, ob, agent_int, approach, parked, waiting)
         t = self.t
         ev += self.peds.step(t, dt, lambda i, axis: self.signals.red_left(i, axis, t))
         self._collisions(ev)

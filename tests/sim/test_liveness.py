@@ -9,6 +9,7 @@ the box facing a drone that waits at its stop line 8 m ahead).  Here they are mo
 """
 
 import math
+import sys
 from pathlib import Path
 
 import pytest
@@ -129,3 +130,153 @@ def test_the_agent_standing_over_the_centre_line_gets_back_to_its_side(driving):
         d.cycle()
     me = w.percepts()[0][2]
     assert me["lane"] in (1, 2) and me["speed"] > 1.0 and w.metrics()["collisions-involved"] == 0
+
+
+# ---------------------------------------------------------------------------------------------
+# First come, first served at all-way stops (issue 13: in the busy 6x6 city, seed 5, the agent
+# stood at the stop line of stop-5-0-southbound from cycle 2,268 on for good: it yielded to every
+# car at another line, and drones kept arriving there).  The rules (docs/sim.md, "Right of way and
+# standoffs"): a drone that stops at its line after the agent's car has stopped at its own waits
+# for it while the agent is not parked; the agent's `waiting` percept and each car's `waiting`
+# say how long each has stood at its line; driving.icr yields only to cars that waited as long.
+
+def _stop_city(drones, agent_offset=20.0):
+    """A 3x3 city of all-way stops, no pedestrians; the agent on oak-street-1 eastbound, heading
+    for i-1-0, its stop line 83 m ahead at offset 20."""
+    return sim.load_scenario("default", overrides={
+        "city.h_streets": 3, "city.v_streets": 3, "city.signal": "stop", "traffic.cars": 0,
+        "pedestrians.count": 0, "agent.street": "oak-street", "agent.block": 1, "agent.offset": agent_offset,
+        "traffic.place": drones})
+
+
+def _southbound(offset):
+    # on 2nd-avenue-1 going south, towards i-1-0 (its stop line at offset ~99)
+    return {"street": "2nd-avenue", "block": 1, "direction": "south", "lane": 1, "offset": offset,
+            "turns": "straight"}
+
+
+def _stand_at_line(w):
+    """The agent's car standing 3 m before i-1-0's west stop line."""
+    w.agent.place(w.agent.cx + w.ctx.stop_dist - 3.0, w.agent.cy, w.agent.theta, 0.0)
+
+
+def _entered_box(w, i):
+    return w.city.path_kind[w.traffic.path[i]] != 0
+
+
+def _time_entering(w, i, seconds):
+    for _ in range(int(seconds / w.dt)):
+        w.advance()
+        if _entered_box(w, i):
+            return w.t
+    return None
+
+
+def test_a_drone_that_stops_after_the_agent_waits_for_it_until_the_agent_has_let_its_turn_pass():
+    alone = _stop_city([_southbound(60.0)], agent_offset=5.0)     # the agent far from i-1-0
+    assert _time_entering(alone, 0, 30.0) < PATIENCE                # it stops, then crosses
+    w = _stop_city([_southbound(60.0)])
+    _stand_at_line(w)                                            # the agent stands there from t = 0
+    w.step(int((PATIENCE - 0.5) / w.dt))
+    assert w.traffic.v[0] < 0.3 and not w.traffic.granted[0] and not _entered_box(w, 0)
+    assert w.traffic.stopped_at[0] > w.stop_wait[1] == 0.0      # it stopped second
+    # the agent never goes: after PATIENCE s with the turn its own it goes to the back of the queue
+    assert _time_entering(w, 0, 10.0) is not None
+    assert _crashes(w) == 0
+
+
+def test_a_drone_that_stopped_first_goes_first_while_the_agent_waits():
+    alone = _stop_city([_southbound(60.0)], agent_offset=5.0)
+    t_alone = _time_entering(alone, 0, 30.0)
+    w = _stop_city([_southbound(60.0)])
+    while not w.traffic.stopped_ok[0]:
+        w.advance()
+    w.step(5)
+    _stand_at_line(w)                                            # the agent arrives 0.5 s later
+    w.advance()
+    assert w.stop_wait is not None and w.stop_wait[1] > w.traffic.stopped_at[0]
+    assert not w.traffic.first_at_stop(w.ctx.next_int, w.stop_wait[1])
+    assert _time_entering(w, 0, 30.0) == pytest.approx(t_alone)   # as if the agent were not there
+    assert not w.traffic.first_at_stop(w.ctx.next_int, w.stop_wait[1])   # in the box: still its turn
+    while _entered_box(w, 0):
+        w.advance()
+    assert w.traffic.first_at_stop(w.ctx.next_int, w.stop_wait[1])   # through: the agent's turn
+
+
+def test_waiting_percepts_say_how_long_each_car_has_stood_at_its_line():
+    w = _stop_city([_southbound(60.0)])
+    _stand_at_line(w)
+    w.step(int(15.0 / w.dt))
+    me = w.percepts()[0][2]
+    car = next(p[2] for p in w.percepts() if p[0] == "car")
+    assert me["waiting"] == pytest.approx(w.t - w.stop_wait[1]) and me["waiting"] > 14.0
+    assert car["waiting"] == pytest.approx(w.t - w.traffic.stopped_at[0]) and 0.0 < car["waiting"] < me["waiting"]
+    moving = _stop_city([_southbound(10.0)], agent_offset=5.0)
+    moving.step(20)
+    assert all(p[2]["waiting"] == 0.0 for p in moving.percepts() if p[0] in ("self", "car"))
+
+
+def test_the_agent_goes_before_drones_that_stopped_after_it(driving):
+    # three drones coming south on 2nd-avenue-1; the agent stops at its line first (at 13.6 s,
+    # the first drone at 14.1 s): it crosses first, the drones after it.  Before the rule it
+    # yielded to all three and crossed last.
+    w = _stop_city([_southbound(o) for o in (40.0, 25.0, 10.0)])
+    d = Drive(driving, w, record_world=False)
+    agent_stop = agent_in = None
+    drone_stop, drone_in = {}, {}
+    for _ in range(int(40.0 / w.dt)):
+        d.cycle()
+        if w.stop_wait and agent_stop is None:
+            agent_stop = w.stop_wait[1]
+        if w.ctx.kind == "int" and agent_in is None:
+            agent_in = w.t
+        for i in range(3):
+            if w.traffic.stopped_ok[i] and i not in drone_stop:
+                drone_stop[i] = w.traffic.stopped_at[i]
+            if _entered_box(w, i) and i not in drone_in:
+                drone_in[i] = w.t
+    assert agent_stop is not None and agent_in is not None and len(drone_in) == 3
+    later = [i for i in drone_stop if drone_stop[i] > agent_stop]
+    assert later and all(agent_in < drone_in[i] for i in later)
+    assert _crashes(w) == 0
+
+
+def test_the_busy_city_no_longer_keeps_the_agent_at_a_stop_sign(driving):
+    # the reproducer: busy 6x6 city, seed 5: before first come, first served the agent stood at
+    # stop-5-0-southbound from cycle 3,383 on for good (61.7 s by cycle 4,000, 111.7 s by 4,500)
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    try:
+        import liveness
+    finally:
+        sys.path.pop(0)
+    w = sim.load_scenario("default", overrides={**liveness.CITIES["busy"], "seed": 5})
+    d = Drive(driving, w, record_world=False)
+    st = liveness.Stretches(w.dt)
+    for _ in range(4500):
+        st.observe(w, d.cycle().cycle)
+    assert st.agent_best * w.dt < 60.0
+
+
+def test_at_a_corner_the_agent_turns_from_the_left_lane_before_a_drone_that_stopped_beside_it_later(driving):
+    # the second lock-up of the busy city (seed 5, from cycle 11,972): at the city's corner i-0-5 the
+    # agent stood at the line in the left lane, where the street ends and it must turn right; a drone
+    # stopped beside it in the right lane after it.  The drone waited for the agent (it stopped
+    # first), the agent for the drone (a car beside it blocked the turn), for good.  Rebuilt at
+    # the corner i-0-2 of a 3x3 city: the agent turns first, onto pine-street-1, then the drone.
+    w = sim.load_scenario("default", overrides={
+        "city.h_streets": 3, "city.v_streets": 3, "city.signal": "stop", "traffic.cars": 0,
+        "pedestrians.count": 0, "agent.street": "oak-street", "agent.block": 1, "agent.offset": 20.0,
+        "traffic.place": [{"street": "1st-avenue", "block": 2, "direction": "north", "lane": 1, "offset": 94.0}]})
+    w.agent.place(1.75, 240.0 - 10.2, math.pi / 2, 0.0)    # lane 2 of 2, northbound, 0.2 m from the line
+    d = Drive(driving, w, record_world=False)
+    agent_in = drone_in = onto = None
+    for _ in range(int(30.0 / w.dt)):
+        d.cycle()
+        if agent_in is None and w.ctx.kind == "int":
+            agent_in = w.t
+        if agent_in is not None and onto is None and w.ctx.kind == "seg":
+            onto = w.city.seg_names[w.ctx.where]
+        if drone_in is None and _entered_box(w, 0):
+            drone_in = w.t
+    assert agent_in is not None and drone_in is not None and agent_in < drone_in
+    assert onto == "pine-street-1" and _crashes(w) == 0

@@ -385,7 +385,10 @@ def test_trajectory_pinned_to_the_tuned_simulator():
     # keep them bit-identical (hash and counters recorded with the code of commit d0f1526, re-pinned
     # when pedestrians stopped dying by walking into a standing car -- issue 13: a standing car hits
     # nobody; with that one rule switched off the d0f1526 values still come out -- and again when the
-    # agent setting off within 3 m of a stop sign's line started to count as in the box)
+    # agent setting off within 3 m of a stop sign's line started to count as in the box; and again
+    # when drones at all-way stops started to take turns first come, first served -- with the one
+    # line that orders them by the time of their stop switched off, the previous hash 9d3133f8...
+    # still comes out)
     w = sim.load_scenario("default", overrides={
         "city.h_streets": 3, "city.v_streets": 3, "traffic.cars": 60, "pedestrians.count": 80,
         "traffic.illegal": 0.3, "pedestrians.jaywalk": 0.9, "city.lanes": 3, "seed": 5})
@@ -396,4 +399,4 @@ def test_trajectory_pinned_to_the_tuned_simulator():
     assert w.traffic.stats == {"approaches": 85, "violating_approaches": 20, "red_runs": 9, "stop_rolls": 7,
                                "illegal_turns": 18}
     assert w.peds.stats == {"jaywalk_decisions": 99, "jaywalks": 90, "crossings": 26}
-    assert w.state_hash() == "9d3133f84ff227ca61e9d8dcfdfc6abd1ccf4de26eb74cfe322aa673a4dfc09b"
+    assert w.state_hash() == "abebdb64f96dfb7cdf047e1b78e9923ebbcdaebb85be8009a8288a6ed7515d9d"
