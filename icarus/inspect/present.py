@@ -386,7 +386,8 @@ def stack_text(step: Mapping | None, cycle: int, results: list[Mapping] = (), qu
 def choice_text(choice: Mapping, cycle: int) -> str:
     """One choice of the solver (the ``choice`` entry of a step): its focus, each candidate in the
     order it was considered with what it covers, clobbers and leaves unmet, marked chosen, rejected
-    (with the reason) or ranked below the chosen one; then the options rejected before ranking."""
+    (with the reason) or ranked below the chosen one; then the other options rejected: before ranking
+    (an unchainable condition, contradictory effects) or beyond the candidates listed (12 per focus)."""
     chosen = choice.get("chosen")
     focus = choice.get("focus")
     head = f"problem [{choice.get('problem')}] at cycle {cycle}"
@@ -419,7 +420,7 @@ def choice_text(choice: Mapping, cycle: int) -> str:
         lines.append(f"    {c.get('skill')} for {c.get('focus')}  ({'; '.join(parts)})  -> {verdict}")
     rest = [r for r in rejected if not isinstance(r.get("candidate"), int)]
     if rest:
-        lines.append("  rejected before ranking:")
+        lines.append("  also rejected (not among the candidates listed):")
         for r in rest:
             what = r.get("skill") or "the problem"
             lines.append(f"    {what}{' for ' + str(r['focus']) if r.get('focus') else ''}: {r.get('reason')}")

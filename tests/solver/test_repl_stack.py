@@ -123,7 +123,7 @@ def test_rejected_says_a_candidate_failed_before_and_one_was_rejected_before_ran
     s.handle(":step")
     assert s.handle(":rejected").splitlines() == [
         "problem [1] at cycle 1: no option left (the problem failed)",
-        "  rejected before ranking:",
+        "  also rejected (not among the candidates listed):",
         "    skill (on a) for (on a): an unchainable condition does not hold",
     ]
 
