@@ -2,7 +2,8 @@
 
 Run: ``python benchmarks/learning.py`` (``--problems N`` per domain, default 50; ``--quick`` for
 12; ``--domain NAME`` repeatable; ``--plot FILE.png``, default ``learning-curves.png`` in the
-current directory; ``--per-problem`` prints every problem's row). For each domain:
+current directory, ``--plot ''`` for none; ``--per-problem`` prints every problem's row). For each
+domain:
 
 - *off*: every problem solved from scratch by means-ends analysis (``Agent(solve=True)``);
 - *on*: the same problems in the same order by one learner: each problem's agent starts with the
@@ -11,8 +12,8 @@ current directory; ``--per-problem`` prints every problem's row). For each domai
 It prints, per domain, the totals of nodes, cycles and seconds (wall clock, noisy on a shared
 machine) off and on, how many problems were solved, and how far learning cut nodes and cycles;
 with ``--per-problem``, each problem's size and figures. The learning curves (nodes per problem,
-off and on, one line per series) are saved with
-:func:`icarus.experiments.plots.learning_curve`.
+off and on) are saved with :func:`icarus.experiments.plots.learning_curve`, one PNG per domain
+(``learning-curves-blocksworld.png``, ... beside the ``--plot`` path), since their scales differ.
 
 Domains and programs (primitive operators only, so every step is the solver's or the learned
 clauses'):
@@ -141,8 +142,8 @@ def main() -> None:
             continue
         off, on, clauses = measured
         rows.append((name, off, on, clauses))
-        series[f"{name} off"] = [float(r["nodes"]) for r in off]
-        series[f"{name} on"] = [float(r["nodes"]) for r in on]
+        series[name] = {"learning off": [float(r["nodes"]) for r in off],
+                        "learning on": [float(r["nodes"]) for r in on]}
     print(f"{'domain':16} {'problems':>8} {'solved off/on':>13} {'nodes off':>9} {'on':>7} {'cut':>5} "
           f"{'cycles off':>10} {'on':>7} {'cut':>5} {'s off':>7} {'s on':>7} {'clauses':>7}")
     for name, off, on, clauses in rows:
@@ -159,8 +160,11 @@ def main() -> None:
         except ImportError as error:
             print(f"no plot: {error}")
             return
-        learning_curve(series, "nodes", args.plot)
-        print(f"learning curves (nodes per problem) saved to {args.plot}")
+        base = Path(args.plot)
+        for name, curves in series.items():
+            target = base.with_name(f"{base.stem}-{name}{base.suffix or '.png'}")
+            learning_curve(curves, "nodes", target, title=f"{name}: nodes per problem, learning off and on")
+            print(f"learning curve (nodes per problem) saved to {target}")
 
 
 if __name__ == "__main__":
