@@ -208,7 +208,9 @@ def test_why_shows_only_the_percept_attributes_the_clause_mentions():
     text = "\n".join(answers(":step\n:why (emergency me)\n:percepts self\n"))
     why, percepts = text.split("\n(self me ", 1)
     assert "percept  (self me status emergency level 8.0 ...)" in why     # the pattern's two attributes
-    assert "speed" not in why and ":percepts TYPE shows them all" in why
+    # the message body, not the locations in it: a checkout path may itself contain "speed"
+    body = "\n".join(line.split(".icr:", 1)[-1] for line in why.splitlines())
+    assert "speed" not in body and ":percepts TYPE shows them all" in why
     assert "speed 0.0" in percepts and "status emergency" in percepts   # the whole percept is still there
 
 
