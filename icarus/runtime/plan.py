@@ -19,7 +19,8 @@ given by the sorted conditions, so the combined degree does not depend on the jo
 positions form one axis (the graded tests on one pivot variable: one axis, their ``min``;
 everything else its own axis), in order of first appearance, and ``plan.merge`` maps the written
 degrees to those axes (None when they are the axes). Program values only ever reach closures as
-constants; no source is generated.
+constants. A build runs as one generated function (:mod:`icarus.runtime.codegen`, which receives
+program values as constants too, never as source text) or, for probes, as the closure chain.
 """
 
 from __future__ import annotations
@@ -28,6 +29,8 @@ from typing import Any, Callable
 
 from ..lang.ir import Call, Const, Expr, Literal, Negation, PerceptPattern, Var, expr_vars
 from .budget import Meter
+from . import codegen
+from .codegen import generate_entry
 from .degrees import MIRROR, axis_merger, curve
 from .functions import FAILED, UNBOUND, EvalFailure, compile_expr
 from .planner import (Body, KeyPart, Op, _class_size, _gen_vars, _generators, _is_graded, _lit, _names, _pattern_terms,
@@ -84,6 +87,7 @@ class Plan:
         self.delta_at = delta_at
         self.probe = probe
         self.sequence = sequence
+        self.generate = codegen.GENERATE  # one generated function per build (codegen.py), else a closure chain
         self.gens = _generators(body, delta_at)
         self._sources = [(0, node.type) if kind == "percept" else (1 if kind == "relation" else 2, node.pred)
                          for kind, node in self.gens]
@@ -179,7 +183,7 @@ class Plan:
                 sequence = self.sequence
             else:
                 sequence = choose_order(self.body, self.inputs, [_class_size(c) for c in sig], self.delta_at)
-            build = self._builds[sig] = self._build(sequence)
+            build = self._builds[sig] = self._build(sequence, generate=0 not in sig)
         self._sig = sig
         self.sequence_used, self.ops, self.entry, self.percept_slots, self.counts = build
         if 0 in sig and not self.probe:
@@ -205,7 +209,7 @@ class Plan:
         """The build that ran last, one line per step (see :meth:`Op.describe`)."""
         return [op.describe() for op in self.ops]
 
-    def _build(self, sequence: list[int]):
+    def _build(self, sequence: list[int], generate: bool = True):
         body, slots, ctx, continuous = self.body, self.slots, self.ctx, self.continuous
         ops = order_ops(body, self.inputs, self.delta_at, sequence, self.shared)
         cache = self.cache
@@ -232,22 +236,36 @@ class Plan:
                 axis_of[i] = free[canonical_key(op.node)].pop(0)
         percept_slots = [self.pattern_slot[gen_index[i]] for i, op in enumerate(ops) if op.kind == "percept"]
         counts = [0] * (len(ops) + 1) if self.probe else None
+        parts: list = []
+        for i, op in enumerate(ops):
+            before = bound_before[i]
+            if op.kind == "percept":
+                mine = self.pattern_slot[gen_index[i]]
+                earlier = [self.pattern_slot[gen_index[j]] for j in range(i)
+                           if ops[j].kind == "percept" and ops[j].node.type == op.node.type]
+                parts.append(_percept_parts(op, before, slots, mine, earlier, ctx, cache))
+            elif op.kind in ("relation", "delta"):
+                parts.append(_relation_parts(op, before, slots, axis_of.get(i), cache))
+            elif op.kind == "negation":
+                parts.append(_negation_parts(op.node, before, slots, ctx, axis_of.get(i)))
+            else:
+                parts.append(None)
+        if counts is None and generate and self.generate:  # (an empty source runs nothing: no need)
+            step = generate_entry(self, ops, parts, bound_before, axis_of)
+            if step is not None:
+                return list(sequence), ops, step, percept_slots, counts
         step = self.tail
         if counts is not None:
             step = _counted(step, counts, len(ops))
         axes = self.axes
         for i in range(len(ops) - 1, -1, -1):
             op = ops[i]
-            before = bound_before[i]
             if op.kind == "percept":
-                mine = self.pattern_slot[gen_index[i]]
-                earlier = [self.pattern_slot[gen_index[j]] for j in range(i)
-                           if ops[j].kind == "percept" and ops[j].node.type == op.node.type]
-                step = _percept_step(op, before, slots, mine, earlier, ctx, step, cache)
+                step = _percept_step(parts[i], ctx, step)
             elif op.kind in ("relation", "delta"):
-                step = _relation_step(op, before, slots, ctx, axis_of.get(i), axes, step, cache)
+                step = _relation_step(parts[i], ctx, axes, step)
             elif op.kind == "negation":
-                step = _negation_step(op.node, before, slots, ctx, axis_of.get(i), axes, step)
+                step = _negation_step(parts[i], axes, step)
             elif op.kind == "graded":
                 step = _graded_step(op.node, body.pivot, body.tolerance, slots, axis_of[i], axes, step, cache)
             elif op.kind == "let":
@@ -324,7 +342,17 @@ def _key_builder(parts: list[KeyPart], slots, cache=None):
     return key
 
 
-def _percept_step(op: Op, bound: set[str], slots, pslot: int, earlier: list[int], ctx: Context, nxt, cache=None):
+class _PerceptParts:
+    """What one percept step does, worked out once for a build: its keys, the checks and binds per
+    candidate, and ``candidates_for(env)``. The closure step (:func:`_percept_step`) and the
+    generated step (:mod:`icarus.runtime.codegen`) both run exactly this."""
+
+    __slots__ = ("type", "parts", "inexact", "key_attrs", "key_fn", "candidates_for", "raw_checks", "binds",
+                 "post_checks", "name_const", "name_bind", "pslot", "earlier", "plain")
+
+
+def _percept_parts(op: Op, bound: set[str], slots, pslot: int, earlier: list[int], ctx: Context,
+                   cache=None) -> _PerceptParts:
     pattern: PerceptPattern = op.node
     type_ = pattern.type
     parts = list(op.keys)
@@ -361,7 +389,46 @@ def _percept_step(op: Op, bound: set[str], slots, pslot: int, earlier: list[int]
             seen.add(value.name)
     percepts_of = ctx  # read .percepts at run time: it changes every cycle
 
-    if key_fn is None and not raw_checks and name_const is _MISSING and not post_checks:
+    def candidates_for(env):
+        index = percepts_of.percepts
+        if key_fn is None:
+            return index.by_type.get(type_, ())
+        try:
+            key = key_fn(env)
+        except EvalFailure:
+            return ()
+        if key is not _MISSING:
+            if not inexact:
+                return index.lookup(type_, key_attrs, key)
+            if index.integral(type_, solved_attrs):
+                return index.lookup(type_, key_attrs, key)
+        if not inexact:
+            return ()
+        # A solved key that is not exact here: the exact keys only (its test still filters).
+        if fallback_fn is None:
+            return index.by_type.get(type_, ())
+        try:
+            key = fallback_fn(env)
+        except EvalFailure:
+            return ()
+        return () if key is _MISSING else index.lookup(type_, fallback_attrs, key)
+
+    out = _PerceptParts()
+    out.type, out.parts, out.inexact, out.key_attrs, out.key_fn = type_, parts, inexact, key_attrs, key_fn
+    out.candidates_for = candidates_for
+    out.raw_checks, out.binds, out.post_checks = raw_checks, binds, post_checks
+    out.name_const, out.name_bind, out.pslot, out.earlier = name_const, name_bind, pslot, earlier
+    out.plain = key_fn is None and not raw_checks and name_const is _MISSING and not post_checks
+    return out
+
+
+def _percept_step(parts: _PerceptParts, ctx: Context, nxt):
+    type_, earlier, binds, name_bind, pslot = parts.type, parts.earlier, parts.binds, parts.name_bind, parts.pslot
+    raw_checks, name_const, post_checks = parts.raw_checks, parts.name_const, parts.post_checks
+    candidates_for = parts.candidates_for
+    percepts_of = ctx
+
+    if parts.plain:
         # The common scan: every percept of the type, binding fresh variables only (no checks
         # but that it is not a percept an earlier pattern of the clause matched).
         def scan(env):
@@ -392,30 +459,6 @@ def _percept_step(op: Op, bound: set[str], slots, pslot: int, earlier: list[int]
                 env[pslot] = p
                 nxt(env)
         return scan
-
-    def candidates_for(env):
-        index = percepts_of.percepts
-        if key_fn is None:
-            return index.by_type.get(type_, ())
-        try:
-            key = key_fn(env)
-        except EvalFailure:
-            return ()
-        if key is not _MISSING:
-            if not inexact:
-                return index.lookup(type_, key_attrs, key)
-            if index.integral(type_, solved_attrs):
-                return index.lookup(type_, key_attrs, key)
-        if not inexact:
-            return ()
-        # A solved key that is not exact here: the exact keys only (its test still filters).
-        if fallback_fn is None:
-            return index.by_type.get(type_, ())
-        try:
-            key = fallback_fn(env)
-        except EvalFailure:
-            return ()
-        return () if key is _MISSING else index.lookup(type_, fallback_attrs, key)
 
     def step(env):
         candidates = candidates_for(env)
@@ -464,9 +507,14 @@ def _percept_step(op: Op, bound: set[str], slots, pslot: int, earlier: list[int]
     return step
 
 
-def _relation_step(op: Op, bound: set[str], slots, ctx: Context, axis: int | None, axes: list, nxt, cache=None):
+class _RelationParts:
+    """What one relation step does, worked out once for a build (see :class:`_PerceptParts`)."""
+
+    __slots__ = ("pred", "delta", "positions", "binds", "repeats", "key_fn", "full", "single", "axis")
+
+
+def _relation_parts(op: Op, bound: set[str], slots, axis: int | None, cache=None) -> _RelationParts:
     literal: Literal = op.node
-    pred = literal.pred
     parts = sorted(op.keys, key=lambda p: p.at)
     positions = tuple(p.at for p in parts)
     keyed = set(positions)
@@ -483,12 +531,23 @@ def _relation_step(op: Op, bound: set[str], slots, ctx: Context, axis: int | Non
             binds.append((i, slots[term.name]))
             seen.add(term.name)
     # A bound variable in the pattern is keyed; its first occurrence binds nothing.
-    source = ctx.delta_relation if op.kind == "delta" else ctx.relation
-    key_fn = _key_builder(parts, slots, cache) if parts else None
+    out = _RelationParts()
+    out.pred, out.delta, out.positions, out.binds, out.repeats = literal.pred, op.kind == "delta", positions, binds, repeats
+    out.key_fn = _key_builder(parts, slots, cache) if parts else None
+    out.full = len(keyed) == len(literal.args)
+    out.single = len(positions) == 1
+    out.axis = axis
+    return out
+
+
+def _relation_step(parts: _RelationParts, ctx: Context, axes: list, nxt):
+    pred, positions, binds, repeats, axis = parts.pred, parts.positions, parts.binds, parts.repeats, parts.axis
+    source = ctx.delta_relation if parts.delta else ctx.relation
+    key_fn = parts.key_fn
     graded = axis is not None
 
-    if len(keyed) == len(literal.args):
-        single = len(positions) == 1
+    if parts.full:
+        single = parts.single
         if key_fn is None:  # a literal with no arguments
             key_fn = lambda env: ()  # noqa: E731
         binds_after = binds  # variables keyed by a test still need binding
@@ -581,7 +640,14 @@ def _key_fn(parts: list):
     return lambda env: tuple(g(env) for g in getters)
 
 
-def _negation_step(neg: Negation, bound: set[str], slots, ctx: Context, axis: int | None, axes: list, nxt):
+class _NegationParts:
+    """What one negation step does (see :class:`_PerceptParts`): ``matches(env)`` lists the
+    degrees of the beliefs the negated literal matches (``[1.0]`` for any match when crisp)."""
+
+    __slots__ = ("pred", "key_fn", "full", "single", "same", "axis", "matches", "plain_key")
+
+
+def _negation_parts(neg: Negation, bound: set[str], slots, ctx: Context, axis: int | None) -> _NegationParts:
     literal = neg.literal
     pred = literal.pred
     positions, parts, _binds, repeats = _arg_parts(literal, bound, slots)
@@ -610,7 +676,17 @@ def _negation_step(neg: Negation, bound: set[str], slots, ctx: Context, axis: in
         facts = rel.facts
         return [facts[a] for a in candidates]
 
-    if not graded:
+    out = _NegationParts()
+    out.pred, out.key_fn, out.full, out.single, out.same, out.axis = pred, key_fn, full, single, same, axis
+    out.matches = matches
+    out.plain_key = parts  # (kind, x) pairs: ("c", value) or ("s", slot)
+    return out
+
+
+def _negation_step(parts: _NegationParts, axes: list, nxt):
+    matches, axis = parts.matches, parts.axis
+
+    if axis is None:
         def crisp(env):
             if not matches(env):
                 nxt(env)
@@ -654,26 +730,23 @@ def _test_step(test: Expr, slots, nxt, cache=None):
     return step
 
 
-def _graded_step(test: Call, pivot: frozenset[str], tolerance: float, slots, axis: int, axes: list, nxt, cache=None):
+def _graded_degree(test: Call, pivot: frozenset[str], tolerance: float, slots, cache=None):
+    """``f(env) -> degree`` of a graded test (raises EvalFailure); a comparison of more than two
+    arguments grades each adjacent pair and takes the smallest degree."""
     op = test.fn
-    left, right = test.args[0], test.args[-1]
     if len(test.args) != 2:
         pairs = list(zip(test.args, test.args[1:]))
         inner = [_graded_pair(op, a, b, pivot, tolerance, slots, cache) for a, b in pairs]
+        return lambda env: min(f(env) for f in inner)
+    return _graded_pair(op, test.args[0], test.args[-1], pivot, tolerance, slots, cache)
 
-        def chain(env):
-            try:
-                degree = min(f(env) for f in inner)
-            except EvalFailure:
-                return
-            axes[axis] = degree
-            nxt(env)
-        return chain
-    pair = _graded_pair(op, left, right, pivot, tolerance, slots, cache)
+
+def _graded_step(test: Call, pivot: frozenset[str], tolerance: float, slots, axis: int, axes: list, nxt, cache=None):
+    degree_of = _graded_degree(test, pivot, tolerance, slots, cache)
 
     def step(env):
         try:
-            degree = pair(env)
+            degree = degree_of(env)
         except EvalFailure:
             return
         axes[axis] = degree

@@ -1,0 +1,442 @@
+"""Generating one Python function per join-plan build: the steps of :mod:`icarus.runtime.plan`
+written out as nested loops, with the common tests as inline Python expressions.
+
+Contract: :func:`generate_entry` takes a plan, the ``ops`` of one build (the planner's order and
+keys, :func:`~icarus.runtime.planner.order_ops`) and the per-step parts ``plan.py`` works out for
+its closures, and returns ``entry(env)``: it enumerates exactly the solutions the closure chain
+of the same build enumerates, in the same order, writes the same slots, the same axes and the
+same meter figures, and calls the plan's finish step once per solution. Where a step or a test is
+outside what is generated here, the generated function calls the step's own closure (a key
+builder, a test compiled by :func:`~icarus.runtime.functions.compile_expr`, a graded degree), so
+every program runs, and runs the same; probes (explanations) keep the closure chain.
+
+Safety (programs are data, docs/architecture.md): the generated source is built only from this
+module's templates. Every value that comes from a program -- percept types, attribute names,
+predicates, symbols, strings, numbers -- and every helper closure enters the function as a
+parameter of its factory (``K0``, ``K1``, ...: closure cells), never as source text; variable
+names become ``v`` plus a slot number, so a program's own names never reach the source either.
+Function names are looked up in a fixed table of templates; an unknown one takes the closure.
+The only literals in the source are slot and argument positions (integers this module counts),
+``1`` in ``1+`` / ``1-``, and ``None``. The source is compiled with no builtins; the names it calls
+are the fixed table in :data:`_GLOBALS`.
+
+Why inline tests are exact: every node of a test is evaluated by the generic path (no function
+short-circuits its arguments), so a test fails exactly when one of its nodes fails. A node fails
+on a non-number where a number is needed, an unbound variable, a failed shared subexpression, or
+an arithmetic error. The generated test first checks the leaves (numbers where numbers are
+needed; not unbound, not failed elsewhere), then evaluates the same Python operations the
+closures apply, in the same order, inside ``try`` (arithmetic and domain errors fail the test).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from ..lang.ir import Call, Const, Var
+from .functions import FAILED, IMPLEMENTATIONS, UNBOUND, EvalFailure
+from .values import T, const_value
+
+GENERATE = True  # plans generate one function per build (False: closure chains only; for tests)
+MAX_DEPTH = 40  # deeper expressions take the closure (the source stays small and compiles fast)
+
+_GLOBALS: dict[str, Any] = {
+    "__builtins__": {},
+    "_type": type, "_len": len, "_list": list, "_str": str,
+    "_abs": abs, "_min": min, "_max": max, "_round": round,
+    "_sin": math.sin, "_cos": math.cos, "_tan": math.tan, "_atan": math.atan, "_atan2": math.atan2,
+    "_degrees": math.degrees, "_radians": math.radians, "_sqrt": math.sqrt, "_floor": math.floor,
+    "_NUMS": (int, float), "_FAILS": (ArithmeticError, ValueError, EvalFailure), "_KeyError": KeyError,
+    "_EvalFailure": EvalFailure, "_UNBOUND": UNBOUND, "_FAILED": FAILED, "_T": T,
+}
+
+_ARITH = {"+": "+", "-": "-", "*": "*", "/": "/", "mod": "%"}
+_COMPARE = {"=": "==", "<": "<", "<=": "<=", ">": ">", ">=": ">="}
+_UNARY = {"abs": "_abs({})", "sin": "_sin(_radians({}))", "cos": "_cos(_radians({}))",
+          "tan": "_tan(_radians({}))", "sqrt": "_sqrt({})", "floor": "_floor({})", "round": "_round({})",
+          "1+": "({} + 1)", "1-": "({} - 1)"}
+
+
+class Source:
+    """The text of one generated function and the values its factory receives."""
+
+    def __init__(self) -> None:
+        self.lines: list[str] = []
+        self.values: list = []
+        self._ids: dict[int, str] = {}
+
+    def const(self, value) -> str:
+        """The parameter name that carries ``value`` (one per distinct object)."""
+        name = self._ids.get(id(value))
+        if name is None:
+            name = self._ids[id(value)] = f"K{len(self.values)}"
+            self.values.append(value)
+        return name
+
+    def line(self, depth: int, text: str) -> None:
+        self.lines.append("    " * depth + text)
+
+    def text(self) -> str:
+        params = ", ".join(f"K{i}" for i in range(len(self.values)))
+        return "\n".join([f"def _factory({params}):", "    def entry(env):", *self.lines, "    return entry", ""])
+
+    def function(self):
+        """The generated function, its values bound; code is compiled once per distinct text
+        (clauses of one shape share it)."""
+        text = self.text()
+        code = _COMPILED.get(text)
+        if code is None:
+            if len(_COMPILED) >= 4096:
+                _COMPILED.pop(next(iter(_COMPILED)))
+            code = _COMPILED[text] = compile(text, "<icarus plan>", "exec")
+        namespace: dict[str, Any] = {}
+        exec(code, dict(_GLOBALS), namespace)  # noqa: S102 - the text is this module's own, see the docstring
+        return namespace["_factory"](*self.values)
+
+
+_COMPILED: dict[str, Any] = {}  # generated text -> code object
+
+
+class Expression:
+    """Inline Python for one test or shared subexpression, or None where the closure is taken.
+
+    ``numbers`` are the locals that must hold numbers, ``present`` those that must not be unbound
+    (``_UNBOUND``) or failed (``_FAILED``), checked before the expression runs."""
+
+    def __init__(self, src: Source, slots: dict[str, int], cache: dict[str, int], exclude: str | None = None) -> None:
+        self.src, self.slots, self.cache, self.exclude = src, slots, cache, exclude
+        self.numbers: dict[str, None] = {}
+        self.present: dict[str, str] = {}
+
+    def guard(self) -> str | None:
+        """A condition true when some leaf would make the expression fail (None: none can)."""
+        parts = [f"_type({n}) not in _NUMS" for n in self.numbers]
+        parts += [f"{n} is {what}" for n, what in self.present.items() if n not in self.numbers]
+        return " or ".join(parts) or None
+
+    def _leaf(self, e, numeric: bool, depth: int) -> str | None:
+        if depth > MAX_DEPTH:
+            return None
+        if isinstance(e, Call) and self.cache:
+            key = str(e)
+            if key != self.exclude and key in self.cache:
+                name = f"v{self.cache[key]}"
+                if numeric:
+                    self.numbers[name] = None
+                else:
+                    self.present[name] = "_FAILED"
+                return name
+        if isinstance(e, Var):
+            slot = self.slots.get(e.name)
+            if slot is None:
+                return None
+            name = f"v{slot}"
+            if numeric:
+                self.numbers[name] = None
+            else:
+                self.present.setdefault(name, "_UNBOUND")
+            return name
+        if isinstance(e, Const):
+            value = const_value(e)
+            if numeric and type(value) not in (int, float):
+                return None
+            return self.src.const(value)
+        return ""  # a call: not a leaf
+
+    def value(self, e, numeric: bool, depth: int = 0) -> str | None:
+        """Python for the value of ``e`` (a number, ``_T``, None or a symbol), or None."""
+        leaf = self._leaf(e, numeric, depth)
+        if leaf != "":
+            return leaf
+        fn, args = e.fn, e.args
+        n = len(args)
+        if numeric and fn not in _ARITH and fn not in _UNARY and fn not in ("min", "max", "atan"):
+            return None  # a truth value where a number is needed: always fails, as the closure says
+        if fn in _ARITH:
+            if n == 2 or (fn == "-" and n == 1):
+                parts = [self.value(a, True, depth + 1) for a in args]
+                if None in parts:
+                    return None
+                return f"(-{parts[0]})" if n == 1 else f"({parts[0]} {_ARITH[fn]} {parts[1]})"
+            if fn == "mod" or n == 0:
+                return None
+            parts = [self.value(a, True, depth + 1) for a in args]
+            if None in parts:
+                return None
+            return f"{self.src.const(IMPLEMENTATIONS[fn])}({', '.join(parts)})"
+        if fn in _UNARY:
+            if n != 1:
+                return None
+            inner = self.value(args[0], True, depth + 1)
+            return None if inner is None else _UNARY[fn].format(inner)
+        if fn in ("min", "max"):
+            if n == 0:
+                return None
+            parts = [self.value(a, True, depth + 1) for a in args]
+            if None in parts:
+                return None
+            return parts[0] if n == 1 else f"_{fn}({', '.join(parts)})"
+        if fn == "atan":
+            parts = [self.value(a, True, depth + 1) for a in args]
+            if None in parts or n not in (1, 2):
+                return None
+            return f"_degrees(_atan({parts[0]}))" if n == 1 else f"_degrees(_atan2({parts[0]}, {parts[1]}))"
+        cond = self.boolean(e, depth)
+        return None if cond is None else f"(_T if {cond} else None)"
+
+    def boolean(self, e, depth: int = 0) -> str | None:
+        """A Python condition true when ``e``'s value is not nil (a test passes), or None."""
+        if not isinstance(e, Call):
+            inner = self.value(e, False, depth)
+            return None if inner is None else f"({inner} is not None)"
+        fn, args = e.fn, e.args
+        n = len(args)
+        if fn in _COMPARE and n >= 2:
+            parts = [self.value(a, True, depth + 1) for a in args]
+            if None in parts:
+                return None
+            return "(" + f" {_COMPARE[fn]} ".join(parts) + ")"
+        if fn == "/=" and n == 2:
+            parts = [self.value(a, True, depth + 1) for a in args]
+            return None if None in parts else f"({parts[0]} != {parts[1]})"
+        if fn in ("equal", "eq", "neq") and n == 2:
+            if not all(isinstance(a, (Var, Const)) for a in args):
+                return None
+            a, b = (self.value(x, False, depth + 1) for x in args)
+            if a is None or b is None:
+                return None
+            same = f"((_type({a}) is _str) == (_type({b}) is _str) and {a} == {b})"
+            return f"(not {same})" if fn == "neq" else same
+        if fn in ("null", "not") and n == 1:
+            inner = self.value(args[0], False, depth + 1)
+            return None if inner is None else f"({inner} is None)"
+        if fn in ("and", "or") and n >= 1:
+            parts = [self.boolean(a, depth + 1) for a in args]
+            if None in parts:
+                return None
+            return "(" + (" & " if fn == "and" else " | ").join(parts) + ")"
+        if fn in _ARITH or fn in _UNARY or fn in ("min", "max", "atan"):
+            inner = self.value(e, True, depth)
+            return None if inner is None else f"({inner} is not None)"
+        return None
+
+
+def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool = False):
+    """The entry function of one build (see the module docstring), or None when Python cannot
+    compile it (more nested loops than it allows: the closures run instead); ``source_only``
+    returns the :class:`Source` instead (for tests and for reading)."""
+    from .plan import _EMPTY_RELATION, _MISSING, _graded_degree
+    from .functions import compile_expr
+
+    src = Source()
+    slots, cache = plan.slots, plan.cache
+    ctx = src.const(plan.ctx)
+    missing = src.const(_MISSING)
+    empty = src.const(_EMPTY_RELATION)
+    width = plan._width
+    if width:
+        src.line(2, ", ".join(f"v{i}" for i in range(width)) + ("," if width == 1 else "") + " = env")
+    src.line(2, f"meter = {ctx}.meter")
+    depth = 2
+    loops = 0
+
+    def fail() -> str:
+        return "continue" if loops else "return"
+
+    def meter(count: str) -> None:
+        src.line(depth, f"meter.candidates += {count}")
+        src.line(depth, "if meter.candidates > meter.next_check:")
+        src.line(depth + 1, "meter.check()")
+
+    def plain_key(key_parts) -> str | None:
+        """Python for a key of plain parts (constants and bound variables, no checks), or None."""
+        if not key_parts or any(p.numeric or not p.exact or not isinstance(p.expr, (Const, Var)) for p in key_parts):
+            return None
+        values = [src.const(const_value(p.expr)) if isinstance(p.expr, Const) else f"v{slots[p.expr.name]}"
+                  for p in key_parts]
+        return values[0] if len(values) == 1 else "(" + ", ".join(values) + ")"
+
+    def key_into(name: str, key_parts, key_fn) -> None:
+        """``name = key``; fails the binding when the key cannot be computed."""
+        nonlocal depth
+        inline = plain_key(key_parts)
+        if inline is not None:
+            src.line(depth, f"{name} = {inline}")
+            return
+        src.line(depth, "try:")
+        src.line(depth + 1, f"{name} = {src.const(key_fn)}(env)")
+        src.line(depth, "except _EvalFailure:")
+        src.line(depth + 1, fail())
+        src.line(depth, f"if {name} is {missing}:")
+        src.line(depth + 1, fail())
+
+    def write(slot: int, value: str) -> None:
+        src.line(depth, f"v{slot} = env[{slot}] = {value}")
+
+    for i, op in enumerate(ops):
+        kind = op.kind
+        part = parts[i]
+        if kind == "percept":
+            ptype = src.const(part.type)
+            cands = f"c{i}"
+            if part.plain:
+                src.line(depth, f"{cands} = {ctx}.percepts.by_type.get({ptype})")
+                src.line(depth, f"if not {cands}:")
+                src.line(depth + 1, fail())
+            elif part.key_fn is None:
+                src.line(depth, f"{cands} = {ctx}.percepts.by_type.get({ptype}, ())")
+            else:
+                inline = None if part.inexact else plain_key(part.parts)
+                if inline is None:
+                    src.line(depth, f"{cands} = {src.const(part.candidates_for)}(env)")
+                else:
+                    src.line(depth, f"{cands} = {ctx}.percepts.lookup({ptype}, {src.const(part.key_attrs)}, {inline})")
+            meter(f"_len({cands})")
+            p = f"v{part.pslot}"
+            src.line(depth, f"for {p} in {cands}:")
+            loops += 1
+            depth += 1
+            if part.earlier:
+                src.line(depth, "if " + " or ".join(f"{p} is v{s}" for s in part.earlier) + ":")
+                src.line(depth + 1, "continue")
+            checks = part.raw_checks or part.name_const is not _MISSING or part.binds or part.post_checks
+            if checks:
+                attrs = f"a{i}"
+                src.line(depth, f"{attrs} = {p}.attrs")
+                src.line(depth, "try:")
+                depth += 1
+                if part.raw_checks:
+                    src.line(depth, f"r{i} = {p}.raw")
+                    for a, v in part.raw_checks:
+                        src.line(depth, f"if r{i}[{src.const(a)}] != {src.const(v)}:")
+                        src.line(depth + 1, "continue")
+                if part.name_const is not _MISSING:
+                    src.line(depth, f"if {p}.name != {src.const(part.name_const)}:")
+                    src.line(depth + 1, "continue")
+                for a, s in part.binds:
+                    src.line(depth, f"v{s} = {attrs}[{src.const(a)}]")
+                for a, s in part.post_checks:
+                    src.line(depth, f"if {attrs}[{src.const(a)}] != v{s}:")
+                    src.line(depth + 1, "continue")
+                depth -= 1
+                src.line(depth, "except _KeyError:")
+                src.line(depth + 1, "continue")
+                for _a, s in part.binds:
+                    src.line(depth, f"env[{s}] = v{s}")
+            if part.name_bind is not None:
+                write(part.name_bind, f"{p}.name")
+            src.line(depth, f"env[{part.pslot}] = {p}")
+        elif kind in ("relation", "delta"):
+            rels = f"{ctx}.{'delta' if part.delta else 'relations'}.get({src.const(part.pred)}, {empty})"
+            axes = src.const(plan.axes)
+            if part.full:
+                meter("1")
+                key = f"k{i}"
+                if part.key_fn is None:
+                    src.line(depth, f"{key} = ()")
+                else:
+                    key_into(key, sorted(op.keys, key=lambda k: k.at), part.key_fn)
+                lookup = f"({key},)" if part.single else key
+                src.line(depth, f"d{i} = {rels}.facts.get({lookup})")
+                src.line(depth, f"if d{i} is None:")
+                src.line(depth + 1, fail())
+                for at, s in part.binds:
+                    write(s, key if part.single else f"{key}[{at}]")
+                if part.axis is not None:
+                    src.line(depth, f"{axes}[{part.axis}] = d{i}")
+            else:
+                rel = f"r{i}"
+                src.line(depth, f"{rel} = {rels}")
+                cands = f"c{i}"
+                if part.key_fn is not None:
+                    key_into(f"k{i}", sorted(op.keys, key=lambda k: k.at), part.key_fn)
+                    src.line(depth, f"{cands} = {rel}.lookup({src.const(part.positions)}, k{i})")
+                else:
+                    src.line(depth, f"{cands} = _list({rel}.facts)")
+                meter(f"_len({cands})")
+                if part.axis is not None:
+                    src.line(depth, f"f{i} = {rel}.facts")
+                row = f"t{i}"
+                src.line(depth, f"for {row} in {cands}:")
+                loops += 1
+                depth += 1
+                for at, s in part.binds:
+                    write(s, f"{row}[{at}]")
+                for at, s in part.repeats:
+                    src.line(depth, f"if {row}[{at}] != v{s}:")
+                    src.line(depth + 1, "continue")
+                if part.axis is not None:
+                    src.line(depth, f"{axes}[{part.axis}] = f{i}[{row}]")
+        elif kind == "negation":
+            if part.axis is None and part.full:
+                values = [src.const(x) if k == "c" else f"v{x}" for k, x in part.plain_key]
+                key = "()" if not values else f"({values[0]},)" if part.single else "(" + ", ".join(values) + ")"
+                src.line(depth, f"if {ctx}.relations.get({src.const(part.pred)}, {empty}).facts.get({key}) is not None:")
+                src.line(depth + 1, fail())
+            elif part.axis is None:
+                src.line(depth, f"if {src.const(part.matches)}(env):")
+                src.line(depth + 1, fail())
+            else:
+                src.line(depth, f"m{i} = {src.const(part.matches)}(env)")
+                src.line(depth, f"d{i} = 1.0 - (_max(m{i}) if m{i} else 0.0)")
+                src.line(depth, f"if d{i} <= 0.0:")
+                src.line(depth + 1, fail())
+                src.line(depth, f"{src.const(plan.axes)}[{part.axis}] = d{i}")
+        elif kind == "graded":
+            degree_of = _graded_degree(op.node, plan.body.pivot, plan.body.tolerance, slots, cache)
+            src.line(depth, "try:")
+            src.line(depth + 1, f"d{i} = {src.const(degree_of)}(env)")
+            src.line(depth, "except _EvalFailure:")
+            src.line(depth + 1, fail())
+            src.line(depth, f"{src.const(plan.axes)}[{axis_of[i]}] = d{i}")
+        elif kind == "let":
+            key = str(op.node)
+            slot = cache[key]
+            expr = Expression(src, slots, cache, exclude=key)
+            code = expr.value(op.node, False)
+            if code is None:
+                fn = compile_expr(op.node, slots, {k: v for k, v in cache.items() if k != key})
+                src.line(depth, "try:")
+                src.line(depth + 1, f"e{i} = {src.const(fn)}(env)")
+                src.line(depth, "except _EvalFailure:")
+                src.line(depth + 1, f"e{i} = _FAILED")
+            else:
+                guard = expr.guard()
+                inner = depth
+                if guard is not None:
+                    src.line(depth, f"if {guard}:")
+                    src.line(depth + 1, f"e{i} = _FAILED")
+                    src.line(depth, "else:")
+                    inner = depth + 1
+                src.line(inner, "try:")
+                src.line(inner + 1, f"e{i} = {code}")
+                src.line(inner, "except _FAILS:")
+                src.line(inner + 1, f"e{i} = _FAILED")
+            write(slot, f"e{i}")
+        else:  # a crisp test
+            expr = Expression(src, slots, cache)
+            code = expr.boolean(op.node)
+            if code is None:
+                fn = compile_expr(op.node, slots, cache)
+                src.line(depth, "try:")
+                src.line(depth + 1, f"if {src.const(fn)}(env) is None:")
+                src.line(depth + 2, fail())
+                src.line(depth, "except _EvalFailure:")
+                src.line(depth + 1, fail())
+            else:
+                guard = expr.guard()
+                if guard is not None:
+                    src.line(depth, f"if {guard}:")
+                    src.line(depth + 1, fail())
+                src.line(depth, "try:")
+                src.line(depth + 1, f"if not {code}:")
+                src.line(depth + 2, fail())
+                src.line(depth, "except _FAILS:")
+                src.line(depth + 1, fail())
+    src.line(depth, f"{src.const(plan.tail)}(env)")
+    if source_only:
+        return src
+    try:
+        return src.function()
+    except (SyntaxError, RecursionError, MemoryError):  # e.g. more nested loops than Python allows
+        return None

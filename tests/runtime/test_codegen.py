@@ -1,0 +1,147 @@
+"""Generated plan functions (runtime/codegen.py): no program text reaches the generated source, and
+they derive exactly what the closure chains of the same builds derive (beliefs, degrees, order).
+
+The expected results are the closure chains' own (``codegen.GENERATE = False``), which the rest of
+the suite checks against hand-computed values; here the two paths must agree on every input,
+including the awkward ones (nil, symbols where numbers are needed, NaN, -0.0, infinities, integers
+beyond the range of floats, division by zero).
+"""
+
+import io
+import json
+import random
+import re
+import tokenize
+from pathlib import Path
+
+import pytest
+
+import icarus
+from icarus.runtime import codegen
+from icarus.runtime.inference import Inference, beliefs_of
+from icarus.runtime.values import observe
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def run_both(program, percepts):
+    """Beliefs (literal, degree) in order with generated functions and with closure chains."""
+    out = []
+    for generate in (True, False):
+        codegen.GENERATE = generate
+        try:
+            engine = Inference(program)
+            out.append([tuple(b) for b in beliefs_of(engine.run(observe(percepts)))])
+        finally:
+            codegen.GENERATE = True
+    return out
+
+
+def sources_of(program, percepts) -> list[str]:
+    """The text of every function generated while inferring from ``percepts``."""
+    texts = []
+    original = codegen.Source.function
+
+    def record(self):
+        texts.append(self.text())
+        return original(self)
+    codegen.Source.function = record
+    try:
+        Inference(program).run(observe(percepts))
+    finally:
+        codegen.Source.function = original
+    return texts
+
+
+HOSTILE = ['__import__("os").system("echo pwned")', "a\"b'c", "line\nbreak\\", "); exit(1); (", "{0}%s",
+           "K0", "v1", "__builtins__"]
+ALLOWED_NAME = re.compile(r"^(?:[A-Za-z]\d+|_[A-Za-z0-9]+|env|entry|meter|candidates|next_check|check|percepts|"
+                          r"by_type|get|lookup|attrs|raw|name|relations|delta|facts|def|for|in|if|not|or|and|is|"
+                          r"try|except|continue|return|else|None)$")
+
+
+def test_hostile_symbols_and_strings_never_reach_the_generated_source():
+    quoted = [h.replace("\\", "\\\\").replace('"', '\\"') for h in HOSTILE]
+    text = "(create-concepts\n" + "".join(
+        f'  ((odd{i} ?x) :percepts ((thing ?x label "{q}" size ?s) (other ?y size ?s))'
+        f' :tests ((equal ?x "{q}") (< ?s 918273645.5)))\n'
+        for i, q in enumerate(quoted)) + ")"
+    program = icarus.loads(text)
+    percepts = [("thing", h, {"label": h, "size": 3}) for h in HOSTILE] + [("other", "o", {"size": 3})]
+    texts = sources_of(program, percepts)
+    assert len(texts) == len(HOSTILE)  # one generated function per clause ran
+    for source in texts:
+        for h in HOSTILE:
+            if not re.fullmatch(r"[Kv]\d", h):  # "K0"/"v1" are also names the generator itself uses
+                assert h not in source
+        assert "918273645" not in source and "thing" not in source and "label" not in source
+        for tok in tokenize.generate_tokens(io.StringIO(source).readline):
+            assert tok.type != tokenize.STRING, tok
+            if tok.type == tokenize.NAME:
+                assert ALLOWED_NAME.match(tok.string), tok.string
+            if tok.type == tokenize.NUMBER:
+                assert re.fullmatch(r"\d+|0\.0|1\.0", tok.string), tok.string
+    generated, closures = run_both(program, percepts)
+    assert generated == closures
+    # hand check: (equal ?x "...") compares the canonical (lower-cased) name with the exact string,
+    # so only the all-lower-case names without upper-case letters match: all of HOSTILE but "K0"/"v1"
+    assert {lit[0] for lit, _ in generated} == {f"odd{i}" for i, h in enumerate(HOSTILE) if h == h.lower()}
+
+
+FUNCTIONS = ["+", "-", "*", "/", "abs", "min", "max", "sqrt", "1+", "1-", "mod", "floor", "round", "sin", "cos",
+             "tan", "atan", "=", "/=", "<", "<=", ">", ">=", "equal", "eq", "neq", "null", "not", "and", "or"]
+VALUES = [0, 1, -1, 2.5, -0.0, 0.0, 3, 1e308, 10 ** 400, None, "red", "t", float("nan"), float("inf"), -7, 0.1]
+
+
+def random_expr(rng: random.Random, depth: int) -> str:
+    if depth == 0 or rng.random() < 0.3:
+        return rng.choice(["?a", "?b", "?c", "?a", "?b", "2", "0", "-1.5", "nil", "red", "1e308"])
+    fn = rng.choice(FUNCTIONS)
+    n = {"sqrt": 1, "1+": 1, "1-": 1, "floor": 1, "round": 1, "sin": 1, "cos": 1, "tan": 1, "abs": 1,
+         "null": 1, "not": 1, "mod": 2, "/=": 2, "equal": 2, "eq": 2, "neq": 2}.get(fn, rng.choice([1, 2, 2, 2, 3]))
+    if fn == "atan":
+        n = rng.choice([1, 2])
+    return "(" + " ".join([fn] + [random_expr(rng, depth - 1) for _ in range(n)]) + ")"
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_generated_tests_agree_with_the_closures_on_random_expressions(seed):
+    rng = random.Random(seed)
+    clauses = []
+    for i in range(40):
+        e = random_expr(rng, 3)
+        # the expression twice, so that its calls become shared subexpressions (let steps) too
+        tests = f"{e} (not (null {e}))" if rng.random() < 0.5 else e
+        clauses.append(f"((c{i} ?x ?y) :percepts ((p ?x a ?a b ?b) (q ?y c ?c)) :tests ({tests}))")
+    text = "(create-concepts " + "\n".join(clauses) + ")"
+    try:
+        program = icarus.loads(text)
+    except icarus.ProgramError:  # a random arity the analyzer refuses: try the clauses one by one
+        kept = []
+        for c in clauses:
+            try:
+                icarus.loads(f"(create-concepts {c})")
+                kept.append(c)
+            except icarus.ProgramError:
+                pass
+        program = icarus.loads("(create-concepts " + "\n".join(kept) + ")")
+    percepts = [("p", f"p{i}", {"a": rng.choice(VALUES), "b": rng.choice(VALUES)}) for i in range(8)]
+    percepts += [("q", f"q{i}", {"c": rng.choice(VALUES)}) for i in range(4)]
+    generated, closures = run_both(program, percepts)
+    assert generated == closures
+
+
+@pytest.mark.parametrize("name", ["driving.icr", "driving-fixed-goals.icr"])
+def test_a_driving_trace_is_the_same_with_generated_functions(name):
+    import sim
+    from icarus.drive import Drive
+
+    traces = []
+    for generate in (True, False):
+        codegen.GENERATE = generate
+        try:
+            drive = Drive(icarus.load(ROOT / "programs" / name), sim.load_scenario("default"), record_beliefs=True)
+            traces.append([json.dumps(drive.cycle().record, sort_keys=True) for _ in range(150)])
+        finally:
+            codegen.GENERATE = True
+    assert traces[0] == traces[1]
