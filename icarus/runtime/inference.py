@@ -18,13 +18,14 @@ from operator import itemgetter
 from typing import NamedTuple
 
 from ..lang.deps import strata
-from ..lang.ir import ConceptClause, Literal, Program, Var
+from ..lang.ir import ConceptClause, Const, Literal, Negation, Program, Var
 from .budget import Budgets, Meter
+from .changes import PerceptColumns, same_values
 from .degrees import COMBINERS
 from .errors import RuntimeProblem, location
 from .functions import UNBOUND
 from .plan import Body, Context, Plan, compile_plan
-from .store import PerceptIndex, Relation
+from .store import NAME, PerceptIndex, Relation
 from .values import const_value, sort_key
 
 MAX_ROUNDS = 100_000  # a safety net for fixpoints; real programs stop long before
@@ -67,8 +68,35 @@ class _ClausePlans:
         self.label = (clause.head, "")  # (head, location) for budget messages (runtime/budget.py)
 
 
+class _LastRun:
+    """What a clause of a non-recursive component read and derived when it last ran: the keys of
+    :mod:`icarus.runtime.changes` it reads, the arguments and degrees it derived in order, and
+    the join candidates it counted."""
+
+    __slots__ = ("pred", "reads", "args", "degrees", "candidates", "valid")
+
+    def __init__(self, clause: ConceptClause) -> None:
+        reads: set[tuple] = set()
+        for p in clause.percepts:
+            reads.add((p.type, NAME))
+            for attr, value in p.attrs:
+                reads.add((p.type, attr))
+                if isinstance(value, Const) and value.is_string:
+                    reads.add((p.type, attr, "raw"))
+        for r in clause.relations:
+            reads.add((1, (r.literal if isinstance(r, Negation) else r).pred))
+        self.pred = clause.name
+        self.reads = frozenset(reads)
+        self.args: list = []
+        self.degrees: list = []
+        self.candidates = 0
+        self.valid = False
+
+
 class Inference:
     """The compiled concept memory of one program (see the module docstring)."""
+
+    reuse = True  # add again what an unchanged clause derived last cycle (False: run every clause)
 
     def __init__(self, program: Program, combiner: str | None = None, tolerance: float | None = None) -> None:
         self.program = program
@@ -106,8 +134,20 @@ class Inference:
                     plans[-1].label = (clause.head, location(program.path, clause.head.span))
                     self._by_clause[id(clause)] = plans[-1]
             self.components.append((recursive, plans))
-            self._fulls.append([(p.label, p.full.run, p.full.source_keys) for p in plans])
+            self._fulls.append([(p.label, p.full.run, p.full.source_keys, None if recursive else _LastRun(p.clause))
+                                for p in plans])
             self._component_preds.append(tuple(names))
+        columns: dict[str, set[str]] = {}
+        raw: dict[str, set[str]] = {}
+        for fulls in self._fulls:
+            for *_, last in fulls:
+                for key in last.reads if last is not None else ():
+                    if key[0] != 1:
+                        columns.setdefault(key[0], set())
+                        if key[1] != NAME:
+                            (raw if len(key) == 3 else columns).setdefault(key[0], set()).add(key[1])
+        self._columns = PerceptColumns(columns, raw)
+        self._record: tuple[list, list] | None = None  # where emit notes what a running clause derives
 
     def is_continuous(self, pred: str) -> bool:
         return pred in self.continuous
@@ -168,6 +208,10 @@ class Inference:
                         if relation is None:
                             relation = ctx.relations[pred] = Relation()
                         relation.add(args, degree)
+                        record = self._record
+                        if record is not None:
+                            record[0].append(args)
+                            record[1].append(degree)
             return emit
         return finish
 
@@ -190,13 +234,43 @@ class Inference:
         meter = ctx.meter
         meter.start()  # a cycle's budgets start with its inference (runtime/budget.py)
         meter.relations = relations
+        # A clause none of whose inputs changed since last cycle derives what it derived then
+        # (runtime/changes.py): that is added again instead of running it. ``dirty`` holds the
+        # percept columns and the relations ((1, pred)) that are not exactly last cycle's.
+        reuse = self.reuse
+        dirty = self._columns.changed(index) if reuse else set()
         for (recursive, plans), fulls, preds in zip(self.components, self._fulls, self._component_preds):
             if not recursive:
-                for label, run, sources in fulls:
+                for label, run, sources, memo in fulls:
                     meter.label = label
-                    run((), bool(changed) and (None in changed or not sources.isdisjoint(changed)))
+                    if reuse and memo.valid and memo.reads.isdisjoint(dirty) and \
+                            meter.candidates + memo.candidates <= meter.next_check:  # no budget check falls inside
+                        meter.candidates += memo.candidates
+                        if memo.args:
+                            relation = relations.get(memo.pred)
+                            if relation is None:
+                                relation = relations[memo.pred] = Relation()
+                            add = relation.add
+                            for args, degree in zip(memo.args, memo.degrees):
+                                add(args, degree)
+                        continue
+                    self._record = record = ([], [])
+                    before = meter.candidates
+                    try:
+                        run((), bool(changed) and (None in changed or not sources.isdisjoint(changed)))
+                    except BaseException:
+                        memo.valid = False
+                        raise
+                    finally:
+                        self._record = None
+                    if not (memo.valid and same_values(record[0], memo.args) and same_values(record[1], memo.degrees)):
+                        dirty.add((1, memo.pred))
+                    memo.args, memo.degrees = record
+                    memo.candidates = meter.candidates - before
+                    memo.valid = True
             else:
                 self._fixpoint(plans)
+                dirty.update((1, pred) for pred in preds)
             for pred in preds:
                 r = relations.get(pred)
                 c = classes[(1, pred)] = (len(r.facts).bit_length() + 2) // 3 if r is not None else 0

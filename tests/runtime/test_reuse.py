@@ -1,0 +1,115 @@
+"""Reusing what a clause derived last cycle when none of its inputs changed (runtime/changes.py,
+``Inference.run``): the beliefs, their degrees and order, and the join candidates counted, are
+exactly those of running every clause (``Inference.reuse = False``), including when a value
+changes only in ways ``==`` does not see (``1`` and ``1.0``, ``0.0`` and ``-0.0``) or only in the
+environment's raw form (``"RED"`` and ``"red"``, which a quoted string in a pattern tells apart).
+Expected beliefs are written out by hand.
+"""
+
+import json
+from pathlib import Path
+
+import pytest
+
+import icarus
+from icarus.runtime.changes import same_values
+from icarus.runtime.inference import Inference, beliefs_of
+from icarus.runtime.values import observe
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_same_values_tells_apart_what_equality_conflates():
+    assert same_values([1, "a", None], [1, "a", None])
+    assert not same_values([1], [1.0]) and not same_values([0.0], [-0.0]) and not same_values([True], [1])
+    assert same_values([("a", 0.0)], [("a", 0.0)]) and not same_values([("a", 0.0)], [("a", -0.0)])
+    assert not same_values([("a", 1)], [("a", 1.0)]) and not same_values([1, 2], [2, 1])
+
+
+PROGRAM = """
+(create-concepts
+  ((value ?x ?v) :percepts ((obj ?x v ?v)))
+  ((red ?x) :percepts ((obj ?x colour "RED")))
+  ((big ?x) :percepts ((obj ?x v ?v)) :tests ((> ?v 0.5)))
+  ((pair ?x ?y) :relations ((big ?x) (value ?y ?w)) :tests ((= ?w 1)))
+  ((lonely ?x) :percepts ((obj ?x)) :relations ((not (red ?x)))))
+"""
+
+
+def shown(engine, percepts):
+    """Beliefs -> degree, with their arguments as repr, so that 1 / 1.0 and 0.0 / -0.0 differ."""
+    return dict((tuple(map(repr, b.literal)), b.degree) for b in beliefs_of(engine.run(observe(percepts))))
+
+
+def test_values_that_only_change_type_sign_or_case_are_derived_again():
+    engine = Inference(icarus.loads(PROGRAM))
+    cycles = [
+        [("obj", "a", {"v": 1, "colour": "RED"})],
+        [("obj", "a", {"v": 1.0, "colour": "RED"})],    # 1 -> 1.0: (value a 1.0)
+        [("obj", "a", {"v": 1.0, "colour": "red"})],    # canonical colour the same, raw not: not red
+        [("obj", "a", {"v": 0.0, "colour": "red"})],
+        [("obj", "a", {"v": -0.0, "colour": "red"})],   # 0.0 -> -0.0
+        [("obj", "a", {"v": -0.0, "colour": "red"})],   # nothing changed: all reused
+    ]
+    got = [shown(engine, c) for c in cycles]
+    a = "'a'"
+    assert got[0] == {("'value'", a, "1"): 1.0, ("'red'", a): 1.0, ("'big'", a): 1.0, ("'pair'", a, a): 1.0}
+    assert got[1] == {("'value'", a, "1.0"): 1.0, ("'red'", a): 1.0, ("'big'", a): 1.0, ("'pair'", a, a): 1.0}
+    assert got[2] == {("'value'", a, "1.0"): 1.0, ("'big'", a): 1.0, ("'pair'", a, a): 1.0, ("'lonely'", a): 1.0}
+    assert got[3] == {("'value'", a, "0.0"): 1.0, ("'lonely'", a): 1.0}
+    assert got[4] == {("'value'", a, "-0.0"): 1.0, ("'lonely'", a): 1.0}
+    assert got[5] == got[4]
+
+
+def test_a_missing_attribute_is_a_change():
+    engine = Inference(icarus.loads(PROGRAM))
+    assert shown(engine, [("obj", "a", {"v": 2})]) == {("'value'", "'a'", "2"): 1.0, ("'big'", "'a'"): 1.0,
+                                                       ("'lonely'", "'a'"): 1.0}
+    assert shown(engine, [("obj", "a", {})]) == {("'lonely'", "'a'"): 1.0}
+
+
+def _run(name, scenario, reuse, cycles):
+    import sim
+    from icarus.drive import Drive
+
+    Inference.reuse = reuse
+    try:
+        drive = Drive(icarus.load(ROOT / "programs" / name), sim.load_scenario(scenario), record_beliefs=True)
+        lines, candidates = [], []
+        for _ in range(cycles):
+            lines.append(json.dumps(drive.cycle().record, sort_keys=True))
+            candidates.append(drive.agent.inference.ctx.meter.candidates)
+        return lines, candidates
+    finally:
+        Inference.reuse = True
+
+
+@pytest.mark.parametrize("name,scenario", [("driving.icr", "default"), ("driving-fixed-goals.icr", "cruiser")])
+def test_driving_traces_and_join_candidates_are_the_same_with_reuse(name, scenario):
+    with_reuse = _run(name, scenario, True, 200)
+    without = _run(name, scenario, False, 200)
+    assert with_reuse == without
+
+
+def test_reuse_happens():
+    """The driving agent reuses most of its clauses (else the equalities above prove little)."""
+    import sim
+    from icarus.drive import Drive
+
+    drive = Drive(icarus.load(ROOT / "programs" / "driving.icr"), sim.load_scenario("default"))
+    engine = drive.agent.inference
+    for _ in range(60):
+        drive.cycle()
+    runs = []
+    clauses = 0
+    for fulls in engine._fulls:
+        for i, (label, run, sources, memo) in enumerate(fulls):
+            clauses += 1
+
+            def counting(*args, run=run, label=label):
+                runs.append(label)
+                return run(*args)
+            fulls[i] = (label, counting, sources, memo)
+    for _ in range(20):
+        drive.cycle()
+    assert clauses > 100 and 0 < len(runs) < 0.6 * 20 * clauses
