@@ -147,6 +147,9 @@ class Inference:
                         if key[1] != NAME:
                             (raw if len(key) == 3 else columns).setdefault(key[0], set()).add(key[1])
         self._columns = PerceptColumns(columns, raw)
+        self._component_reads = [frozenset().union(*(memo.reads for *_, memo in fulls)) if not recursive else None
+                                 for (recursive, _plans), fulls in zip(self.components, self._fulls)]
+        self._previous: dict[str, Relation] = {}  # last cycle's relations (reused whole when unchanged)
         self._record: tuple[list, list] | None = None  # where emit notes what a running clause derives
 
     def is_continuous(self, pred: str) -> bool:
@@ -239,8 +242,28 @@ class Inference:
         # percept columns and the relations ((1, pred)) that are not exactly last cycle's.
         reuse = self.reuse
         dirty = self._columns.changed(index) if reuse else set()
-        for (recursive, plans), fulls, preds in zip(self.components, self._fulls, self._component_preds):
+        previous = self._previous
+        for (recursive, plans), fulls, preds, reads in zip(self.components, self._fulls, self._component_preds,
+                                                           self._component_reads):
             if not recursive:
+                if reuse and reads.isdisjoint(dirty):  # every clause unchanged: last cycle's relation itself
+                    total = 0
+                    for *_, memo in fulls:
+                        if not memo.valid:
+                            break
+                        total += memo.candidates
+                    else:
+                        if meter.candidates + total <= meter.next_check:
+                            meter.candidates += total
+                            meter.label = fulls[-1][0]
+                            relation = previous.get(preds[0])
+                            if relation is not None:
+                                relations[preds[0]] = relation
+                            c = classes[(1, preds[0])] = (len(relation.facts).bit_length() + 2) // 3 \
+                                if relation is not None else 0
+                            if last.get((1, preds[0])) != c:
+                                changed.add((1, preds[0]))
+                            continue
                 for label, run, sources, memo in fulls:
                     meter.label = label
                     if reuse and memo.valid and memo.reads.isdisjoint(dirty) and \
@@ -277,6 +300,7 @@ class Inference:
                 if last.get((1, pred)) != c:
                     changed.add((1, pred))
         self._last_classes = classes
+        self._previous = relations if reuse else {}
         ctx.settled = (settled or 0) + 1
         meter.check()  # the figures of small cycles too, which may end before a periodic check
         return relations
