@@ -36,7 +36,7 @@ from .plan import Body, compile_plan
 from .record import CycleRecord
 from .skills import Path, PathStep, SkillRunner
 from .store import Relation
-from .values import bind_terms, const_value, format_literal, observe, sort_key
+from .values import bind_terms, const_value, format_literal, observe, observe_deferred, sort_key
 
 REQUIRED = ("percepts", "actions", "execute", "advance")
 
@@ -70,6 +70,11 @@ def goal_key(condition) -> tuple:
     negated = isinstance(condition, Negation)
     literal = condition.literal if negated else condition
     return negated, (literal.pred, *(t.name if isinstance(t, Var) else const_value(t) for t in literal.args))
+
+
+def _percept_types(program: Program) -> frozenset[str]:
+    """The percept types the program's concept and skill clauses (operators too) match."""
+    return frozenset(p.type for clause in (*program.concepts, *program.skills) for p in clause.percepts)
 
 
 def _pred_order(program: Program) -> dict[str, int]:
@@ -108,6 +113,8 @@ class Agent:
         self.goals: list[Goal] = []
         self.paths: dict[tuple, Path] = {}
         self._observed: list = []
+        self._deferred: list = []
+        self._percept_types = _percept_types(program)
         self.last_record: CycleRecord | None = None
         self._order = _pred_order(program)
         self.phase_seconds = {"perception": 0.0, "inference": 0.0, "goals": 0.0, "skills": 0.0, "recording": 0.0}
@@ -141,8 +148,9 @@ class Agent:
         cycle = self.cycle
         phases = self.phase_seconds
         t0 = perf_counter()
-        observed = observe(env.percepts())
-        self._observed = observed
+        deferred: list = []  # percepts of types no clause reads: canonicalised when asked for
+        observed = observe(env.percepts(), self._percept_types, deferred)
+        self._observed, self._deferred = observed, deferred
         t1 = perf_counter()
         self.relations = self.inference.run(observed)
         t2 = perf_counter()
@@ -240,6 +248,8 @@ class Agent:
     @property
     def percepts(self) -> list[tuple]:
         """Last cycle's percepts as ``(type, name, {attribute: value})`` in canonical form."""
+        if self._deferred:
+            self._observed, self._deferred = observe_deferred(self._observed, self._deferred), []
         return [p.as_tuple() for p in self._observed]
 
     def run(self, max_cycles: int = 1000, until: Callable[["Agent"], bool] | None = None) -> list[CycleRecord]:
@@ -310,6 +320,7 @@ class Agent:
 
     def _skills_changed(self) -> None:
         self.program = self.skills.program
+        self._percept_types = _percept_types(self.program)
         self.operators.program = self.program
         self.solver.update_program(self.program, frozenset(self._learned_indexes))
 

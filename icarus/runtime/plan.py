@@ -210,6 +210,8 @@ class Plan:
         return [op.describe() for op in self.ops]
 
     def _build(self, sequence: list[int], generate: bool = True):
+        """One build for ``sequence``: ``generate`` False for a build one of whose sources is empty
+        (it runs nothing; a probe still gets its closure chain, to count what passes)."""
         body, slots, ctx, continuous = self.body, self.slots, self.ctx, self.continuous
         ops = order_ops(body, self.inputs, self.delta_at, sequence, self.shared)
         cache = self.cache
@@ -236,6 +238,8 @@ class Plan:
                 axis_of[i] = free[canonical_key(op.node)].pop(0)
         percept_slots = [self.pattern_slot[gen_index[i]] for i, op in enumerate(ops) if op.kind == "percept"]
         counts = [0] * (len(ops) + 1) if self.probe else None
+        if not generate and counts is None:  # an empty source: the build's steps are never run
+            return list(sequence), ops, _nothing, percept_slots, counts
         parts: list = []
         for i, op in enumerate(ops):
             before = bound_before[i]
@@ -250,7 +254,7 @@ class Plan:
                 parts.append(_negation_parts(op.node, before, slots, ctx, axis_of.get(i)))
             else:
                 parts.append(None)
-        if counts is None and generate and self.generate:  # (an empty source runs nothing: no need)
+        if counts is None and self.generate:
             step = generate_entry(self, ops, parts, bound_before, axis_of)
             if step is not None:
                 return list(sequence), ops, step, percept_slots, counts

@@ -74,8 +74,15 @@ class Observed:
 _PLAIN_KEYS: dict[tuple, bool] = {}  # attribute-name tuples already known to be lower-case strings
 
 
-def observe(percepts) -> list[Observed]:
-    """Canonicalise an environment's percepts (tuples or :class:`Percept`) in the order given."""
+_SIMPLE = frozenset((str, int, float, bool, type(None)))  # values canonical() accepts without a second look
+
+
+def observe(percepts, wanted: frozenset | None = None, deferred: list | None = None) -> list[Observed]:
+    """Canonicalise an environment's percepts (tuples or :class:`Percept`) in the order given.
+
+    With ``wanted`` (lower-case percept types), a percept of another type is only checked (it
+    raises the same errors) and appended to ``deferred`` as ``(position, percept)``: what no
+    clause reads is canonicalised only when asked for (:func:`observe_deferred`)."""
     out = []
     append = out.append
     for i, p in enumerate(percepts):
@@ -90,6 +97,16 @@ def observe(percepts) -> list[Observed]:
                 raise TypeError(f"a percept is (type, name, {{attribute: value}}), got {p!r}") from None
         if not isinstance(type_, str):
             raise TypeError(f"a percept's type must be a string, got {type_!r}")
+        if wanted is not None and type_.lower() not in wanted:
+            if type(name) not in _SIMPLE:
+                canonical(name)  # raises what canonicalising it would
+            if attrs:
+                values = attrs.values()
+                if not _SIMPLE.issuperset(map(type, values)):
+                    for v in values:
+                        canonical(v)
+            deferred.append((i, p))
+            continue
         attrs = attrs or {}
         keys = tuple(attrs)
         plain = _PLAIN_KEYS.get(keys)
@@ -105,6 +122,17 @@ def observe(percepts) -> list[Observed]:
                 values[k] = v.lower() if kind is str else canonical(v)
         append(Observed(type_.lower(), name.lower() if type(name) is str else canonical(name), values, raw, i))
     return out
+
+
+def observe_deferred(observed: list[Observed], deferred: list) -> list[Observed]:
+    """All the percepts of a cycle in their order: ``observed`` and the ``deferred`` ones of
+    :func:`observe`, canonicalised now."""
+    if not deferred:
+        return observed
+    late = observe([p for _, p in deferred])
+    for (i, _), o in zip(deferred, late):
+        o.order = i
+    return sorted(observed + late, key=lambda o: o.order)
 
 
 def format_term(value: Any) -> str:
