@@ -301,22 +301,42 @@ import sys, time
 sys.path.insert(0, sys.argv[1])
 time.perf_counter = time.process_time  # the agent's and the CLI's clocks count CPU time
 import icarus, sim
+import icarus.runtime.agent as agent_module
 from icarus.drive import Drive
 drive = Drive(icarus.load(sys.argv[1] + "/programs/driving.icr"), sim.load_scenario("default"))
+agent = drive.agent
+spent = dict.fromkeys(("observe", "inference", "goals", "skill search"), 0.0)
+def timed(phase, fn):  # the same wrapper around the same calls in either checkout
+    def call(*args):
+        t0 = time.process_time()
+        try:
+            return fn(*args)
+        finally:
+            spent[phase] += time.process_time() - t0
+    return call
+agent_module.observe = timed("observe", agent_module.observe)
+agent.inference.run = timed("inference", agent.inference.run)
+agent.nominator.nominate = timed("goals", agent.nominator.nominate)
+agent.memory.update = timed("goals", agent.memory.update)
+agent.skills.path_for = timed("skill search", agent.skills.path_for)
 cycles = int(sys.argv[2])
 for _ in range(cycles):
     drive.cycle()
-print(1e6 * drive.agent_seconds / cycles, 1e6 * drive.sim_seconds / cycles)
+split = [1e6 * v / cycles for v in spent.values()]
+agent_us = 1e6 * drive.agent_seconds / cycles
+print(agent_us, 1e6 * drive.sim_seconds / cycles, *split, agent_us - sum(split))
 """
+SPLIT = ("observe", "inference", "goals", "skill search", "the rest")
 
 
-def agent_us(root: Path, cycles: int) -> tuple[float, float]:
-    """(agent, simulator) CPU microseconds per cycle of driving.icr in the default city, run by the
-    icarus and sim found in ``root`` (another checkout too), as `icarus run` counts them."""
+def agent_us(root: Path, cycles: int) -> list[float]:
+    """[agent, simulator, then the agent's split (SPLIT)] CPU microseconds per cycle of driving.icr
+    in the default city, run by the icarus and sim found in ``root`` (another checkout too), as
+    `icarus run` counts the agent's time; the split times the same calls in either checkout."""
     import subprocess
     out = subprocess.run([sys.executable, "-c", AGENT_SCRIPT, str(root), str(cycles)], capture_output=True,
                          text=True, check=True).stdout.split()
-    return float(out[0]), float(out[1])
+    return [float(x) for x in out]
 
 
 def driving_phases(cycles: int) -> dict[str, float]:
@@ -414,6 +434,14 @@ def main() -> None:
     if args.baseline:
         ratio = statistics.median(v[0] for v in theirs) / statistics.median(v[0] for v in ours)
         print(f"\nbaseline agent time / this agent time: {ratio:.2f}")
+        print("\nthe same split of both (CPU us per cycle, medians; the same calls timed in both)\n")
+        print("| part         | baseline | this one | ratio |")
+        print("|--------------|----------|----------|-------|")
+        for k, name in enumerate(("agent", None, *SPLIT)):
+            if name is None:
+                continue
+            b, o = statistics.median(v[k] for v in theirs), statistics.median(v[k] for v in ours)
+            print(f"| {name:<12} | {b:8.0f} | {o:8.0f} | {b / o if o else float('inf'):5.2f} |")
 
 
 if __name__ == "__main__":
