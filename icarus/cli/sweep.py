@@ -19,11 +19,12 @@ from pathlib import Path
 import click
 
 from . import cli
-from .programs import load_or_exit, program_path
+from .programs import load_or_exit, program_path, with_option
 
 
 @cli.command()
 @click.argument("program")
+@with_option
 @click.option("--scenario", default="default", show_default=True, metavar="NAME|FILE",
               help="A shipped scenario (default, cruiser, ambulance) or a scenario .toml/.json file.")
 @click.option("--world", "world_spec", default=None, metavar="NAME[:ARGS]",
@@ -32,6 +33,11 @@ from .programs import load_or_exit, program_path
 @click.option("--env", "env_spec", default=None, metavar="MODULE:FACTORY[:ARGS]",
               help="Instead of the city, your own environment (docs/api.md); --set then sweeps factory "
                    "arguments, and each seed is its `seed` argument when it takes one.")
+@click.option("--problem", "problem_texts", multiple=True, metavar="LITERALS",
+              help="With --world: a problem for the solver in every run, e.g. '((on a b) (on b c))' (repeatable; "
+                   "as for `icarus run`).")
+@click.option("--solve/--no-solve", default=None,
+              help="With --world: problem solving on or off (default as for `icarus run`: on in a world).")
 @click.option("--seeds", "seeds_text", default="0:10", show_default=True, metavar="A:B|LIST",
               help="Seeds to run: A:B (A..B-1), N, or a comma-separated list of them.")
 @click.option("--set", "settings_text", multiple=True, metavar="KEY=V1,V2,...",
@@ -47,7 +53,8 @@ from .programs import load_or_exit, program_path
 @click.option("--resume", is_flag=True, help="Complete the sweep in OUT: skip the runs whose rows are there.")
 @click.option("--csv", "write_csv", is_flag=True, help="Also write OUT/runs.csv.")
 @click.option("--plot", "draw", is_flag=True, help="Also draw each metric against each swept key (PNG).")
-def sweep(program: str, scenario: str, world_spec: str | None, env_spec: str | None, seeds_text: str, settings_text: tuple[str, ...], cycles: int, out_dir: str,
+def sweep(program: str, with_files: tuple[str, ...], scenario: str, world_spec: str | None, env_spec: str | None, problem_texts: tuple[str, ...], solve: bool | None,
+          seeds_text: str, settings_text: tuple[str, ...], cycles: int, out_dir: str,
           engine: str, jobs: int | None, address: str | None, resume: bool, write_csv: bool, draw: bool) -> None:
     """Run PROGRAM over a grid of scenario settings and seeds; rows to OUT/runs.parquet."""
     import sim
@@ -69,12 +76,19 @@ def sweep(program: str, scenario: str, world_spec: str | None, env_spec: str | N
     if env_spec is not None:
         from .programs import user_world_or_exit
         _, vocabulary = user_world_or_exit("sweep", env_spec)
-        load_or_exit("sweep", program, vocabulary)
+        load_or_exit("sweep", program, vocabulary, with_files)
     else:
-        load_or_exit("sweep", program)            # diagnostics once, before any worker starts
+        load_or_exit("sweep", program, with_files=with_files)   # diagnostics once, before any worker starts
+    if (problem_texts or solve is not None) and world_spec is None:
+        click.echo("icarus sweep: --problem and --solve/--no-solve are for sweeps in a classic --world", err=True)
+        sys.exit(2)
+    from .solving import read_problems
+    read_problems(problem_texts, "sweep")     # a malformed problem is a usage error (exit 2), as for `icarus run`
+    absolute = lambda name: str(Path(program_path(name)).resolve())   # workers may run elsewhere
     try:
-        grid = ex.Grid(str(Path(program_path(program)).resolve()), scenario, [ex.parse_setting(s) for s in settings_text],
-                       ex.parse_seeds(seeds_text), cycles, world_spec, env_spec)
+        grid = ex.Grid(absolute(program), scenario, [ex.parse_setting(s) for s in settings_text],
+                       ex.parse_seeds(seeds_text), cycles, world_spec, env_spec,
+                       tuple(absolute(f) for f in with_files), problem_texts, solve)
         total = len(grid.runs())
     except (ex.GridError, sim.ScenarioError) as error:
         click.echo(f"icarus sweep: {error}", err=True)

@@ -7,7 +7,8 @@ holds the program, scenario, settings, seeds and cycles; `Grid.runs()` lists the
 deterministic order (settings in the order given, each key's values in the order written, seeds
 innermost), each with an `index` and the `key` a resumed sweep uses to recognise a row it already
 has. `Grid.validate()` resolves every combination of settings once, so a bad key or value fails
-before anything runs, with the scenario file's own message naming the key.
+before anything runs, with the scenario file's own message naming the key (and reads every
+``--problem``, a malformed one being a `GridError`).
 """
 
 from __future__ import annotations
@@ -92,6 +93,9 @@ class RunSpec:
     scenario_hash: str
     world: bool = False      # a classic world (icarus.worlds): settings are its ARGS, the seed its seed
     env: bool = False        # a user environment (--env module:factory): settings and seed are factory args
+    with_files: tuple[str, ...] = ()   # program files loaded beside `program` (--with), in order
+    problems: tuple[str, ...] = ()     # --problem texts, posed in order (in a world)
+    solve: bool | None = None          # --solve/--no-solve; None: as `icarus run` decides
 
     @property
     def key(self) -> str:
@@ -104,7 +108,11 @@ class RunSpec:
 class Grid:
     """The runs of a sweep. With ``world`` (a ``NAME[:ARGS]`` spec of icarus.worlds) the runs are in
     that classic world instead of the city: the settings are further world ARGS and each seed is the
-    world's seed (what a generated world -- Gripper, Logistics, Depots -- draws its problem from)."""
+    world's seed (what a generated world -- Gripper, Logistics, Depots -- draws its problem from);
+    ``problems`` (``--problem`` texts) and ``solve`` then mean what they mean for ``icarus run``,
+    and a run is the run ``icarus run PROGRAM --world SPEC --seed SEED`` makes. ``with_files`` are
+    loaded beside the program (``--with``); the program hash covers them, and the scenario hash
+    the problems and ``solve``, so that ``--resume`` never takes a row of another program or task."""
 
     program: str
     scenario: str = "default"
@@ -115,6 +123,9 @@ class Grid:
     env: str | None = None
     """A user environment's ``module:factory[:ARGS]`` (icarus.userenv): the settings become further
     keyword arguments of the factory, and the seed its ``seed`` argument when it takes one."""
+    with_files: tuple[str, ...] = ()
+    problems: tuple[str, ...] = ()
+    solve: bool | None = None
 
     def env_spec(self, combo, seed: int) -> str:
         """The ``module:factory:ARGS`` of one run: the --env ARGS, the settings, and ``seed`` if taken."""
@@ -160,12 +171,22 @@ class Grid:
 
             spec = self.world_spec(combo)
             open_world(spec, seed=self.seeds[0] if self.seeds else 0)   # WorldError names a bad name, key or value
+            if self.problems or self.solve is not None:   # the task is part of the run (no change for a plain world)
+                return _digest(json.dumps([spec, list(self.problems), self.solve]).encode())
             return _digest(spec.encode())
         config = load_config(self.scenario, **{k.replace(".", "__"): v for k, v in combo}, seed=0)
         return _digest(dumps_toml(config).encode())
 
     def validate(self) -> dict:
         """Resolve every combination once; raise ScenarioError (naming the key) or GridError."""
+        if (self.problems or self.solve is not None) and self.world is None:
+            raise GridError("--problem and --solve/--no-solve are for sweeps in a classic --world")
+        for text in self.problems:
+            from ..lang.loader import parse_problem
+
+            goals, diagnostics = parse_problem(text)
+            if goals is None:
+                raise GridError(f"--problem {text!r}: " + next(d.message for d in diagnostics if d.is_error))
         hashes = {}
         for combo in self.combinations():
             if any(k == "seed" for k, _ in combo):
@@ -175,7 +196,7 @@ class Grid:
 
     def runs(self) -> list[RunSpec]:
         hashes = self.validate()
-        phash = program_hash([self.program])
+        phash = program_hash([self.program, *self.with_files])
         out = []
         for combo in self.combinations():
             for seed in self.seeds:
@@ -184,7 +205,8 @@ class Grid:
                 else:
                     where = self.world_spec(combo) if self.world is not None else self.scenario
                 out.append(RunSpec(len(out), self.program, where, combo, seed, self.cycles, phash,
-                                   hashes[combo], self.world is not None, self.env is not None))
+                                   hashes[combo], self.world is not None, self.env is not None,
+                                   tuple(self.with_files), tuple(self.problems), self.solve))
         return out
 
 

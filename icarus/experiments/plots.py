@@ -1,10 +1,15 @@
-"""Plots of a sweep: each metric against each swept key, as PNG files.
+"""Plots of experiments: a sweep's metrics against its swept keys, and learning curves.
 
 Contract: `plot(rows, setting_keys, metrics, out_dir)` writes ``OUT/plot-<key>.png`` per swept
 key: one panel per metric, the metric's mean over the successful runs at each value of the key
 (marginal over the other keys and the seeds) with its 95% interval as an error bar. Numeric keys
 are placed on a numeric axis, others in the order the grid lists them. Returns the paths written.
-Uses matplotlib's Agg backend (no display needed).
+
+`learning_curve(series, metric, path)` draws one line per series (``{"learning on": [nodes of
+problem 1, 2, ...], "learning off": [...]}``): the metric of each problem against its place in
+the sequence (1, 2, ...), a gap where a value is None (a run that failed), with each series'
+total in the legend; the suffix of ``path`` chooses the format (.png, .svg, .pdf). Returns
+``path``. Both use matplotlib's Agg backend (no display needed).
 """
 
 from __future__ import annotations
@@ -52,3 +57,31 @@ def plot(rows: list[dict], setting_keys: list[str], metrics: tuple[str, ...], ou
         plt.close(fig)
         written.append(target)
     return written
+
+
+def learning_curve(series: dict[str, list[float | None]], metric: str, path: str | Path, title: str = "") -> Path:
+    """One line per series: ``metric`` per problem in the order solved (module docstring)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    if not series or not any(series.values()):
+        raise ValueError("a learning curve needs at least one series with a value")
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    for label, values in series.items():
+        ys = [float("nan") if v is None else float(v) for v in values]
+        total = sum(v for v in ys if not math.isnan(v))
+        ax.plot(range(1, len(ys) + 1), ys, marker="o", markersize=3, linewidth=1.2,
+                label=f"{label} (total {total:g})")
+    ax.set_xlabel("problem (in the order solved)")
+    ax.set_ylabel(metric)
+    ax.set_ylim(bottom=0)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=9)
+    ax.set_title(title or f"{metric} per problem", fontsize=11)
+    fig.tight_layout()
+    target = Path(path)
+    fig.savefig(target, dpi=90)
+    plt.close(fig)
+    return target

@@ -18,10 +18,13 @@ from .grid import RunSpec
 
 METRICS = ("collisions-caused", "collisions-involved", "pedestrians-hit", "red-lights-run", "stop-signs-run",
            "distance", "average-speed")
-WORLD_METRICS = ("goals-hold", "cycles-run", "actions", "refused")
-"""A classic world's run: whether the world's goals hold at the end (True/False; its mean is the
-share of runs solved), the cycles it took (a run stops once the world's goals hold), the actions
-the world carried out and those it refused."""
+WORLD_METRICS = ("goals-hold", "cycles-run", "actions", "refused", "solved", "nodes", "failures", "backtracks")
+"""A classic world's run, which is the run ``icarus run PROGRAM --world SPEC --seed SEED`` makes
+(the same problem solving, the same stopping rule: icarus/solving.py): whether the world's goals
+hold at the end (True/False; its mean is the share of runs solved), the cycles it took (what
+``icarus run --format json`` calls ``cycles``), the actions the world carried out and those it
+refused, then ``--format json``'s ``solved`` (every problem solved and the world's goals hold),
+``nodes``, ``failures`` and ``backtracks`` (the problem solver's, over every problem of the run)."""
 TIMING_COLUMNS = ("cycles-per-second", "wall-seconds")
 HEAD = ("index", "program", "scenario")
 IDENTITY = ("seed", "cycles", "program-hash", "scenario-hash")
@@ -45,15 +48,27 @@ def columns(setting_keys: list[str], world: bool = False, env: bool = False) -> 
 def _program(spec: RunSpec):
     import icarus
 
-    key = (spec.program, spec.program_hash)
+    key = (spec.program, spec.with_files, spec.program_hash)
     if key not in _programs:
-        _programs[key] = icarus.load(spec.program)
+        _programs[key] = icarus.load(spec.program, with_files=spec.with_files)
     return _programs[key]
+
+
+def _world_agent(spec: RunSpec, program, world):
+    """The agent ``icarus run PROGRAM --world SPEC --seed SEED [--problem ...]`` makes."""
+    import icarus
+    from .. import solving
+    from ..lang.loader import parse_problem
+
+    problems = [parse_problem(text)[0] for text in spec.problems]   # read once by Grid.validate
+    return icarus.Agent(program, world, **solving.agent_options(program, world, problems, spec.solve, True, spec.seed))
 
 
 def run_one(spec: RunSpec) -> dict[str, Any]:
     import icarus
     import sim
+
+    from .. import solving
 
     row: dict[str, Any] = {"index": spec.index, "program": spec.program, "scenario": spec.scenario}
     row.update(dict(spec.settings))
@@ -75,19 +90,24 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
             world = open_world(spec.scenario, seed=spec.seed)
         else:
             world = sim.load_scenario(spec.scenario, overrides={**dict(spec.settings), "seed": spec.seed})
-        agent = icarus.Agent(_program(spec), world)
+        program = _program(spec)
+        agent = _world_agent(spec, program, world) if spec.world else icarus.Agent(program, world)
         ran = 0
         for _ in range(spec.cycles):
             agent.step()
             ran += 1
-            if (spec.world or spec.env) and world.finished():
+            if spec.world and solving.finished(agent, world, program, True):
+                break
+            if spec.env and world.finished():
                 break
         metrics = world.metrics()
         if spec.env:
             metrics = {"finished": world.finished(), "cycles-run": ran, "actions": world.actions_sent}
         elif spec.world:
+            outcome = solving.result(agent, [], ran, world)
             metrics = {"goals-hold": bool(metrics.get("goals-hold", False)), "cycles-run": ran,
-                       "actions": metrics.get("actions"), "refused": metrics.get("refused")}
+                       "actions": metrics.get("actions"), "refused": metrics.get("refused"),
+                       **{m: outcome[m] for m in ("solved", "nodes", "failures", "backtracks")}}
         row.update({m: metrics[m] for m in names})
         elapsed = time.perf_counter() - t0
         row["cycles-per-second"] = ran / elapsed if elapsed > 0 else None
