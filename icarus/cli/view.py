@@ -3,7 +3,9 @@
 - ``view TRACE -o replay.html``: the self-contained replay page.
 - ``plot TRACE -o goals.png|.svg|.pdf [--belief LITERAL]... [--solver/--no-solver]``: goal
   priorities over cycles (and beliefs' degrees, and the problem solver's stack depth, nodes and
-  failures), in the format the output's suffix names.
+  failures), in the format the output's suffix names. ``plot --curve METRIC [RESULTS...]
+  [--series LABEL=FILE,...]... -o curve.png``: a learning curve, METRIC per problem over a
+  sequence of runs (``icarus run --format json`` results or a sweep's rows), one line per series.
 - ``render --scenario NAME --seed N --tick T -o frame.png``: the city at a moment (the agent's car
   coasting, no program), or ``render --trace TRACE --cycle C`` for a recorded moment.
 
@@ -95,9 +97,18 @@ def view(trace: str, output: str, force: bool) -> None:
 
 
 @cli.command()
-@click.argument("trace", type=click.Path(dir_okay=False))
+@click.argument("sources", nargs=-1, metavar="TRACE | [--curve METRIC] [RESULTS...]")
 @click.option("-o", "--output", required=True,
               help="The image to write: .png, .svg or .pdf (the suffix chooses the format).")
+@click.option("--curve", "curve", metavar="METRIC", default=None,
+              help="Instead of a trace: a learning curve of METRIC (nodes, cycles, failures, ...) per problem, from "
+                   "`icarus run --format json` results or a sweep's rows (RESULTS and --series).")
+@click.option("--series", "series_specs", metavar="LABEL=FILE[,FILE...]", multiple=True,
+              help="With --curve: one line, LABEL, from these results in order (repeatable: one line each).")
+@click.option("--order", "order", metavar="KEY", default=None,
+              help="With --curve: order a sweep's rows by this column (default: the run index).")
+@click.option("--by", "by", metavar="KEY", default=None,
+              help="With --curve: one line per value of this column of a sweep's rows.")
 @click.option("--belief", "beliefs", metavar="LITERAL", multiple=True,
               help="Also plot this belief's degree, e.g. '(emergency me)' (repeatable: one line each).")
 @click.option("--solver/--no-solver", "show_solver", default=None,
@@ -106,11 +117,24 @@ def view(trace: str, output: str, force: bool) -> None:
 @click.option("--size", default="1000x500", show_default=True, help="Image size WIDTHxHEIGHT in pixels.")
 @click.option("--title", default="", help="Figure title.")
 @click.option("--force", is_flag=True, help="Overwrite the output file if it exists.")
-def plot(trace: str, output: str, beliefs: tuple[str, ...], show_solver: bool | None, size: str, title: str,
+def plot(sources: tuple[str, ...], output: str, curve: str | None, series_specs: tuple[str, ...], order: str | None,
+         by: str | None, beliefs: tuple[str, ...], show_solver: bool | None, size: str, title: str,
          force: bool) -> None:
-    """Plot goal priorities over cycles (one line per goal instance), the problem solver, beliefs."""
+    """Plot goal priorities over cycles (one line per goal instance), the problem solver, beliefs;
+    or, with --curve, a learning curve over a sequence of runs."""
     from ..inspect.goalseries import belief_series, goal_series, has_beliefs, solver_series
     from ..inspect.plot import goal_figure
+    if curve is None and (series_specs or order or by):
+        raise click.UsageError("--series, --order and --by belong to --curve")
+    if curve is not None:
+        if beliefs or show_solver is not None:
+            raise click.UsageError("--belief and --solver plot a trace; --curve plots results")
+        _curve(curve, sources, series_specs, order, by, output, _size(size) if size != "1000x500" else (900, 500),
+               title, force)
+        return
+    if len(sources) != 1:
+        raise click.UsageError("give one TRACE (or --curve METRIC with results files)")
+    trace = sources[0]
     pixels = _size(size)
     out = _image_output(output, force)
     recorded = _trace(trace)
@@ -137,6 +161,40 @@ def plot(trace: str, output: str, beliefs: tuple[str, ...], show_solver: bool | 
     title = title or f"{header.get('program', '')}  scenario {header.get('scenario', '')}  seed {header.get('seed', '')}"
     fig = goal_figure(series, title=title, size=pixels, beliefs=extra, solver=solver, goals=bool(series.priorities))
     _write_figure(fig, out)
+    click.echo(f"wrote {out}")
+
+
+def _curve(metric: str, sources: tuple[str, ...], specs: tuple[str, ...], order: str | None, by: str | None,
+           output: str, pixels: tuple[int, int], title: str, force: bool) -> None:
+    """``icarus plot --curve METRIC``: one line per series (docs/experiments.md, "Learning curves")."""
+    from ..experiments.curves import CurveError, read_points
+    from ..experiments.plots import learning_curve
+    named: list[tuple[str | None, list[str]]] = []
+    for spec in specs:
+        label, sep, files = spec.partition("=")
+        if not sep or not label.strip() or not files.strip():
+            raise click.BadParameter(f"expected LABEL=FILE[,FILE...], got {spec!r}", param_hint="--series")
+        named.append((label.strip(), [f for f in files.split(",") if f.strip()]))
+    if sources:
+        named.append((None if len(sources) > 1 or by else Path(sources[0]).stem, list(sources)))
+    if not named:
+        raise click.UsageError("--curve needs results: RESULTS files or --series LABEL=FILE[,FILE...]")
+    out = _image_output(output, force)
+    series: dict[str, list] = {}
+    try:
+        for label, files in named:
+            for path in files:
+                for part, values in read_points(path, metric, order, by).items():
+                    name = " ".join(p for p in (label, part) if p) or metric
+                    series.setdefault(name, []).extend(values)
+    except CurveError as error:
+        _fail(str(error), 2 if "no such file" in str(error) else 1)
+    if all(v is None for values in series.values() for v in values):
+        _fail(f"no run has a value of {metric} to plot", 1)
+    try:
+        learning_curve(series, metric, out, title=title, size=pixels)
+    except OSError as error:
+        _fail(f"cannot write {out}: {error.strerror or error}", 2)
     click.echo(f"wrote {out}")
 
 

@@ -59,8 +59,10 @@ def plot(rows: list[dict], setting_keys: list[str], metrics: tuple[str, ...], ou
     return written
 
 
-def learning_curve(series: dict[str, list[float | None]], metric: str, path: str | Path, title: str = "") -> Path:
-    """One line per series: ``metric`` per problem in the order solved (module docstring)."""
+def learning_curve(series: dict[str, list[float | None]], metric: str, path: str | Path, title: str = "",
+                   size: tuple[int, int] = (800, 450)) -> Path:
+    """One line per series: ``metric`` per problem in the order solved (module docstring);
+    ``size`` in pixels."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -68,12 +70,16 @@ def learning_curve(series: dict[str, list[float | None]], metric: str, path: str
 
     if not series or not any(series.values()):
         raise ValueError("a learning curve needs at least one series with a value")
-    fig, ax = plt.subplots(figsize=(8, 4.5))
+    dpi = 100
+    fig, ax = plt.subplots(figsize=(size[0] / dpi, size[1] / dpi))
     for label, values in series.items():
         ys = [float("nan") if v is None else float(v) for v in values]
         total = sum(v for v in ys if not math.isnan(v))
         ax.plot(range(1, len(ys) + 1), ys, marker="o", markersize=3, linewidth=1.2,
                 label=f"{label} (total {total:g})")
+    from matplotlib.ticker import MaxNLocator
+
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_xlabel("problem (in the order solved)")
     ax.set_ylabel(metric)
     ax.set_ylim(bottom=0)
@@ -82,6 +88,6 @@ def learning_curve(series: dict[str, list[float | None]], metric: str, path: str
     ax.set_title(title or f"{metric} per problem", fontsize=11)
     fig.tight_layout()
     target = Path(path)
-    fig.savefig(target, dpi=90)
+    fig.savefig(target, dpi=dpi)
     plt.close(fig)
     return target
