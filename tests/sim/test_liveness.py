@@ -280,3 +280,24 @@ def test_at_a_corner_the_agent_turns_from_the_left_lane_before_a_drone_that_stop
             drone_in = w.t
     assert agent_in is not None and drone_in is not None and agent_in < drone_in
     assert onto == "pine-street-1" and _crashes(w) == 0
+
+
+def test_the_agent_that_rolled_into_a_corner_box_before_turning_turns_there(driving):
+    # busy city, seed 1, cycle ~5,760: at the corner i-0-5 the agent had rolled over its line into
+    # the box before its turn began (it braked there for a crossing car); in the box only the
+    # "straight on" clause applied, and it drove north off the end of the street, out of the city
+    # (its goal then an impasse for good).  Rebuilt at the corner i-0-2: standing in the box in
+    # the northbound right lane, it turns right onto pine-street-1 (the corner has no other arm).
+    w = sim.load_scenario("default", overrides={
+        "city.h_streets": 3, "city.v_streets": 3, "city.signal": "stop", "traffic.cars": 0,
+        "pedestrians.count": 0, "agent.street": "oak-street", "agent.block": 1, "agent.offset": 20.0})
+    w.agent.place(5.25, 240.0 - 1.0, math.pi / 2, 0.0)
+    w.advance()
+    assert w.ctx.kind == "int" and w.city.int_names[w.ctx.where] == "i-0-2"
+    d = Drive(driving, w, record_world=False)
+    onto = None
+    for _ in range(int(20.0 / w.dt)):
+        d.cycle()
+        if onto is None and w.ctx.kind != "int":
+            onto = w.city.seg_names[w.ctx.where] if w.ctx.kind == "seg" else w.ctx.kind
+    assert onto == "pine-street-1" and _crashes(w) == 0
