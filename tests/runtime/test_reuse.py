@@ -16,6 +16,8 @@ from icarus.runtime.changes import same_values
 from icarus.runtime.inference import Inference, beliefs_of
 from icarus.runtime.values import observe
 
+from .envs import ScriptedEnv
+
 ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -115,32 +117,15 @@ def test_reuse_happens():
     assert clauses > 100 and 0 < len(runs) < 0.6 * 20 * clauses
 
 
-class _Env:
-    def __init__(self, percepts):
-        self.script = percepts
-
-    def percepts(self):
-        return self.script
-
-    def actions(self):
-        return {}
-
-    def execute(self, name, args):
-        pass
-
-    def advance(self):
-        pass
-
-
 def test_percepts_no_clause_reads_are_checked_and_listed_in_order():
     """Percepts of types no clause matches are canonicalised only when asked for (agent.percepts):
     listed in the environment's order all the same, and a bad value still fails at once."""
     program = icarus.loads("(create-concepts ((seen ?x) :percepts ((obj ?x))))")
-    agent = icarus.Agent(program, _Env([("Wall", "W1", {"Colour": "RED", "h": 2}), ("obj", "A", {}),
-                                        ("wall", "w2", {"on": True})]))
+    seen = [("Wall", "W1", {"Colour": "RED", "h": 2}), ("obj", "A", {}), ("wall", "w2", {"on": True})]
+    agent = icarus.Agent(program, ScriptedEnv(lambda cycle: seen, {}))
     agent.step()
     assert [b.literal for b in agent.beliefs] == [("seen", "a")]
     assert agent.percepts == [("wall", "w1", {"colour": "red", "h": 2}), ("obj", "a", {}), ("wall", "w2", {"on": "t"})]
-    bad = icarus.Agent(program, _Env([("obj", "a", {}), ("wall", "w", {"h": object()})]))
+    bad = icarus.Agent(program, ScriptedEnv(lambda cycle: [("obj", "a", {}), ("wall", "w", {"h": object()})], {}))
     with pytest.raises(TypeError, match="a percept value must be a number"):
         bad.step()
