@@ -301,3 +301,30 @@ def test_the_agent_that_rolled_into_a_corner_box_before_turning_turns_there(driv
         if onto is None and w.ctx.kind != "int":
             onto = w.city.seg_names[w.ctx.where] if w.ctx.kind == "seg" else w.ctx.kind
     assert onto == "pine-street-1" and _crashes(w) == 0
+
+
+def test_the_agent_keeps_its_lane_while_it_keeps_pace_behind_a_slower_car(driving):
+    # default city, seed 3, cycles 53,176-53,214: keeping pace behind car10 (the `clear` goal's
+    # brake) held the pedals, so the cruising path -- the one that steers -- did not run; the
+    # wheel, left a little to the right, took the car off the road into a pedestrian and a
+    # building, where it stood for good.  Rebuilt on a one-lane street: a car ahead at 6 m/s, and
+    # the wheel turned 6 degrees right the moment keeping pace begins.  Without lane keeping in
+    # that skill the car drifts over a metre off the lane centre within 2.5 s (measured: 1.03 m).
+    w = sim.load_scenario("default", overrides={
+        "city.h_streets": 3, "city.v_streets": 3, "city.signal": "none", "city.lanes": 1,
+        "traffic.cars": 0, "traffic.speed": 6.0, "traffic.speed_spread": 0.0, "pedestrians.count": 0,
+        "agent.street": "oak-street", "agent.block": 1, "agent.offset": 5.0,
+        "traffic.place": [{"street": "oak-street", "block": 1, "direction": "east", "lane": 1,
+                           "offset": 35.0, "turns": "straight"}]})
+    d = Drive(driving, w, record_world=False)
+    kicked, worst = None, 0.0
+    for i in range(150):
+        record = d.cycle().record
+        pacing = any(p["skills"][-1].startswith("(keeping-pace") and p["executed"] for p in record["paths"])
+        if pacing and kicked is None:
+            w.agent.wheel = w.agent.wheel_target = -6.0
+            kicked = i
+        offset = w.percepts()[0][2]["lane-offset"]
+        if kicked is not None and offset is not None:
+            worst = max(worst, abs(offset))
+    assert kicked is not None and worst < 0.3 and _crashes(w) == 0
