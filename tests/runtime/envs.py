@@ -1,4 +1,5 @@
-"""Small environments for runtime tests: a scripted world whose percepts change by cycle."""
+"""Small environments for runtime tests: a scripted world whose percepts change by cycle, and the
+box program several path tests drive through it."""
 
 from __future__ import annotations
 
@@ -27,3 +28,18 @@ class ScriptedEnv:
 
     def executed(self, cycle_index: int):
         return self.log[cycle_index]
+
+
+# A box to get done by pushing it left or right, whichever side is open; the goal is nominated
+# while the box is wanted (so it can be retracted and nominated again).
+WANTED_BOX_PROGRAM = """
+(create-concepts
+  ((wanted ?x) :percepts ((box ?x want t)))
+  ((done ?x) :percepts ((box ?x done t)))
+  ((left-open ?x) :percepts ((box ?x left t)))
+  ((right-open ?x) :percepts ((box ?x right t))))
+(create-skills
+  ((done ?x) :percepts ((box ?x)) :start ((left-open ?x)) :actions ((*push-left ?x)))
+  ((done ?x) :percepts ((box ?x)) :start ((right-open ?x)) :actions ((*push-right ?x))))
+(goals ((done ?x) :nominate ((wanted ?x))))
+"""

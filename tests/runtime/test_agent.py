@@ -7,7 +7,7 @@ import pytest
 import icarus
 from icarus.lang import Source, parse_source
 
-from .envs import ScriptedEnv
+from .envs import WANTED_BOX_PROGRAM, ScriptedEnv
 
 CRUISER = """
 (create-concepts
@@ -134,16 +134,7 @@ def test_requires_is_checked_every_cycle_and_a_broken_path_is_replaced():
 
 
 def test_retraction_and_renomination_reuse_the_retained_record():
-    program = icarus.loads("""
-      (create-concepts
-        ((wanted ?x) :percepts ((box ?x want t)))
-        ((done ?x) :percepts ((box ?x done t)))
-        ((left-open ?x) :percepts ((box ?x left t)))
-        ((right-open ?x) :percepts ((box ?x right t))))
-      (create-skills
-        ((done ?x) :percepts ((box ?x)) :start ((left-open ?x)) :actions ((*push-left ?x)))
-        ((done ?x) :percepts ((box ?x)) :start ((right-open ?x)) :actions ((*push-right ?x))))
-      (goals ((done ?x) :nominate ((wanted ?x))))""")
+    program = icarus.loads(WANTED_BOX_PROGRAM)
 
     def frame(want, left):
         return [("box", "b", {"want": want, "done": False, "left": left, "right": True})]

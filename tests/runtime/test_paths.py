@@ -8,7 +8,7 @@ import pytest
 import icarus
 from icarus.runtime.errors import RuntimeProblem
 
-from .envs import ScriptedEnv
+from .envs import WANTED_BOX_PROGRAM, ScriptedEnv
 
 BLOCKED = """
 (create-concepts
@@ -56,17 +56,7 @@ def test_blocked_then_no_start_holds_is_an_impasse_not_a_stale_action():
     assert records[2]["impasses"] == ["(done b)"]
 
 
-RETURNING = """
-(create-concepts
-  ((wanted ?x) :percepts ((box ?x want t)))
-  ((done ?x) :percepts ((box ?x done t)))
-  ((left-open ?x) :percepts ((box ?x left t)))
-  ((right-open ?x) :percepts ((box ?x right t))))
-(create-skills
-  ((done ?x) :percepts ((box ?x)) :start ((left-open ?x)) :actions ((*push-left ?x)))
-  ((done ?x) :percepts ((box ?x)) :start ((right-open ?x)) :actions ((*push-right ?x))))
-(goals ((done ?x) :nominate ((wanted ?x))))
-"""
+RETURNING = WANTED_BOX_PROGRAM
 
 
 def frame(want, left, right):
