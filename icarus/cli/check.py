@@ -7,6 +7,7 @@ read (E0001) among them; stderr only usage errors. Exit 0 when clean (warnings a
 
 from __future__ import annotations
 
+import re
 import sys
 from collections.abc import Mapping
 from pathlib import Path
@@ -176,7 +177,11 @@ def _check_beside(source: Source, with_files: tuple[str, ...], vocabulary: Vocab
 @click.argument("code", required=False)
 @click.option("--list", "list_codes", is_flag=True, help="List every code with its severity and title.")
 def explain(code: str | None, list_codes: bool) -> None:
-    """Print the explanation page of a diagnostic code (e.g. `icarus explain E0301`), or list them all."""
+    """Print the explanation page of a diagnostic code (e.g. `icarus explain E0301`), or list them all;
+    `icarus explain FILE.icr[:LINE]`: where the skill clauses of a file (the one at LINE) were learned."""
+    if code is not None and not list_codes and _names_a_file(code):
+        _explain_clauses(code)
+        return
     if list_codes or code is None:
         if code is not None:
             raise click.UsageError("give a CODE or --list, not both")
@@ -197,6 +202,42 @@ def explain(code: str | None, list_codes: bool) -> None:
     except (IndexError, OSError):
         severity, title = CODES[code]
         click.echo(f"{code} ({severity}): {title}\n\n(the full page, docs/diagnostics/{code}.md, is not installed)")
+
+
+def _names_a_file(target: str) -> bool:
+    path = target.rsplit(":", 1)[0] if re.search(r":\d+$", target) else target
+    return path.lower().endswith(PROGRAM_SUFFIXES) or Path(path).is_file()
+
+
+def _explain_clauses(target: str) -> None:
+    """``icarus explain FILE[:LINE]``: each skill clause of FILE (or the one LINE falls in) with the
+    origin its comment gives -- the problem, goal and cycle it was learned from (docs/learning.md)."""
+    from . import learned
+    match = re.fullmatch(r"(.*):(\d+)", target)
+    path, line = (match.group(1), int(match.group(2))) if match else (target, None)
+    clauses, problems = learned.origins(path)
+    if clauses is None:
+        click.echo(render_all_text(problems, {}, 1), err=True, nl=False)
+        sys.exit(2)
+    if line is not None:
+        clauses = [c for c in clauses if c[1] <= line <= c[2]]
+        if not clauses:
+            click.echo(f"icarus explain: no skill clause at {path}:{line}", err=True)
+            sys.exit(2)
+    elif not clauses:
+        click.echo(f"{path}: no skill clauses")
+        return
+    from ..lang.printer import format_skill
+    for clause, first, _last, origin in clauses:
+        click.echo(f"{path}:{first}: skill {clause.head}")
+        parts = learned.ORIGIN.match(origin) if origin else None
+        if parts is None:
+            click.echo("  not a learned clause (no `; learned at cycle ...` comment above it)")
+        else:
+            click.echo(f"  learned at cycle {parts['cycle']} (chosen at cycle {parts['chosen']}) from problem "
+                       f"({parts['problem']})")
+            click.echo(f"  achieving {parts['goal']} by {parts['how']}")
+        click.echo("\n".join("    " + text for text in format_skill(clause).splitlines()))
 
 
 __all__ = ["check", "explain", "render_text"]

@@ -5,15 +5,23 @@ run, like the trace); :func:`narrate` gives the account lines for one cycle's le
 :func:`text` the learned file (a comment header, then a ``(create-skills ...)`` form with each
 clause under a comment saying from which problem and cycle it came: ordinary ``.icr`` that
 ``icarus check FILE --with PROGRAM`` accepts and ``--with FILE`` loads); :func:`write` writes it;
-:func:`summary` the ``learned`` object of ``--format json``; :func:`summary_line` the account's.
+:func:`summary` the ``learned`` object of ``--format json``; :func:`summary_line` the account's;
+:func:`origins` reads a program file back (a learned one, or any) as its skill clauses, each with
+its line and the origin its comment gives (None for a clause not learned), for ``icarus explain
+FILE.icr[:LINE]``; :data:`ORIGIN` reads the parts of such a comment.
 """
 
 from __future__ import annotations
 
+import re
 import sys
 from pathlib import Path
 
 import click
+
+ORIGIN = re.compile(r"^learned at cycle (?P<cycle>\d+) from problem \((?P<problem>.*)\), achieving (?P<goal>.+) "
+                    r"\((?P<how>[^()]+), chosen at cycle (?P<chosen>\d+)\)$")
+"""The comment :func:`text` writes above a learned clause (``Learned.origin``), read back."""
 
 
 def check_target(path: str | None, force: bool, command: str = "run") -> None:
@@ -67,3 +75,32 @@ def summary_line(learner, path: str | None) -> str:
     if dropped:
         line += f" ({dropped} more dropped after failing)"
     return line + (f", written to {path}" if path else "")
+
+
+def origins(path: str):
+    """``(skills, diagnostics)``: the skill clauses of program file ``path`` (read and lowered, not
+    checked: a learned file names its program's concepts) as ``(clause, line, end_line, origin)``,
+    ``origin`` the text of the ``; learned at cycle ...`` comment right above the clause (None when
+    there is none: a clause written by hand); ``skills`` is None when the file cannot be read."""
+    from ..lang.loader import parse_source, read_source
+    source, problems = read_source(path)
+    if source is None:
+        return None, problems
+    program, problems = parse_source(source)
+    if program is None:
+        return None, problems
+    lines = source.text.splitlines()
+    out = []
+    for clause in program.skills:
+        span = clause.span
+        origin = None
+        n = span.line - 2  # the line above the clause (0-based)
+        comments = []
+        while n >= 0 and lines[n].strip().startswith(";"):
+            comments.insert(0, lines[n].strip().lstrip(";").strip())
+            n -= 1
+        found = [c for c in comments if ORIGIN.match(c)]
+        if found:
+            origin = found[-1]
+        out.append((clause, span.line, span.end_line, origin))
+    return out, problems

@@ -102,3 +102,33 @@ def test_a_learned_file_passes_check_with_its_program_and_is_reused_with_with(tm
     again = json.loads(run(program, "--with", target, "--world", "blocks:towers=d,g/b/f,h,a/e,c", "--problem",
                            "((on d g) (on e d) (on a e) (on b a) (on f b) (on c f) (on h c))", "--format", "json").stdout)
     assert again["solved"] and (again["nodes"], again["cycles"]) == (0, 21)
+
+
+def test_explain_shows_where_a_learned_clause_came_from(tmp_path):
+    # The Sussman anomaly's learned file (the first test: seven clauses, each under its origin
+    # comment). Its second clause, (clear ?block), was learned by concept chaining at cycle 5
+    # for (clear a), chosen at cycle 3 (the json's clauses[1]). The file: three header lines, a
+    # blank, "(create-skills" (line 5), the first clause's comment and its five lines (6-11),
+    # then this clause's comment at line 12 and the clause at lines 13-16.
+    target = tmp_path / "learned.icr"
+    assert run(BLOCKS, "--world", "blocksworld:task=1", "--learn", target).exit_code == 0
+    assert target.read_text().splitlines()[11].startswith("  ; learned at cycle 5 from problem")
+    for line in (13, 15, 16):
+        result = CliRunner().invoke(cli, ["explain", f"{target}:{line}"])
+        assert result.exit_code == 0, result.output
+        assert result.stdout.splitlines()[:3] == [
+            f"{target}:13: skill (clear ?block)",
+            "  learned at cycle 5 (chosen at cycle 3) from problem ((on a b) (on b c))",
+            "  achieving (clear a) by concept chaining"]
+    # the whole file: every clause with its origin, in order (the cycles of the first test)
+    result = CliRunner().invoke(cli, ["explain", str(target)])
+    assert result.exit_code == 0
+    assert re.findall(r"^  learned at cycle (\d+) ", result.stdout, re.M) == ["5", "5", "7", "8", "8", "9", "9"]
+    # a clause written by hand says so; a line between clauses, or a missing file, exits 2
+    result = CliRunner().invoke(cli, ["explain", f"{BLOCKS}"])
+    assert result.exit_code == 0 and "not a learned clause" in result.stdout
+    assert not re.search(r"^  learned at", result.stdout, re.M)
+    result = CliRunner().invoke(cli, ["explain", f"{target}:2"])
+    assert result.exit_code == 2 and f"no skill clause at {target}:2" in result.stderr
+    result = CliRunner().invoke(cli, ["explain", str(tmp_path / "none.icr")])
+    assert result.exit_code == 2 and "error[E0001]" in result.stderr
