@@ -13,15 +13,12 @@ FILE.icr[:LINE]``; :data:`ORIGIN` reads the parts of such a comment.
 
 from __future__ import annotations
 
-import re
 import sys
 from pathlib import Path
 
 import click
 
-ORIGIN = re.compile(r"^learned at cycle (?P<cycle>\d+) from problem \((?P<problem>.*)\), achieving (?P<goal>.+) "
-                    r"\((?P<how>[^()]+), chosen at cycle (?P<chosen>\d+)\)$")
-"""The comment :func:`text` writes above a learned clause (``Learned.origin``), read back."""
+from ..lang.loader import LEARNED_ORIGIN as ORIGIN  # the comment text() writes above a clause, read back
 
 
 def check_target(path: str | None, force: bool, command: str = "run") -> None:
@@ -42,8 +39,8 @@ def narrate(events: list[dict]) -> list[str]:
 
 def text(learner, program_path: str) -> str:
     from ..lang.printer import format_skills
-    kept = learner.active
-    dropped = [e for e in learner.learned if e.dropped]
+    kept = [e for e in _own(learner) if not e.dropped]  # a learned file's clauses are in that file
+    dropped = [e for e in _own(learner) if e.dropped]
     head = [f"; Skill clauses learned by `icarus run --learn` on {program_path} (docs/learning.md).",
             f"; Check or reuse them with the program: icarus check FILE --with {program_path};",
             f"; icarus run {program_path} --with FILE ..."]
@@ -64,14 +61,22 @@ def write(path: str, learner, program_path: str) -> None:
         sys.exit(2)
 
 
+def _own(learner) -> list:
+    """The learner's clauses but those a learned file gave (they are that file's)."""
+    return [e for e in learner.learned if e.method != "file"]
+
+
 def summary(learner) -> dict:
-    return {"count": len(learner.active), "dropped": sum(1 for e in learner.learned if e.dropped),
-            "clauses": [e.as_dict() for e in learner.learned]}
+    own = _own(learner)
+    return {"count": sum(1 for e in own if not e.dropped), "dropped": sum(1 for e in own if e.dropped),
+            "clauses": [e.as_dict() for e in own]}
 
 
 def summary_line(learner, path: str | None) -> str:
-    dropped = sum(1 for e in learner.learned if e.dropped)
-    line = f"  learned {len(learner.active)} clause{'s' if len(learner.active) != 1 else ''}"
+    own = _own(learner)
+    dropped = sum(1 for e in own if e.dropped)
+    kept = len(own) - dropped
+    line = f"  learned {kept} clause{'s' if kept != 1 else ''}"
     if dropped:
         line += f" ({dropped} more dropped after failing)"
     return line + (f", written to {path}" if path else "")
@@ -89,18 +94,9 @@ def origins(path: str):
     program, problems = parse_source(source)
     if program is None:
         return None, problems
-    lines = source.text.splitlines()
+    from ..lang.loader import comment_above
     out = []
     for clause in program.skills:
-        span = clause.span
-        origin = None
-        n = span.line - 2  # the line above the clause (0-based)
-        comments = []
-        while n >= 0 and lines[n].strip().startswith(";"):
-            comments.insert(0, lines[n].strip().lstrip(";").strip())
-            n -= 1
-        found = [c for c in comments if ORIGIN.match(c)]
-        if found:
-            origin = found[-1]
-        out.append((clause, span.line, span.end_line, origin))
+        found = [c for c in comment_above(source, clause.span.line) if ORIGIN.match(c)]
+        out.append((clause, clause.span.line, clause.span.end_line, found[-1] if found else None))
     return out, problems

@@ -291,6 +291,10 @@ class Program:
     constraints: tuple[Constraint, ...] = ()
     malformed_operators: tuple[Literal, ...] = ()
     """Heads of operator clauses that could not be lowered (already reported), for the same reason."""
+    learned: tuple[tuple[int, str], ...] = ()
+    """``(index in skills, origin)`` of the skill clauses a learned file gives: those under a
+    ``; learned at cycle ...`` comment, as ``icarus run --learn`` writes them (docs/learning.md);
+    the origin is that comment's text. The runtime treats them as learned clauses."""
 
     def concept_names(self) -> list[str]:
         """Defined concept names in first-definition order."""

@@ -13,7 +13,8 @@ the file it is in (:attr:`Span.file`), so messages point into their own file.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import re
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Iterable, Mapping, Sequence
 
@@ -111,7 +112,41 @@ def parse_sources(sources: Sequence[Source]) -> tuple[Program | None, list[Diagn
         else:
             parts.append((forms, sink))
     program = lower_files(parts) if readable and parts else None
+    if program is not None:
+        learned = learned_origins(program, sources)
+        if learned:
+            program = replace(program, learned=learned)
     return program, [d for sink in sinks for d in sink.items]
+
+
+LEARNED_ORIGIN = re.compile(r"^learned at cycle (?P<cycle>\d+) from problem \((?P<problem>.*)\), achieving "
+                            r"(?P<goal>.+) \((?P<how>[^()]+), chosen at cycle (?P<chosen>\d+)\)$")
+"""The comment ``icarus run --learn`` writes above each learned clause (``Learned.origin``)."""
+
+
+def comment_above(source: Source, line: int) -> list[str]:
+    """The texts of the comment lines right above 1-based ``line`` of ``source`` (``;`` stripped), in order."""
+    lines = source.text.splitlines()
+    out: list[str] = []
+    n = line - 2
+    while 0 <= n < len(lines) and lines[n].strip().startswith(";"):
+        out.insert(0, lines[n].strip().lstrip(";").strip())
+        n -= 1
+    return out
+
+
+def learned_origins(program: Program, sources: Sequence[Source]) -> tuple[tuple[int, str], ...]:
+    """``(skill index, origin)`` for each skill clause under a learned-clause comment (Program.learned)."""
+    by_name = {source.name: source for source in sources}
+    out = []
+    for index, clause in enumerate(program.skills):
+        source = by_name.get(clause.span.file) or (sources[0] if len(sources) == 1 else None)
+        if source is None or clause.span.line < 1:
+            continue
+        found = [c for c in comment_above(source, clause.span.line) if LEARNED_ORIGIN.match(c)]
+        if found:
+            out.append((index, found[-1]))
+    return tuple(out)
 
 
 def check_source(source: Source, vocabulary: Vocabulary | None = None,

@@ -134,10 +134,15 @@ class Agent:
                                  **(solver_options or {}))
             for problem in (*getattr(program, "problems", ()), *problems):
                 self.solver.pose(getattr(problem, "goals", problem))
+        # clauses a learned file gave the program (program.learned): learned ones, as those
+        # learned=... gives -- tried through skill memory, not means-ends options (docs/learning.md)
+        in_program = dict(getattr(program, "learned", ()))
+        self._learned_indexes.update(in_program)
         if self.learner is not None:
+            self.learner.register(program, in_program)
             self.learner.preload(learned, self._add_skill)
-            if self.learner.learned:
-                self._skills_changed()
+        if self.solver is not None and self._learned_indexes:
+            self._skills_changed()
 
     # ---------------------------------------------------------------- the cycle
 

@@ -66,12 +66,15 @@ class Learned:
     chosen: int  # the cycle the solver chose how to achieve it
     failures: int = 0
     dropped: str | None = None  # why it was dropped, once it was
+    written: str | None = None  # for a clause a learned file gave ("file"), the origin its comment says
 
     @property
     def origin(self) -> str:
         """``learned at cycle 8 from problem ((on a b) (on b c)), achieving (holding a) (skill chaining)``."""
         if self.method == "loaded":
             return "learned before this run (given to the agent)"
+        if self.method == "file":
+            return f"{self.written} (read from {self.clause.span.file or 'the program'})"
         how = {"skill": "skill chaining", "concept": "concept chaining", "operator": "an operator's form"}[self.method]
         return (f"learned at cycle {self.cycle} from problem ({' '.join(self.root)}), achieving {self.goal} "
                 f"({how}, chosen at cycle {self.chosen})")
@@ -308,6 +311,15 @@ class Learner:
         self.by_index: dict[int, Learned] = {}
         self._known: set[SkillClause] = {canonical(s) for s in program.skills if not s.is_operator}
         self.program = program
+
+    def register(self, program: Program, origins: dict[int, str]) -> None:
+        """Clauses of ``program`` a learned file gave (``program.learned``: index -> the origin its
+        comment says): learned ones, counted and dropped like the others, not written again."""
+        for index, origin in sorted(origins.items()):
+            clause = program.skills[index]
+            entry = Learned(clause, index, str(clause.head), "file", [], [], 0, 0, written=origin)
+            self.learned.append(entry)
+            self.by_index[index] = entry
 
     def preload(self, clauses: Iterable[SkillClause], add: Callable[[SkillClause], int]) -> None:
         """Clauses learned before (another run's, from a file): skill memory treats them as learned."""

@@ -132,3 +132,33 @@ def test_explain_shows_where_a_learned_clause_came_from(tmp_path):
     assert result.exit_code == 2 and f"no skill clause at {target}:2" in result.stderr
     result = CliRunner().invoke(cli, ["explain", str(tmp_path / "none.icr")])
     assert result.exit_code == 2 and "error[E0001]" in result.stderr
+
+
+GRIPPER = Path(__file__).resolve().parents[2] / "programs" / "classic" / "operators" / "gripper.icr"
+
+
+def test_a_learned_file_reused_with_with_is_learned_clauses_not_means_ends_options(tmp_path):
+    # Gripper, rooms 2, 3, 4 (the world's default balls), each run --with the files the runs
+    # before it wrote and --learn its own. From scratch: 4, 9, 14 nodes (--format json of each
+    # run alone). The clauses under a "; learned at cycle" comment are learned ones, as in the run
+    # that learned them: tried through skill memory, not offered to skill chaining (offered,
+    # their operators' teleoreactive forms doubled the solver's options: 13 and 45 nodes for
+    # 3 and 4 rooms). Measured: 4, 4, 5 nodes, the benchmark's in-memory figures (docs/learning.md).
+    scratch = [json.loads(run(GRIPPER, "--world", f"gripper:rooms={r}", "--format", "json").stdout)["nodes"]
+               for r in (2, 3, 4)]
+    assert scratch == [4, 9, 14]
+    files, nodes = [], []
+    for rooms in (2, 3, 4):
+        target = tmp_path / f"rooms{rooms}.icr"
+        withs = [arg for f in files for arg in ("--with", f)]
+        out = json.loads(run(GRIPPER, "--world", f"gripper:rooms={rooms}", *withs, "--learn", target,
+                             "--format", "json").stdout)
+        assert out["solved"]
+        nodes.append(out["nodes"])
+        files.append(target)
+    assert nodes == [4, 4, 5]
+    # what a file gave is not written again by the next run, and the program says which they are
+    program = icarus.load(GRIPPER, with_files=[files[0]])
+    assert [i for i, _ in program.learned] == list(range(len(icarus.load(GRIPPER).skills), len(program.skills)))
+    assert all(origin.startswith("learned at cycle ") for _, origin in program.learned)
+    assert "(moved-objects ?from ?to)" not in files[1].read_text()
