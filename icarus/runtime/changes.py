@@ -5,9 +5,9 @@ read; ``changed(index)`` returns the keys whose column differs from the last cyc
 NAME)`` for the names of the percepts of a type in order (so also their number and order),
 ``(type, attr)`` for one attribute's canonical values in that order (a missing attribute is a
 value of its own), ``(type, attr, "raw")`` for the environment's own values (what a quoted string
-in a pattern is compared with). :func:`same_values` compares two lists of values or of tuples of
-values exactly: ``==`` alone would take ``1`` for ``1.0`` and ``0.0`` for ``-0.0``, which print (and
-may compute) differently.
+in a pattern is compared with). :func:`fingerprint` gives a clause's output (lists of values or
+of tuples of values) a form that is equal exactly when the values are: ``==`` alone would take
+``1`` for ``1.0`` and ``0.0`` for ``-0.0``, which print (and may compute) differently.
 
 Why this is enough to reuse a clause's output (``Inference.run``): a clause's beliefs, their
 degrees and the order it derives them in depend only on the percepts of its patterns' types --
@@ -18,28 +18,20 @@ of those changed, running it again would derive exactly what it derived last cyc
 from __future__ import annotations
 
 import marshal
-import math
+
 from .store import NAME
 
-def same_values(xs: list, ys: list) -> bool:
-    """True when ``xs`` and ``ys`` hold the same values in the same order, as the runtime tells
-    values apart: same types (``1`` is not ``1.0``), zeros of the same sign; elements may be
-    tuples of values (a clause's derived arguments)."""
-    if xs != ys:
-        return False
-    if xs and type(xs[0]) is tuple:
-        xs = [v for t in xs for v in t]
-        ys = [v for t in ys for v in t]
-    return _exactly(xs, ys)
 
-
-def _exactly(xs: list, ys: list) -> bool:
-    """For ``xs == ys``: also the same types, and zeros of the same sign (of any kind of number)."""
-    if list(map(type, xs)) != list(map(type, ys)):
-        return False
-    if 0 in xs:
-        return [math.copysign(1.0, v) for v in xs if v == 0] == [math.copysign(1.0, v) for v in ys if v == 0]
-    return True
+def fingerprint(values) -> bytes | None:
+    """``values`` (lists and tuples of values, e.g. a clause's derived arguments and degrees) as
+    ``marshal`` writes them: two fingerprints are equal exactly when the values are the same as
+    the runtime tells values apart (same types, so ``1`` is not ``1.0`` nor ``True``; every bit of
+    a float, so ``0.0`` is not ``-0.0``; same order). None when marshal cannot write a value (an
+    environment's own type): such values count as changed every time."""
+    try:
+        return marshal.dumps(values, 2)
+    except ValueError:
+        return None
 
 
 class PerceptColumns:

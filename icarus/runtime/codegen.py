@@ -38,6 +38,7 @@ from .functions import FAILED, IMPLEMENTATIONS, UNBOUND, EvalFailure
 from .values import T, const_value
 
 GENERATE = True  # plans generate one function per build (False: closure chains only; for tests)
+HOT = 8  # a new build runs its closure chain this many times before its function is generated (0: at once)
 MAX_DEPTH = 40  # deeper expressions take the closure (the source stays small and compiles fast)
 
 _GLOBALS: dict[str, Any] = {

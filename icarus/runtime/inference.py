@@ -20,7 +20,7 @@ from typing import NamedTuple
 from ..lang.deps import strata
 from ..lang.ir import ConceptClause, Const, Literal, Negation, Program, Var
 from .budget import Budgets, Meter
-from .changes import PerceptColumns, same_values
+from .changes import PerceptColumns, fingerprint
 from .degrees import COMBINERS
 from .errors import RuntimeProblem, location
 from .functions import UNBOUND
@@ -70,10 +70,10 @@ class _ClausePlans:
 
 class _LastRun:
     """What a clause of a non-recursive component read and derived when it last ran: the keys of
-    :mod:`icarus.runtime.changes` it reads, the arguments and degrees it derived in order, and
-    the join candidates it counted."""
+    :mod:`icarus.runtime.changes` it reads, the arguments and degrees it derived in order (and
+    their :func:`~icarus.runtime.changes.fingerprint`), and the join candidates it counted."""
 
-    __slots__ = ("pred", "reads", "args", "degrees", "candidates", "valid")
+    __slots__ = ("pred", "reads", "args", "degrees", "blob", "candidates", "valid")
 
     def __init__(self, clause: ConceptClause) -> None:
         reads: set[tuple] = set()
@@ -89,6 +89,7 @@ class _LastRun:
         self.reads = frozenset(reads)
         self.args: list = []
         self.degrees: list = []
+        self.blob: bytes | None = None
         self.candidates = 0
         self.valid = False
 
@@ -286,9 +287,11 @@ class Inference:
                         raise
                     finally:
                         self._record = None
-                    if not (memo.valid and same_values(record[0], memo.args) and same_values(record[1], memo.degrees)):
+                    blob = fingerprint(record)
+                    if blob is None or not memo.valid or blob != memo.blob:
                         dirty.add((1, memo.pred))
                     memo.args, memo.degrees = record
+                    memo.blob = blob
                     memo.candidates = meter.candidates - before
                     memo.valid = True
             else:

@@ -142,13 +142,12 @@ class Plan:
         self.merge = axis_merger(self.axis_groups)
         self.tail = finish(self)
         self._builds: dict = {}
+        self._by_sequence: dict = {}  # (sequence, generate) -> build: sizes that plan alike share it
         self._sig = None
         self._settled: int | None = None
-        self.ops: list[Op] = []
+        self._build_now: list = [[], [], None, [], None]  # sequence, ops, entry, percept slots, counts
+        self._pending: tuple | None = None  # sizes of a build with an empty source, not worked out yet
         self.entry: Callable | None = None
-        self.sequence_used: list[int] = []
-        self.percept_slots: list[int] = []
-        self.counts: list[int] | None = None
 
     def _signature(self) -> tuple:
         """The size class of every generator's source, in canonical generator order."""
@@ -177,17 +176,56 @@ class Plan:
             sig = self._signature()
         if sig == self._sig:
             return
+        self._sig = sig
+        if 0 in sig and not self.probe:
+            # A generator reads an empty source: no solution, nothing to run. The build (what an
+            # explanation shows as the plan that ran) is worked out only when someone asks.
+            self._pending = sig
+            self.entry = _nothing
+            return
+        self._pending = None
+        self._build_now = build = self._build_for(sig)
+        self.entry = build[2]
+
+    def _build_for(self, sig: tuple) -> list:
         build = self._builds.get(sig)
         if build is None:
             if self.sequence is not None:
                 sequence = self.sequence
             else:
                 sequence = choose_order(self.body, self.inputs, [_class_size(c) for c in sig], self.delta_at)
-            build = self._builds[sig] = self._build(sequence, generate=0 not in sig)
-        self._sig = sig
-        self.sequence_used, self.ops, self.entry, self.percept_slots, self.counts = build
-        if 0 in sig and not self.probe:
-            self.entry = _nothing  # a generator reads an empty source: no solution, nothing to run
+            generate = 0 not in sig
+            key = (tuple(sequence), generate)
+            build = self._by_sequence.get(key)
+            if build is None:
+                build = self._by_sequence[key] = self._build(sequence, generate=generate)
+            self._builds[sig] = build
+        return build
+
+    def _current(self) -> list:
+        if self._pending is not None:
+            self._build_now, self._pending = self._build_for(self._pending), None
+        return self._build_now
+
+    @property
+    def sequence_used(self) -> list[int]:
+        """The generator order of the build that ran last (indexes into :func:`sources`)."""
+        return self._current()[0]
+
+    @property
+    def ops(self) -> list[Op]:
+        """The steps of the build that ran last."""
+        return self._current()[1]
+
+    @property
+    def percept_slots(self) -> list[int]:
+        """The slot of the percept each pattern matched, in ``ops`` order (the build that ran last)."""
+        return self._current()[3]
+
+    @property
+    def counts(self) -> list[int] | None:
+        """A probe's candidates passing each step (the build that ran last); None for other plans."""
+        return self._current()[4]
 
     def run(self, inputs=(), replan: bool = True) -> None:
         """Enumerate the solutions; ``replan=False`` keeps the last build when there is one (the
@@ -239,7 +277,7 @@ class Plan:
         percept_slots = [self.pattern_slot[gen_index[i]] for i, op in enumerate(ops) if op.kind == "percept"]
         counts = [0] * (len(ops) + 1) if self.probe else None
         if not generate and counts is None:  # an empty source: the build's steps are never run
-            return list(sequence), ops, _nothing, percept_slots, counts
+            return [list(sequence), ops, _nothing, percept_slots, counts]
         parts: list = []
         for i, op in enumerate(ops):
             before = bound_before[i]
@@ -254,10 +292,12 @@ class Plan:
                 parts.append(_negation_parts(op.node, before, slots, ctx, axis_of.get(i)))
             else:
                 parts.append(None)
-        if counts is None and self.generate:
+        warm = counts is None and self.generate
+        if warm and codegen.HOT <= 0:
             step = generate_entry(self, ops, parts, bound_before, axis_of)
             if step is not None:
-                return list(sequence), ops, step, percept_slots, counts
+                return [list(sequence), ops, step, percept_slots, counts]
+            warm = False
         step = self.tail
         if counts is not None:
             step = _counted(step, counts, len(ops))
@@ -278,7 +318,29 @@ class Plan:
                 step = _test_step(op.node, slots, step, cache)
             if counts is not None:
                 step = _counted(step, counts, i)
-        return list(sequence), ops, step, percept_slots, counts
+        build = [list(sequence), ops, step, percept_slots, counts]
+        if warm:
+            build[2] = self._warming(build, step, ops, parts, bound_before, axis_of)
+        return build
+
+    def _warming(self, build: list, chain, ops, parts, bound_before, axis_of):
+        """The entry of a new build: its closure chain for the first :data:`codegen.HOT` runs, then
+        its generated function (which enumerates the same solutions the same way), so that a build
+        used for a few cycles only is never compiled."""
+        left = codegen.HOT
+
+        def warming(env) -> None:
+            nonlocal left
+            if left > 0:
+                left -= 1
+                chain(env)
+                return
+            entry = generate_entry(self, ops, parts, bound_before, axis_of) or chain
+            build[2] = entry
+            if self.entry is warming:
+                self.entry = entry
+            entry(env)
+        return warming
 
 
 def compile_plan(body: Body, inputs: tuple[str, ...], ctx: Context, finish: Callable,

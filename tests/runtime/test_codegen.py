@@ -24,16 +24,30 @@ from icarus.runtime.values import observe
 ROOT = Path(__file__).resolve().parents[2]
 
 
+class mode:
+    """Plans generate their functions at once (``hot=0``; a build otherwise runs its closure
+    chain ``codegen.HOT`` times first) or not at all (``generate=False``)."""
+
+    def __init__(self, generate: bool = True, hot: int | None = 0) -> None:
+        self.generate, self.hot = generate, hot
+
+    def __enter__(self):
+        self.saved = codegen.GENERATE, codegen.HOT
+        codegen.GENERATE = self.generate
+        if self.hot is not None:
+            codegen.HOT = self.hot
+
+    def __exit__(self, *exc):
+        codegen.GENERATE, codegen.HOT = self.saved
+
+
 def run_both(program, percepts):
     """Beliefs (literal, degree) in order with generated functions and with closure chains."""
     out = []
     for generate in (True, False):
-        codegen.GENERATE = generate
-        try:
+        with mode(generate):
             engine = Inference(program)
             out.append([tuple(b) for b in beliefs_of(engine.run(observe(percepts)))])
-        finally:
-            codegen.GENERATE = True
     return out
 
 
@@ -47,7 +61,8 @@ def sources_of(program, percepts) -> list[str]:
         return original(self)
     codegen.Source.function = record
     try:
-        Inference(program).run(observe(percepts))
+        with mode():
+            Inference(program).run(observe(percepts))
     finally:
         codegen.Source.function = original
     return texts
@@ -137,11 +152,24 @@ def test_a_driving_trace_is_the_same_with_generated_functions(name):
     from icarus.drive import Drive
 
     traces = []
-    for generate in (True, False):
-        codegen.GENERATE = generate
-        try:
+    # generated at once, after the closure chains' first runs (the default), closure chains only
+    for generate, hot in ((True, 0), (True, None), (False, None)):
+        with mode(generate, hot):
             drive = Drive(icarus.load(ROOT / "programs" / name), sim.load_scenario("default"), record_beliefs=True)
             traces.append([json.dumps(drive.cycle().record, sort_keys=True) for _ in range(150)])
-        finally:
-            codegen.GENERATE = True
-    assert traces[0] == traces[1]
+    assert traces[0] == traces[1] == traces[2]
+
+
+def test_a_build_runs_its_closure_chain_first_then_its_generated_function():
+    """With ``codegen.HOT = 2`` the first two runs of a build take its closure chain, the third
+    generates its function and every later run takes that; the beliefs are the same throughout."""
+    program = icarus.loads("(create-concepts ((big ?x ?v) :percepts ((obj ?x v ?v)) :tests ((> ?v 1))))")
+    with mode(hot=2):
+        engine = Inference(program)
+        plan = engine.plan_of(program.concepts[0])
+        kinds, beliefs = [], []
+        for v in (2, 3, 0, 5):  # a value that changes every cycle, so the clause runs every cycle
+            beliefs.append([tuple(b) for b in beliefs_of(engine.run(observe([("obj", "a", {"v": v})])))])
+            kinds.append(plan.entry.__code__.co_filename == "<icarus plan>")
+    assert kinds == [False, False, True, True]
+    assert beliefs == [[(("big", "a", 2), 1.0)], [(("big", "a", 3), 1.0)], [], [(("big", "a", 5), 1.0)]]

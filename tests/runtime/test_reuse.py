@@ -12,7 +12,8 @@ from pathlib import Path
 import pytest
 
 import icarus
-from icarus.runtime.changes import same_values
+from icarus.runtime.changes import PerceptColumns, fingerprint
+from icarus.runtime.store import NAME, PerceptIndex
 from icarus.runtime.inference import Inference, beliefs_of
 from icarus.runtime.values import observe
 
@@ -21,11 +22,34 @@ from .envs import ScriptedEnv
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def test_same_values_tells_apart_what_equality_conflates():
+def same_values(xs, ys):
+    return fingerprint(xs) is not None and fingerprint(xs) == fingerprint(ys)
+
+
+def test_fingerprints_tell_apart_what_equality_conflates():
     assert same_values([1, "a", None], [1, "a", None])
     assert not same_values([1], [1.0]) and not same_values([0.0], [-0.0]) and not same_values([True], [1])
     assert same_values([("a", 0.0)], [("a", 0.0)]) and not same_values([("a", 0.0)], [("a", -0.0)])
     assert not same_values([("a", 1)], [("a", 1.0)]) and not same_values([1, 2], [2, 1])
+    assert same_values(([("a", "b")], [0.5]), ([("a", "b")], [0.5]))
+    assert not same_values(([("a", "b")], [0.5]), ([("a", "b")], [0.25]))
+    assert fingerprint([object()]) is None  # not writable: counts as changed
+
+
+def test_percept_columns_name_exactly_the_columns_that_changed():
+    """Each key by hand: names first (all of the type's columns with them), then one column at a time."""
+    columns = PerceptColumns({"car": {"x", "y"}, "self": {"v"}}, {"car": {"c"}})
+    cycle = lambda *cars, v=1.0: PerceptIndex(observe([("self", "me", {"v": v}), *cars]))  # noqa: E731
+    a = ("car", "a", {"x": 1, "y": 2.0, "c": "RED"})
+    assert columns.changed(cycle(a)) == {("car", NAME), ("car", "x"), ("car", "y"), ("car", "c", "raw"),
+                                         ("self", NAME), ("self", "v")}
+    assert columns.changed(cycle(a)) == set()
+    assert columns.changed(cycle(("car", "a", {"x": 1.0, "y": 2.0, "c": "RED"}))) == {("car", "x")}
+    assert columns.changed(cycle(("car", "a", {"x": 1.0, "y": -0.0, "c": "red"}))) == {("car", "y"), ("car", "c", "raw")}
+    assert columns.changed(cycle(("car", "a", {"x": 1.0, "c": "red"}))) == {("car", "y")}  # missing: a value
+    assert columns.changed(cycle(("car", "a", {"x": 1.0, "c": "red"}), v=-0.0)) == {("self", "v")}
+    assert columns.changed(cycle(("car", "b", {"x": 1.0, "c": "red"}), v=-0.0)) == {("car", NAME), ("car", "x"),
+                                                                                  ("car", "y"), ("car", "c", "raw")}
 
 
 PROGRAM = """
