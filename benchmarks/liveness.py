@@ -12,7 +12,7 @@ prints per run:
 - `drones stop s`: the longest stretch with every drone stopped (under 0.3 m/s; crashed ones
   stand still too), and where it began.
 - the run's metrics: distance, average speed, collisions caused / involved, pedestrians hit, red
-  lights run, stop signs rolled, and cycles per second.
+  lights run, stop signs rolled, tows back onto the road (sim: agent.tow), and cycles per second.
 
 The goal (issue 13): no stretch longer than a few minutes of simulated time, on every seed.
 
@@ -103,7 +103,7 @@ def main(argv=None) -> int:
     program = icarus.load(ROOT / "programs" / "driving.icr")
     print(f"liveness: {args.cycles} cycles per run; cities {', '.join(args.city)}; seeds {args.seeds}")
     print(f"{'city':>7} {'seed':>4} {'agent stop s':>12} {'at cycle':>8} {'drones stop s':>13} {'at cycle':>8} "
-          f"{'dist m':>8} {'avg m/s':>7} {'caused':>6} {'invol':>5} {'peds':>4} {'reds':>4} {'stops':>5} {'cyc/s':>5}")
+          f"{'dist m':>8} {'avg m/s':>7} {'caused':>6} {'invol':>5} {'peds':>4} {'reds':>4} {'stops':>5} {'tows':>4} {'cyc/s':>5}")
     worst_agent = worst_drones = 0.0
     for city in args.city:
         for seed in args.seeds:
@@ -113,7 +113,7 @@ def main(argv=None) -> int:
             print(f"{city:>7} {seed:>4} {f['agent_stop']:>12.1f} {f['agent_at']:>8} {f['drones_stop']:>13.1f} "
                   f"{f['drones_at']:>8} {f['distance']:>8.0f} {f['average-speed']:>7.2f} {f['collisions-caused']:>6} "
                   f"{f['collisions-involved']:>5} {f['pedestrians-hit']:>4} {f['red-lights-run']:>4} "
-                  f"{f['stop-signs-run']:>5} {f['cycles-per-second']:>5.0f}", flush=True)
+                  f"{f['stop-signs-run']:>5} {f['tows']:>4} {f['cycles-per-second']:>5.0f}", flush=True)
     print(f"longest: agent stopped {worst_agent:.1f} s, all drones stopped {worst_drones:.1f} s (simulated)")
     return 0
 

@@ -163,6 +163,7 @@ def summary(drive: Drive) -> dict[str, Any]:
         "pedestrians-hit": m["pedestrians-hit"],
         "red-lights-run": m["red-lights-run"],
         "stop-signs-run": m["stop-signs-run"],
+        "tows": m["tows"],
         "cycles-per-second": drive.cycles_per_second,
         "agent-seconds": drive.agent_seconds,
         "sim-seconds": drive.sim_seconds,

@@ -86,6 +86,7 @@ SCHEMA: dict[str, dict[str, tuple]] = {
         "wheelbase": (2.7, _F, (1.0, 6.0)),
         "max_accel": (3.0, _F, (0.1, 15.0)),
         "max_decel": (8.0, _F, (0.1, 15.0)),
+        "tow": (30.0, _F, (0.0, 3600.0)),
         "status": ("normal", _S, None),
         "level": (0.0, _F, (-1e9, 1e9)),
     },

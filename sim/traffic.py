@@ -200,8 +200,20 @@ class Traffic:
         lead_is_car = has & np.concatenate([self._true, ob_like])[lead]
 
         # ---------------------------------------------------- intersection permissions
+        # a granted car that a car not granted (a drone, or the agent's car) has got in front of (by
+        # a lane change) cannot cross before it: its grant lapses until it is at the front again -- else it counts as in the
+        # box while it waits behind that car, and the box is never free for the other ways (busy
+        # city, seed 2, cycle ~10,500: a violator granted 28 m out, a car changed lanes in front of
+        # it, and the whole all-way stop i-4-0 stood for good)
+        behind = (self.granted & on_lane & has).nonzero()[0]
+        if len(behind):
+            ahead = leader[behind]
+            drone = ahead < n
+            like = np.concatenate([np.zeros(n, dtype=bool), ob_like])[ahead]   # the agent's car: never granted
+            not_granted = np.where(drone, ~self.granted[np.minimum(ahead, n - 1)], like)
+            self.granted[behind[not_granted]] = False
         stop_gap = self._permissions(on_lane, has, colors, agent_int, ev, agent_approach, agent_parked,
-                                     agent_waiting)
+                                     agent_waiting, (first, all_s, all_v, all_hl))
         use_stop = stop_gap < gap
         gap = np.where(use_stop, stop_gap, gap)
         vl = np.where(use_stop, 0.0, vl)
@@ -228,7 +240,12 @@ class Traffic:
         return ev
 
     def _permissions(self, on_lane, has_same_lane_leader, colors, agent_int, ev, agent_approach=None,
-                     agent_parked=None, agent_waiting=None):
+                     agent_parked=None, agent_waiting=None, exits=None):
+        """Grant crossings for this tick; the distance to the stop line each car must stop at.
+
+        exits: (first entity on each path, s, v, half length of every entity) from the leader sort,
+        for the rule that keeps the box clear: a car is granted only when its out lane has room
+        for it behind the last car there, counting the cars already in the box bound for it."""
         city = self.city
         n = self.n
         inter = city.path_int[self.path]
@@ -262,15 +279,20 @@ class Traffic:
         # first (index order among equals and among cars that have not stopped)
         stopped_at = self.stopped_at.tolist()
         front.sort(key=lambda i: (stopped_at[i], i))
-        if agent_waiting is not None and control[agent_waiting[0]] == 1:
-            # the agent's car stopped at this all-way stop before any drone waiting there: the
-            # turn is its own, so no drone is granted there this tick
+        if agent_waiting is not None and control[agent_waiting[0]] != 2:
+            # the agent's car stopped at this all-way stop (or uncontrolled intersection) before
+            # any drone waiting there: the turn is its own, so no drone is granted there this tick
             wait_int, since = agent_waiting
             if not any(inter_l[i] == wait_int and stopped_ok[i] and stopped_at[i] <= since for i in front):
                 stop_ints.add(wait_int)
+        has_room = self._exit_room(inside, exits)
         for i in front:
             it, di, ds, vi = inter_l[i], d_l[i], ds_l[i], v_l[i]
             ctl = control[it]
+            if not has_room(i):
+                # its out lane is full up to the box: entering would block the box for the
+                # crossing streams (gridlock), so it waits; it does not hold the others up
+                continue
             if violate[i]:                    # violators go regardless of the control
                 if ds < 30.0:
                     grant.append(i)
@@ -284,6 +306,11 @@ class Traffic:
                 if it not in stop_ints and sum(occ_l[it]) - occ_l[it][di] == 0:
                     stop_ints.add(it)
                     grant.append(i)
+                elif stopped_ok[i]:
+                    # it has stopped at its line and waits for the box: no car that came after it
+                    # (the queue behind the cars in the box, ever renewed) goes before it, so a
+                    # steady stream one way cannot starve the other ways for good
+                    stop_ints.add(it)
         for i in granted_left:
             ds, vi = ds_l[i], v_l[i]
             if control[inter_l[i]] == 2 and ds > 0.5 and ds > vi * vi / (2.0 * b) - 0.5:
@@ -308,6 +335,30 @@ class Traffic:
         self.granted[grant] = True
         must_stop = approaching & ~self.granted & (d_stop < 60.0)
         return np.where(must_stop, np.maximum(d_stop, 0.0), np.inf)
+
+    def _exit_room(self, inside, exits):
+        """A function: whether car i's out lane (after its planned movement) has room for it."""
+        if exits is None:
+            return lambda i: True
+        city = self.city
+        first, all_s, all_v, all_hl = exits
+        # the out lane of each car inside the box or granted into it
+        on_lane = city.path_kind[self.path] == 0
+        conn = np.where(on_lane, city.lane_conn[np.where(on_lane, self.path, 0), self.turn], self.path)
+        bound = np.bincount(city.path_out[conn[inside & (conn >= 0)]], minlength=city.n_paths)
+        lane_conn, path_out, path, turn = city.lane_conn, city.path_out, self.path, self.turn
+        need = 2 * HALF_LEN + self.s0
+
+        def has_room(i: int) -> bool:
+            c = int(lane_conn[path[i], turn[i]])
+            if c < 0:
+                return True
+            out = int(path_out[c])
+            f = int(first[out])
+            if f < 0 or all_v[f] > 3.0:
+                return True
+            return all_s[f] - all_hl[f] >= (bound[out] + 1) * need
+        return has_room
 
     def first_at_stop(self, it: int, since: float) -> bool:
         """Whether an agent's car that came to a stop at a line of all-way stop `it` at time `since`

@@ -66,7 +66,7 @@ UNITS: dict[str, dict[str, str]] = {
         "y": "m, world north coordinate",
         "time": "s of simulated time",
         "waiting": "s since the car came to a stop (under 0.3 m/s) within 6 m of the line of the all-way "
-                   "stop ahead, on this segment; 0 otherwise (first come, first served: drones that "
+                   "stop or uncontrolled intersection ahead, on this segment; 0 otherwise (first come, first served: drones that "
                    "stopped later wait for it)",
     },
     "car": {

@@ -77,6 +77,8 @@ class World:
         self.m_distance = 0.0
         self.m_collisions = self.m_ped_hits = self.m_red = self.m_stop = 0
         self.m_caused = 0                      # collisions the agent is at fault for (see _agent_at_fault)
+        self.m_tows = 0
+        self._off_since = None                 # time the agent's car last left the road (ctx "off")
         self._lane_entered = 0.0               # time the agent last entered its current lane
         self._in_building = False
         self._bld_near = None
@@ -176,13 +178,14 @@ class World:
         # starts when the agent could go
         at_light = (ctx.kind == "seg" and ctx.next_int is not None and self.city.control[ctx.next_int] == 2
                     and self.colors[ctx.next_int, ctx.d % 2] != 0)
-        # at an all-way stop: the time it came to a stop at the line (first come, first served);
+        # at an all-way stop or an uncontrolled intersection: the time it came to a stop at the line
+        # (first come, first served);
         # waiting there for the drones that stopped first is waiting too, not parking
         wait = self.stop_wait
         if wait is not None and (ctx.kind != "seg" or ctx.where != wait[0]):
             wait = None
         if (wait is None and ctx.kind == "seg" and ctx.next_int is not None and car.v < 0.3
-                and self.city.control[ctx.next_int] == 1 and 0.0 <= ctx.stop_dist < STOP_LINE_WAIT):
+                and self.city.control[ctx.next_int] != 2 and 0.0 <= ctx.stop_dist < STOP_LINE_WAIT):
             wait = (ctx.where, self.t)
         their_turn = wait is not None and not self.traffic.first_at_stop(ctx.next_int, wait[1])
         if wait is None or their_turn:
@@ -211,6 +214,7 @@ class World:
         t = self.t
         ev += self.peds.step(t, dt, lambda i, axis: self.signals.red_left(i, axis, t))
         self._collisions(ev)
+        self._tow_if_stranded(ev)
         ev += self.traffic.respawn(self.t, (car.cx, car.cy), self.visibility, self._occupied_keys)
         ev += self.peds.respawn(self.t, (car.cx, car.cy), self.visibility)
         self.tick += 1
@@ -361,6 +365,53 @@ class World:
             car.v = 0.0
         self._in_building = inside
 
+    def _tow_if_stranded(self, ev) -> None:
+        """After `agent.tow` s off the road (on a sidewalk, in a building, outside the city), the
+        agent's car is towed back: put standing on the nearest free spot of a lane, heading down it.
+        The car never reverses, so from a building's wall (or facing away from every street) it
+        could never get back by itself; `agent.tow = 0` leaves it there."""
+        if self.ctx.kind != "off":
+            self._off_since = None
+            return
+        if self._off_since is None:
+            self._off_since = self.t
+        tow = self.config["agent"]["tow"]
+        if tow <= 0 or self.t - self._off_since < tow - 1e-9:
+            return
+        lane, s = self._nearest_free_lane_spot()
+        city, car = self.city, self.agent
+        x, y, h = city.path_pose(np.array([lane]), np.array([s]))
+        car.place(float(x[0]), float(y[0]), float(h[0]), 0.0)
+        car.wheel = car.wheel_target = 0.0
+        car.throttle = car.brake = 0.0
+        self.m_tows += 1
+        self._off_since = self._still_since = None
+        self._in_building = False
+        self.stop_wait = self._turn_since = None
+        self.ctx = perception.localise(self)
+        self._lane_entered = self.t
+        ev.append({"kind": "tow", "object": "me",
+                   "text": f"the agent was towed back onto {city.seg_names[city.path_seg[lane]]}, lane "
+                           f"{int(city.path_lane[lane])} heading {DIR_NAMES[city.path_dir[lane]]}, after "
+                           f"{tow:g} s off the road"})
+
+    def _nearest_free_lane_spot(self) -> tuple[int, float]:
+        """The lane and distance along it nearest the agent's car, at least 5 m from either end of
+        the lane and 12 m along it from every drone (as drones are placed); the nearest spot
+        overall if none is free."""
+        city, car, tr = self.city, self.agent, self.traffic
+        lanes = np.arange(city.n_lanes_total)
+        p0 = city.pts[lanes, 0]
+        u = (city.pts[lanes, -1] - p0) / city.path_len[lanes, None]
+        s = np.clip((car.cx - p0[:, 0]) * u[:, 0] + (car.cy - p0[:, 1]) * u[:, 1], 5.0, city.stop_s - 5.0)
+        d = np.hypot(p0[:, 0] + u[:, 0] * s - car.cx, p0[:, 1] + u[:, 1] * s - car.cy)
+        order = np.lexsort((lanes, d))               # nearest first; ties by lane number
+        for lane in order.tolist():
+            here = tr.path == lane
+            if not (np.abs(tr.s[here] - s[lane]) < 12.0).any():
+                return lane, float(s[lane])
+        return int(order[0]), float(s[order[0]])
+
     def _agent_at_fault(self, p: int) -> bool:
         """Whether the agent caused its crash with drone p (docs/sim.md, "Collisions"): not when the
         drone broke a rule on its current movement (ran a red light, rolled a stop sign, turned from
@@ -470,7 +521,7 @@ class World:
                 "average-speed": self.m_distance / t if t > 0 else 0.0,
                 "collisions": self.m_collisions, "collisions-involved": self.m_collisions,
                 "collisions-caused": self.m_caused, "pedestrians-hit": self.m_ped_hits,
-                "red-lights-run": self.m_red, "stop-signs-run": self.m_stop}
+                "red-lights-run": self.m_red, "stop-signs-run": self.m_stop, "tows": self.m_tows}
 
     def snapshot(self) -> dict:
         car, tr, pd = self.agent, self.traffic, self.peds

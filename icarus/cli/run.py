@@ -410,6 +410,7 @@ class _Narrator:
             f"  pedestrians hit    {figures['pedestrians-hit']}",
             f"  red lights run     {figures['red-lights-run']}",
             f"  stop signs rolled  {figures['stop-signs-run']}",
+            *([f"  towed              {figures['tows']} time(s), back onto the road (agent.tow)"] if figures.get("tows") else []),
             f"  cycles per second  {figures['cycles-per-second']:.0f}  (agent {figures['agent-seconds']:.2f} s, "
             f"simulator {figures['sim-seconds']:.2f} s)",
         ]

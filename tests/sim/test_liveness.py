@@ -140,11 +140,11 @@ def test_the_agent_standing_over_the_centre_line_gets_back_to_its_side(driving):
 # for it while the agent is not parked; the agent's `waiting` percept and each car's `waiting`
 # say how long each has stood at its line; driving.icr yields only to cars that waited as long.
 
-def _stop_city(drones, agent_offset=20.0):
-    """A 3x3 city of all-way stops, no pedestrians; the agent on oak-street-1 eastbound, heading
-    for i-1-0, its stop line 83 m ahead at offset 20."""
+def _stop_city(drones, agent_offset=20.0, signal="stop"):
+    """A 3x3 city of all-way stops (or, signal "none", without controls), no pedestrians; the agent
+    on oak-street-1 eastbound, heading for i-1-0, its stop line 83 m ahead at offset 20."""
     return sim.load_scenario("default", overrides={
-        "city.h_streets": 3, "city.v_streets": 3, "city.signal": "stop", "traffic.cars": 0,
+        "city.h_streets": 3, "city.v_streets": 3, "city.signal": signal, "traffic.cars": 0,
         "pedestrians.count": 0, "agent.street": "oak-street", "agent.block": 1, "agent.offset": agent_offset,
         "traffic.place": drones})
 
@@ -172,10 +172,13 @@ def _time_entering(w, i, seconds):
     return None
 
 
-def test_a_drone_that_stops_after_the_agent_waits_for_it_until_the_agent_has_let_its_turn_pass():
-    alone = _stop_city([_southbound(60.0)], agent_offset=5.0)     # the agent far from i-1-0
-    assert _time_entering(alone, 0, 30.0) < PATIENCE                # it stops, then crosses
-    w = _stop_city([_southbound(60.0)])
+@pytest.mark.parametrize("signal", ["stop", "none"])
+def test_a_drone_that_stops_after_the_agent_waits_for_it_until_the_agent_has_let_its_turn_pass(signal):
+    # at an uncontrolled intersection too (busy city, seed 1: the agent stood 317 s at the corner
+    # i-5-0 while a stream of drones turned through it)
+    alone = _stop_city([_southbound(60.0)], agent_offset=5.0, signal=signal)     # the agent far from i-1-0
+    assert _time_entering(alone, 0, 30.0) < PATIENCE                # it (stops, then) crosses
+    w = _stop_city([_southbound(60.0)], signal=signal)
     _stand_at_line(w)                                            # the agent stands there from t = 0
     w.step(int((PATIENCE - 0.5) / w.dt))
     assert w.traffic.v[0] < 0.3 and not w.traffic.granted[0] and not _entered_box(w, 0)
@@ -328,3 +331,132 @@ def test_the_agent_keeps_its_lane_while_it_keeps_pace_behind_a_slower_car(drivin
         if kicked is not None and offset is not None:
             worst = max(worst, abs(offset))
     assert kicked is not None and worst < 0.3 and _crashes(w) == 0
+
+
+def _stranded(tow=None, drone=False):
+    # a 3x3 city with nothing else in it (but one drone, if asked: on pine-street, far away); the
+    # agent's car standing in the middle of block (0, 0), 40 m north of oak-street's centre line,
+    # off the road
+    over = {"city.h_streets": 3, "city.v_streets": 3, "traffic.cars": 0, "pedestrians.count": 0}
+    if tow is not None:
+        over["agent.tow"] = tow
+    if drone:
+        over["traffic.place"] = [{"street": "pine-street", "block": 2, "direction": "east", "lane": 1, "offset": 20.0}]
+    w = sim.load_scenario("default", overrides=over)
+    w.agent.place(60.0, 40.0, 0.0, 0.0)
+    w.advance()
+    assert w.ctx.kind == "off"
+    return w
+
+
+def test_a_car_stranded_off_the_road_is_towed_to_the_nearest_lane_after_agent_tow_seconds():
+    w = _stranded()
+    w.step(299)                              # 30 s off the road at the 301st tick, not before
+    assert w.ctx.kind == "off" and w.metrics()["tows"] == 0
+    w.advance()
+    # nearest lane to (60, 40): oak-street-1 westbound lane 1, whose centre is 1.5 lane widths
+    # (1.5 x 3.5 m) north of the centre line; heading west (180 deg counter-clockwise from east)
+    assert w.ctx.kind == "seg" and w.city.seg_names[w.ctx.where] == "oak-street-1" and w.ctx.lane == 1
+    assert (w.agent.cx, w.agent.cy, round(math.degrees(w.agent.theta))) == (60.0, 5.25, 180)
+    assert w.agent.v == 0.0 and w.metrics()["tows"] == 1
+    assert [e["kind"] for e in w.events()] == ["tow"] and "oak-street-1, lane 1 heading west" in w.events()[0]["text"]
+
+
+def test_the_tow_skips_a_spot_a_drone_is_on():
+    w = _stranded(drone=True)
+    w.step(299)
+    tr, city = w.traffic, w.city
+    # the drone moved (by hand) onto the spot the tow would take: westbound lane 1 at x = 60,
+    # 53 m down a lane that starts at x = 113 (the box's half width, 7 m, short of the avenue)
+    tr.path[0], tr.s[0], tr.v[0] = city.lane_id[city.seg_index["oak-street-1"], 2, 1], 53.0, 0.0
+    tr.update_pose()
+    w.advance()
+    # the next nearest: westbound lane 2, half a lane width north of the centre line
+    assert w.ctx.lane == 2 and (w.agent.cx, w.agent.cy) == (60.0, 1.75)
+
+
+def test_agent_tow_0_leaves_the_car_where_it_is():
+    w = _stranded(tow=0)
+    w.step(int(120.0 / w.dt))
+    assert w.ctx.kind == "off" and w.metrics()["tows"] == 0
+
+
+def test_the_agent_drives_on_after_being_towed(driving):
+    w = _stranded()
+    d = Drive(driving, w, record_world=False)
+    for _ in range(301 + int(60.0 / w.dt)):
+        d.cycle()
+    assert w.metrics()["tows"] == 1 and w.ctx.kind != "off"
+    assert w.metrics()["distance"] > 100.0 and _crashes(w) == 0
+
+
+# ---------------------------------------------------------------------------------------------
+# Busy city, seed 1, cycle ~10,000: at the uncontrolled corner i-5-0 a stream of eastbound cars
+# turning left kept the box busy (each following the one in it), so the southbound queue waited
+# 370 s at its line and grew back into the box of i-5-1 behind it, where the agent then stood.
+# The rules (docs/sim.md, "Right of way and standoffs"): once a drone that has stopped at its line
+# is refused, no drone is granted there after it that tick; a drone is granted only when its out
+# lane has room for it.
+
+def _uncontrolled_stream(waiter_offset):
+    """A 3x3 city without controls: eight eastbound drones on elm-street-1, 10 m apart at 8 m/s,
+    going straight through i-1-1, and one southbound on 2nd-avenue-2 (the last drone) starting
+    waiter_offset m down its lane; the agent standing far away, on oak-street-1."""
+    stream = [{"street": "elm-street", "block": 1, "direction": "east", "lane": 1, "offset": 85.0 - 10.0 * k,
+               "speed": 8.0, "set_speed": 8.0, "turns": "straight", "lane_changes": False} for k in range(8)]
+    waiter = {"street": "2nd-avenue", "block": 2, "direction": "south", "lane": 1, "offset": waiter_offset,
+              "turns": "straight", "lane_changes": False}
+    return sim.load_scenario("default", overrides={
+        "city.h_streets": 3, "city.v_streets": 3, "city.signal": "none", "traffic.cars": 0,
+        "pedestrians.count": 0, "agent.street": "oak-street", "agent.block": 1, "agent.offset": 5.0,
+        "traffic.place": stream + [waiter]})
+
+
+def test_a_steady_stream_through_an_uncontrolled_box_does_not_starve_a_car_stopped_at_another_line():
+    w = _uncontrolled_stream(60.0)
+    order = []
+    for _ in range(int(60.0 / w.dt)):
+        w.advance()
+        order += [i for i in range(9) if i not in order and _entered_box(w, i)]
+    assert sorted(order) == list(range(9)) and _crashes(w) == 0
+    # it arrives while the stream flows (the first four cars are through or in the box when it has
+    # stopped) and goes after the car in the box, before the rest of the stream -- under the old
+    # rule it went last, after all eight
+    assert 2 <= order.index(8) <= 5
+
+
+def test_a_drone_waits_at_its_line_while_its_out_lane_is_full_to_the_box():
+    # elm-street-2 eastbound lane 1: the agent's car standing at 12 m, a drone stopped behind it at
+    # 5 m (its rear 2.75 m from the lane's start: no room for a car); a drone on elm-street-1 heading
+    # straight on through i-1-1 into that lane
+    w = sim.load_scenario("default", overrides={
+        "city.h_streets": 3, "city.v_streets": 3, "city.signal": "none", "traffic.cars": 0,
+        "pedestrians.count": 0, "agent.street": "elm-street", "agent.block": 2, "agent.offset": 12.0,
+        "traffic.place": [{"street": "elm-street", "block": 2, "direction": "east", "lane": 1, "offset": 5.0,
+                           "turns": "straight", "lane_changes": False},
+                          {"street": "elm-street", "block": 1, "direction": "east", "lane": 1, "offset": 60.0,
+                           "turns": "straight", "lane_changes": False}]})
+    tr = w.traffic
+    w.step(int(15.0 / w.dt))                          # not yet PATIENCE s: the agent is traffic
+    assert not tr.granted[1] and not _entered_box(w, 1) and tr.v[1] < 0.3
+    assert w.city.stop_s - tr.s[1] - 2.25 < 4.0       # at its line, not in the box
+    w.agent.place(w.agent.cx + 60.0, w.agent.cy, w.agent.theta, 10.0)   # the agent moves on
+    assert _time_entering(w, 1, 15.0) is not None and _crashes(w) == 0
+
+
+def test_a_granted_drone_stuck_behind_one_that_is_not_loses_its_grant_and_does_not_hold_the_box():
+    # busy city, seed 2, cycle ~10,500: a violator granted 28 m before the all-way stop i-4-0, a
+    # car changed lanes in front of it; counted as in the box while it waited behind that car, it
+    # kept every other way waiting, and they (having stopped first) kept its leader waiting
+    w = _stop_city([{"street": "elm-street", "block": 2, "direction": "west", "lane": 1, "offset": 98.0,
+                     "turns": "straight", "lane_changes": False},                          # 0: at i-1-1's east line
+                    {"street": "2nd-avenue", "block": 2, "direction": "south", "lane": 1, "offset": 98.0,
+                     "turns": "straight", "lane_changes": False},                          # 1: at its north line
+                    {"street": "2nd-avenue", "block": 2, "direction": "south", "lane": 1, "offset": 88.0,
+                     "turns": "straight", "lane_changes": False}], agent_offset=5.0)     # 2: behind 1
+    w.step(5)
+    assert w.traffic.stopped_ok[:2].all()
+    w.traffic.granted[2] = True                       # as if granted before 1 got in front of it
+    w.advance()
+    assert not w.traffic.granted[2]
+    assert _time_entering(w, 0, 10.0) is not None and _crashes(w) == 0

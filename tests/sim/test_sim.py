@@ -388,7 +388,9 @@ def test_trajectory_pinned_to_the_tuned_simulator():
     # agent setting off within 3 m of a stop sign's line started to count as in the box; and again
     # when drones at all-way stops started to take turns first come, first served -- with the one
     # line that orders them by the time of their stop switched off, the previous hash 9d3133f8...
-    # still comes out)
+    # still comes out; and again when a drone refused after its stop started to hold its turn, drones
+    # started to wait for room on their out lane, and the agent took its turn at uncontrolled
+    # intersections too -- with those three switched off, abebdb64... still comes out)
     w = sim.load_scenario("default", overrides={
         "city.h_streets": 3, "city.v_streets": 3, "traffic.cars": 60, "pedestrians.count": 80,
         "traffic.illegal": 0.3, "pedestrians.jaywalk": 0.9, "city.lanes": 3, "seed": 5})
@@ -396,7 +398,7 @@ def test_trajectory_pinned_to_the_tuned_simulator():
         w.execute("*gas", (15,) if t % 200 < 120 else (0,))
         w.advance()
         w.percepts()
-    assert w.traffic.stats == {"approaches": 85, "violating_approaches": 20, "red_runs": 9, "stop_rolls": 7,
+    assert w.traffic.stats == {"approaches": 78, "violating_approaches": 20, "red_runs": 6, "stop_rolls": 6,
                                "illegal_turns": 18}
-    assert w.peds.stats == {"jaywalk_decisions": 99, "jaywalks": 90, "crossings": 26}
-    assert w.state_hash() == "abebdb64f96dfb7cdf047e1b78e9923ebbcdaebb85be8009a8288a6ed7515d9d"
+    assert w.peds.stats == {"jaywalk_decisions": 96, "jaywalks": 87, "crossings": 27}
+    assert w.state_hash() == "1e7a70dff90bfb0b7385d3458bdbac2e264cd17d2300cecd2c0de10180132418"
