@@ -30,7 +30,9 @@ Contract (docs/learning.md):
 
 - :func:`canonical` is a clause with its variables renamed by first appearance: two clauses are
   duplicates when their canonical forms are equal (:class:`Learner` adds no duplicate of a known
-  clause, learned or the program's).
+  clause, learned or the program's), and :func:`subsumes` says when a known clause does all a new
+  one would (the same but for subgoals that held when it was learned, moved to ``:start``): such
+  a clause is not added either.
 - :class:`Learner` ``(program)`` keeps what an agent learned: ``learn(records, cycle, objects,
   add)`` composes the records' clauses and calls ``add(clause) -> index`` for each new one,
   returning the :class:`Learned` entries and the trace events; ``failed(indexes, cycle, reason)``
@@ -295,6 +297,30 @@ def canonical(clause: SkillClause) -> SkillClause:
                        subskills=tuple(cond(s) for s in clause.subskills), primitive=clause.is_primitive)
 
 
+def subsumes(general: SkillClause, special: SkillClause) -> bool:
+    """Whether canonical clause ``general`` does what canonical ``special`` does wherever it
+    applies: the same head, percepts and tests, no actions, ``special``'s subgoals those of
+    ``general`` in order with some left out, and those left out, with all of ``general``'s start
+    conditions, among ``special``'s start conditions (a subgoal that held is skipped)."""
+    if (general.head != special.head or general.percepts != special.percepts or general.tests != special.tests
+            or general.actions or special.actions or general.requires != special.requires
+            or len(special.subgoals) >= len(general.subgoals)):
+        return False
+    start = set(special.start)
+    if not set(general.start) <= start:
+        return False
+    rest = iter(general.subgoals)
+    for sub in special.subgoals:
+        for g in rest:
+            if g == sub:
+                break
+            if g not in start:
+                return False
+        else:
+            return False
+    return all(g in start for g in rest)
+
+
 def is_self_delegating(clause: SkillClause) -> bool:
     """A clause whose subgoals end with its own head: once the rest hold, another clause achieves it."""
     return not clause.is_operator and bool(clause.subgoals) and _same(clause.subgoals[-1], clause.head)
@@ -371,7 +397,7 @@ class Learner:
 
     def _add(self, clause, method, record, cycle, root, add, new, events) -> None:
         key = canonical(clause)
-        if key in self._known:
+        if key in self._known or any(subsumes(known, key) for known in self._known):
             events.append({"event": "duplicate", "goal": record["goal"], "method": method})
             return
         self._known.add(key)
@@ -408,4 +434,5 @@ class Learner:
         return [e for e in self.learned if not e.dropped]
 
 
-__all__ = ["Learner", "Learned", "compose", "canonical", "operator_clause", "is_self_delegating", "MAX_FAILURES"]
+__all__ = ["Learner", "Learned", "compose", "canonical", "subsumes", "operator_clause", "is_self_delegating",
+           "MAX_FAILURES"]

@@ -9,7 +9,7 @@ the traces (each solver step's events), as said at each test.
 from pathlib import Path
 
 import icarus
-from icarus.runtime.learning import MAX_FAILURES, Learner, canonical, compose
+from icarus.runtime.learning import MAX_FAILURES, Learner, canonical, compose, subsumes
 from icarus.runtime.query import parse_literal
 from icarus.worlds import open_world
 from icarus.worlds.blocks import SimpleBlocks
@@ -158,8 +158,7 @@ def test_an_operator_program_learns_teleoreactive_clauses():
     assert all(e.clause.dialect == "teleoreactive" for e in learned)
     assert [(e.method, str(e.clause.head)) for e in learned] == [
         ("operator", "(not (on-peg ?disk ?from))"), ("concept", "(not (smaller-on ?disk ?smaller ?peg))"),
-        ("skill", "(not (on-peg ?disk ?from))"), ("operator", "(on-peg ?disk ?to)"), ("skill", "(on-peg ?disk ?to)"),
-        ("skill", "(on-peg ?disk ?to)")]
+        ("skill", "(not (on-peg ?disk ?from))"), ("operator", "(on-peg ?disk ?to)"), ("skill", "(on-peg ?disk ?to)")]
     move = learned[0].clause
     assert move.is_primitive and str(move.actions[0]) == "(*move ?disk ?from ?to)"
     # recursive: to take a disk off a peg, first get the smaller disks off the peg it goes to --
@@ -168,6 +167,35 @@ def test_an_operator_program_learns_teleoreactive_clauses():
     off = learned[2].clause
     assert [str(c) for c in off.subgoals] == ["(not (smaller-on ?disk ?_any ?to))", "(not (on-peg ?disk ?from))"]
     assert [str(c) for c in learned[1].clause.subgoals] == ["(not (on-peg ?smaller ?peg))"]
+
+
+def test_a_clause_a_known_one_subsumes_is_not_added():
+    # 3-disk Hanoi: at cycle 21 (on-peg disk3 pegc) teaches "(on-peg ?disk ?to) :start ((on-peg
+    # ?disk ?from)) :subgoals ((not (smaller-on ?disk ?_any ?from)) (not (smaller-on ?disk ?_any
+    # ?to)) (on-peg ?disk ?to))"; at cycle 24 (on-peg disk2 pegc), moved from pegb when nothing
+    # smaller was on pegc, would teach the same clause with that second subgoal in :start
+    # instead (it held): the first does all it would (a subgoal that holds is skipped), so it is
+    # a duplicate (the learning events of the run's trace, read by hand).
+    world = open_world("tower-of-hanoi:disks=3")
+    goals = [parse_literal(f"(on-peg disk{i} pegc)") for i in range(3, 0, -1)]
+    agent = icarus.Agent(icarus.load(PROGRAMS / "hanoi-ops.icr"), world, learn=True, problems=[goals])
+    records = agent.run(max_cycles=1000, until=lambda a: not a.solver.active)
+    assert [(c, e["event"], e["method"]) for c, e in events(records) if e["goal"] == "(on-peg disk2 pegc)"] == [
+        (24, "duplicate", "operator"), (24, "duplicate", "skill")]
+    head = "((on-peg ?d ?t) :percepts ((disk ?d) (peg ?t) (peg ?f))"
+    a, b, c = "(not (smaller-on ?d ?_any ?f))", "(not (smaller-on ?d ?_any ?t))", "(on-peg ?d ?t)"
+
+    def clause(start, subgoals):
+        text = f"(create-skills {head} :start ({' '.join(start)}) :subgoals ({' '.join(subgoals)})))"
+        return canonical(icarus.loads(program_text + text).skills[-1])
+    program_text = (PROGRAMS / "hanoi-ops.icr").read_text()
+    general = clause(["(on-peg ?d ?f)"], [a, b, c])
+    assert subsumes(general, clause(["(on-peg ?d ?f)", b], [a, c]))
+    assert subsumes(general, clause(["(on-peg ?d ?f)", a, b], [c]))
+    assert not subsumes(general, clause(["(on-peg ?d ?f)"], [a, c]))  # b left out but not known to hold
+    assert not subsumes(general, clause(["(on-peg ?d ?f)", a], [c, b]))  # another order
+    assert not subsumes(clause(["(on-peg ?d ?f)", b], [a, c]), general)  # the other way round
+    assert not subsumes(general, general)  # equal clauses are duplicates by canonical form
 
 
 def test_the_hanoi_clauses_on_five_disks():
