@@ -17,7 +17,7 @@ from typing import Any
 from .grid import RunSpec
 
 METRICS = ("collisions-caused", "collisions-involved", "pedestrians-hit", "red-lights-run", "stop-signs-run",
-           "distance", "average-speed")
+           "tows", "distance", "average-speed")
 WORLD_METRICS = ("goals-hold", "cycles-run", "actions", "refused", "solved", "nodes", "failures", "backtracks")
 """A classic world's run, which is the run ``icarus run PROGRAM --world SPEC --seed SEED`` makes
 (the same problem solving, the same stopping rule: icarus/solving.py): whether the world's goals
