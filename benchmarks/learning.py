@@ -23,6 +23,9 @@ clauses'):
   (benchmarks/solving.py's generator);
 - tower-of-hanoi: tests/solver/programs/hanoi-ops.icr; N disks (2 growing to 7) on pega, the goal
   the K smallest (K growing to N, at most 6) on pegc, then on pegb;
+- hanoi-third: the same problems with tests/solver/programs/hanoi-third.icr, whose move names the
+  third peg (every smaller disk must be on it), so the learned clauses can say where the smaller
+  disks go (docs/learning.md);
 - gripper: programs/classic/operators/gripper.icr; the world's generator, rooms 2 growing to 5,
   balls 2 growing to 6, seeds 0..;
 - depots: programs/classic/operators/depots.icr when it exists; the world's generator, crates
@@ -85,6 +88,7 @@ def depots(count: int):
 
 
 DOMAINS = {"blocksworld": (TESTS / "blocks-tr.icr", blocks), "tower-of-hanoi": (TESTS / "hanoi-ops.icr", hanoi),
+           "hanoi-third": (TESTS / "hanoi-third.icr", hanoi),
            "gripper": (CLASSIC / "gripper.icr", gripper), "depots": (CLASSIC / "depots.icr", depots)}
 
 

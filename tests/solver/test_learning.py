@@ -140,13 +140,13 @@ def test_the_sussman_clauses_solve_eight_blocks_with_fewer_nodes():
     assert world.towers == [["g", "d", "e", "a", "b", "f", "c", "h"]]
 
 
-def hanoi(disks, learned=(), learn=True):
+def hanoi(disks, learned=(), learn=True, program="hanoi-ops.icr", records=False):
     world = open_world(f"tower-of-hanoi:disks={disks}")
     goals = [parse_literal(f"(on-peg disk{i} pegc)") for i in range(disks, 0, -1)]
-    agent = icarus.Agent(icarus.load(PROGRAMS / "hanoi-ops.icr"), world, solve=True, learn=learn, learned=learned,
+    agent = icarus.Agent(icarus.load(PROGRAMS / program), world, solve=True, learn=learn, learned=learned,
                          problems=[goals])
-    agent.run(max_cycles=1000, until=lambda a: not a.solver.active)
-    return world, agent
+    run = agent.run(max_cycles=1000, until=lambda a: not a.solver.active)
+    return (world, agent, run) if records else (world, agent)
 
 
 def test_an_operator_program_learns_teleoreactive_clauses():
@@ -210,6 +210,66 @@ def test_the_hanoi_clauses_on_five_disks():
     world, agent = hanoi(5, learned=[e.clause for e in small.learner.learned])
     assert world.satisfied() and (agent.solver.results[0].nodes, agent.solver.results[0].cycles) == (138, 171)
     assert sum(1 for e in agent.learner.learned if e.dropped) == 4
+
+
+def choices(records):
+    """The solver's nodes counted from the trace: each step that chose (its record has a chosen
+    option) and each re-posed subproblem ("conditions undone; subproblem")."""
+    return sum(("chosen" in (r.solver.get("choice") or {}))
+               + sum("conditions undone; subproblem" in e for e in r.solver["events"]) for r in records if r.solver)
+
+
+THIRD_PEG = """
+(create-skills
+  ((on-peg ?disk ?to) :percepts ((disk ?disk) (peg ?from) (peg ?to) (peg ?other))
+   :start ((on-peg ?disk ?from) (third ?from ?to ?other) (not (smaller-off ?disk ?other)))
+   :actions ((*move ?disk ?from ?to)) :effects ((not (on-peg ?disk ?from))))
+  ((not (smaller-off ?disk ?peg)) :percepts ((disk ?disk) (peg ?peg) (disk ?smaller))
+   :start ((smaller-than ?smaller ?disk) (not (on-peg ?smaller ?peg))) :subgoals ((on-peg ?smaller ?peg)))
+  ((on-peg ?disk ?to) :percepts ((disk ?disk) (peg ?to) (peg ?from) (peg ?other))
+   :start ((on-peg ?disk ?from) (third ?from ?to ?other)) :subgoals ((not (smaller-off ?disk ?other)) (on-peg ?disk ?to))))
+"""
+
+
+def test_hanoi_with_the_third_peg_named_learns_to_move_a_tower():
+    # hanoi-third.icr: a disk moves from ?from to ?to when every smaller disk is on the third peg
+    # (the operator's conditions name it). On 3 disks the solver's records (cycles 4 and 8) teach:
+    # move's form for (on-peg disk1 pegb); by concept chaining, to get every disk smaller than
+    # disk3 onto pegb, put each smaller one there; by skill chaining, to put disk2 on pegb, first
+    # get every smaller disk onto the third peg, then put it there. Recursive: a tower moves.
+    world, agent = hanoi(3, program="hanoi-third.icr")
+    assert world.satisfied() and (agent.solver.results[0].nodes, agent.solver.results[0].cycles) == (7, 14)
+    expected = icarus.loads((PROGRAMS / "hanoi-third.icr").read_text() + THIRD_PEG).skills[1:]
+    assert [canonical(e.clause) for e in agent.learner.learned] == [canonical(c) for c in expected]
+    assert [(e.cycle, e.goal, e.method) for e in agent.learner.learned] == [
+        (4, "(on-peg disk1 pegb)", "operator"), (4, "(not (smaller-off disk3 pegb))", "concept"),
+        (8, "(on-peg disk2 pegb)", "skill")]
+
+
+def test_the_third_peg_clauses_learned_on_three_disks_solve_four_and_five_with_fewer_nodes():
+    # From scratch: 3 disks 13 nodes, 4 disks 40, 5 disks 121. With the three clauses learned on
+    # 3 disks: 3 disks again 0 nodes (9 cycles: skill memory moves the tower, 8 moves);
+    # 4 disks 3 nodes (27 cycles): skill memory starts with the tower (on-peg disk4 pegc) needs,
+    # taking the smaller disks in name order, so it moves disk1 onto pegb and back until a belief
+    # state comes back (cycle 6, one failure); the solver then chooses move disk4 pega pegc
+    # (cycle 6), the concept clause for (not (smaller-off disk4 pegb)) (7) and moving disk1 to pegb
+    # (8) -- 3 nodes -- and skill memory does the rest, the tower of three from pegb to pegc at
+    # cycles 19-26. 5 disks: 97 nodes; its executions through skill memory go round the same
+    # circles and fail at cycles 6 and 20, and the three clauses, used by both, are dropped at the
+    # second. The node counts are also counted from
+    # each run's trace (choices()), as the solver's own counter must agree with.
+    _, small = hanoi(3, program="hanoi-third.icr")
+    learned = [e.clause for e in small.learner.learned]
+    found = {}
+    for disks in (3, 4, 5):
+        _, scratch, scratch_records = hanoi(disks, learn=False, program="hanoi-third.icr", records=True)
+        world, agent, records = hanoi(disks, learned=learned, program="hanoi-third.icr", records=True)
+        assert scratch.solver.results[0].solved and world.satisfied()
+        assert choices(scratch_records) == scratch.solver.results[0].nodes
+        assert choices(records) == agent.solver.results[0].nodes
+        found[disks] = (scratch.solver.results[0].nodes, agent.solver.results[0].nodes, agent.solver.results[0].cycles,
+                        sum(1 for e in agent.learner.learned if e.dropped))
+    assert found == {3: (13, 0, 9, 0), 4: (40, 3, 27, 0), 5: (121, 97, 133, 3)}
 
 
 def test_a_learned_clause_that_fails_is_reported_and_dropped_at_its_second_failure():
