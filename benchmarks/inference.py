@@ -12,7 +12,9 @@ Run: ``python benchmarks/inference.py`` (``--quick`` for fewer repetitions; ``pi
    (5 seeds): the worst and best of each seed's fastest run, and their spread;
 3. the driving agent's cycle in the default city split into perception, inference, goals,
    skills and recording (``Agent.phase_seconds``), and the agent's own time per cycle as
-   ``icarus run`` counts it, alternately with another checkout's (``--baseline DIR``).
+   ``icarus run`` counts it at 400 and at 1000 cycles, alternately with another checkout's
+   (``--baseline DIR``, each checkout on its own programs/driving.icr): medians, the ratio and
+   the rounds' own ratios, and the same split of both. ``--agent-only`` prints only that.
 
 Times are CPU time of the process (``time.process_time``), so that other work on a shared
 machine does not count; CLIPS runs in the same process.
@@ -23,6 +25,7 @@ The workloads' concepts are written in ICARUS syntax below or in benchmarks/prog
 from __future__ import annotations
 
 import argparse
+import os
 import random
 import statistics
 import sys
@@ -362,7 +365,16 @@ def main() -> None:
     parser.add_argument("--baseline", type=Path, metavar="CHECKOUT",
                         help="another checkout (e.g. git worktree add /tmp/base 22a2b5c) whose driving agent "
                              "is timed alternately with this one")
+    parser.add_argument("--agent-only", action="store_true",
+                        help="only the driving agent's own time (against --baseline), at 400 and 1000 cycles")
+    parser.add_argument("--rounds", type=int, metavar="N", help="alternating rounds of the agent's time (default 5)")
     args = parser.parse_args()
+    here = Path(__file__).resolve().parents[1]
+    rounds = args.rounds or (3 if args.quick else 5)
+    if args.agent_only:
+        for cycles in ((100,) if args.quick else (400, 1000)):
+            agent_table(here, args.baseline, cycles, rounds)
+        return
     runs = 5 if args.quick else 21
     rows = []
     blocks = Inference(icarus.loads(BLOCKS))
@@ -416,25 +428,33 @@ def main() -> None:
     print("|--------------|----------|")
     for name, us in phases.items():
         print(f"| {name:<12} | {us:8.1f} |")
-    rounds = 3 if args.quick else 5
-    here = Path(__file__).resolve().parents[1]
+    for cycles in ((100,) if args.quick else (400, 1000)):
+        agent_table(here, args.baseline, cycles, rounds)
+
+
+def agent_table(here: Path, baseline: Path | None, cycles: int, rounds: int) -> None:
+    """The agent's own time per cycle in the default city, this checkout and ``baseline`` run
+    alternately (``rounds`` each, medians), with the split and, per round, the ratio."""
     ours, theirs = [], []
     for _ in range(rounds):  # alternating, so that machine noise hits both alike
         ours.append(agent_us(here, cycles))
-        if args.baseline:
-            theirs.append(agent_us(args.baseline, cycles))
+        if baseline:
+            theirs.append(agent_us(baseline, cycles))
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"\nthe agent's own time per cycle as `icarus run` counts it (CPU us, {cycles} cycles, median of {rounds} "
-          "alternating runs; the simulator's time beside it)\n")
+          f"alternating runs; the simulator's time beside it; load average {load:.1f} after them)\n")
     print("| checkout                       | agent us | sim us |")
     print("|--------------------------------|----------|--------|")
-    rows = [("this one", ours)] + ([(str(args.baseline), theirs)] if args.baseline else [])
+    rows = [("this one", ours)] + ([(str(baseline), theirs)] if baseline else [])
     for name, values in rows:
         print(f"| {name[-30:]:<30} | {statistics.median(v[0] for v in values):8.0f} "
               f"| {statistics.median(v[1] for v in values):6.0f} |")
-    if args.baseline:
+    if baseline:
         ratio = statistics.median(v[0] for v in theirs) / statistics.median(v[0] for v in ours)
-        print(f"\nbaseline agent time / this agent time: {ratio:.2f}")
-        print("\nthe same split of both (CPU us per cycle, medians; the same calls timed in both)\n")
+        each = [t[0] / o[0] for t, o in zip(theirs, ours)]
+        print(f"\n{cycles} cycles: baseline agent time / this agent time: {ratio:.2f} (the rounds' own ratios "
+              f"{min(each):.2f} to {max(each):.2f})")
+        print(f"\nthe same split of both ({cycles} cycles, CPU us per cycle, medians; the same calls timed in both)\n")
         print("| part         | baseline | this one | ratio |")
         print("|--------------|----------|----------|-------|")
         for k, name in enumerate(("agent", None, *SPLIT)):
@@ -442,7 +462,6 @@ def main() -> None:
                 continue
             b, o = statistics.median(v[k] for v in theirs), statistics.median(v[k] for v in ours)
             print(f"| {name:<12} | {b:8.0f} | {o:8.0f} | {b / o if o else float('inf'):5.2f} |")
-
 
 if __name__ == "__main__":
     main()

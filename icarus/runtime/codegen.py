@@ -4,8 +4,9 @@ written out as nested loops, with the common tests as inline Python expressions.
 Contract: :func:`generate_entry` takes a plan, the ``ops`` of one build (the planner's order and
 keys, :func:`~icarus.runtime.planner.order_ops`) and the per-step parts ``plan.py`` works out for
 its closures, and returns ``entry(env)``: it enumerates exactly the solutions the closure chain
-of the same build enumerates, in the same order, writes the same slots, the same axes and the
-same meter figures, and calls the plan's finish step once per solution. Where a step or a test is
+of the same build enumerates, in the same order, writes the same slots (bindings live in locals
+and reach the slot list just before something reads it: a closure or the finish step), the same
+axes and the same meter figures, and calls the plan's finish step once per solution. Where a step or a test is
 outside what is generated here, the generated function calls the step's own closure (a key
 builder, a test compiled by :func:`~icarus.runtime.functions.compile_expr`, a graded degree), so
 every program runs, and runs the same; probes (explanations) keep the closure chain.
@@ -109,9 +110,10 @@ class Expression:
         self.numbers: dict[str, None] = {}
         self.present: dict[str, str] = {}
 
-    def guard(self) -> str | None:
-        """A condition true when some leaf would make the expression fail (None: none can)."""
-        parts = [f"_type({n}) not in _NUMS" for n in self.numbers]
+    def guard(self, known: set[str] = frozenset()) -> str | None:
+        """A condition true when some leaf would make the expression fail (None: none can);
+        ``known`` are locals an earlier test has already found to be numbers."""
+        parts = [f"_type({n}) not in _NUMS" for n in self.numbers if n not in known]
         parts += [f"{n} is {what}" for n, what in self.present.items() if n not in self.numbers]
         return " or ".join(parts) or None
 
@@ -240,6 +242,15 @@ def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool
     src.line(2, f"meter = {ctx}.meter")
     depth = 2
     loops = 0
+    pending: list[int] = []  # slots bound in locals whose list entry is not written yet
+    numeric: set[str] = set()  # locals (bound once each) that a passed test found to be numbers
+
+    def flush() -> None:
+        """Write the pending slots into ``env`` before something reads it (a closure, the finish
+        step): bindings cost a local store each, the list is written once per call that needs it."""
+        for s in pending:
+            src.line(depth, f"env[{s}] = v{s}")
+        pending.clear()
 
     def fail() -> str:
         return "continue" if loops else "return"
@@ -264,6 +275,7 @@ def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool
         if inline is not None:
             src.line(depth, f"{name} = {inline}")
             return
+        flush()
         src.line(depth, "try:")
         src.line(depth + 1, f"{name} = {src.const(key_fn)}(env)")
         src.line(depth, "except _EvalFailure:")
@@ -272,7 +284,8 @@ def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool
         src.line(depth + 1, fail())
 
     def write(slot: int, value: str) -> None:
-        src.line(depth, f"v{slot} = env[{slot}] = {value}")
+        src.line(depth, f"v{slot} = {value}")
+        pending.append(slot)
 
     for i, op in enumerate(ops):
         kind = op.kind
@@ -289,6 +302,7 @@ def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool
             else:
                 inline = None if part.inexact else plain_key(part.parts)
                 if inline is None:
+                    flush()
                     src.line(depth, f"{cands} = {src.const(part.candidates_for)}(env)")
                 else:
                     src.line(depth, f"{cands} = {ctx}.percepts.lookup({ptype}, {src.const(part.key_attrs)}, {inline})")
@@ -322,11 +336,10 @@ def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool
                 depth -= 1
                 src.line(depth, "except _KeyError:")
                 src.line(depth + 1, "continue")
-                for _a, s in part.binds:
-                    src.line(depth, f"env[{s}] = v{s}")
+                pending.extend(s for _a, s in part.binds)
             if part.name_bind is not None:
                 write(part.name_bind, f"{p}.name")
-            src.line(depth, f"env[{part.pslot}] = {p}")
+            pending.append(part.pslot)
         elif kind in ("relation", "delta"):
             rels = f"{ctx}.{'delta' if part.delta else 'relations'}.get({src.const(part.pred)}, {empty})"
             axes = src.const(plan.axes)
@@ -375,9 +388,11 @@ def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool
                 src.line(depth, f"if {ctx}.relations.get({src.const(part.pred)}, {empty}).facts.get({key}) is not None:")
                 src.line(depth + 1, fail())
             elif part.axis is None:
+                flush()
                 src.line(depth, f"if {src.const(part.matches)}(env):")
                 src.line(depth + 1, fail())
             else:
+                flush()
                 src.line(depth, f"m{i} = {src.const(part.matches)}(env)")
                 src.line(depth, f"d{i} = 1.0 - (_max(m{i}) if m{i} else 0.0)")
                 src.line(depth, f"if d{i} <= 0.0:")
@@ -385,6 +400,7 @@ def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool
                 src.line(depth, f"{src.const(plan.axes)}[{part.axis}] = d{i}")
         elif kind == "graded":
             degree_of = _graded_degree(op.node, plan.body.pivot, plan.body.tolerance, slots, cache)
+            flush()
             src.line(depth, "try:")
             src.line(depth + 1, f"d{i} = {src.const(degree_of)}(env)")
             src.line(depth, "except _EvalFailure:")
@@ -397,43 +413,38 @@ def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool
             code = expr.value(op.node, False)
             if code is None:
                 fn = compile_expr(op.node, slots, {k: v for k, v in cache.items() if k != key})
+                flush()
                 src.line(depth, "try:")
                 src.line(depth + 1, f"e{i} = {src.const(fn)}(env)")
                 src.line(depth, "except _EvalFailure:")
                 src.line(depth + 1, f"e{i} = _FAILED")
             else:
-                guard = expr.guard()
-                inner = depth
-                if guard is not None:
-                    src.line(depth, f"if {guard}:")
-                    src.line(depth + 1, f"e{i} = _FAILED")
-                    src.line(depth, "else:")
-                    inner = depth + 1
-                src.line(inner, "try:")
-                src.line(inner + 1, f"e{i} = {code}")
-                src.line(inner, "except _FAILS:")
-                src.line(inner + 1, f"e{i} = _FAILED")
+                guard = expr.guard(numeric)  # evaluated first: a leaf that would fail gives _FAILED at once
+                src.line(depth, "try:")
+                src.line(depth + 1, f"e{i} = _FAILED if {guard} else {code}" if guard else f"e{i} = {code}")
+                src.line(depth, "except _FAILS:")
+                src.line(depth + 1, f"e{i} = _FAILED")
             write(slot, f"e{i}")
         else:  # a crisp test
             expr = Expression(src, slots, cache)
             code = expr.boolean(op.node)
             if code is None:
                 fn = compile_expr(op.node, slots, cache)
+                flush()
                 src.line(depth, "try:")
                 src.line(depth + 1, f"if {src.const(fn)}(env) is None:")
                 src.line(depth + 2, fail())
                 src.line(depth, "except _EvalFailure:")
                 src.line(depth + 1, fail())
             else:
-                guard = expr.guard()
-                if guard is not None:
-                    src.line(depth, f"if {guard}:")
-                    src.line(depth + 1, fail())
+                guard = expr.guard(numeric)  # first: a leaf that would fail fails the test before it is computed
+                numeric.update(expr.numbers)  # deeper steps run only where these are numbers
                 src.line(depth, "try:")
-                src.line(depth + 1, f"if not {code}:")
+                src.line(depth + 1, f"if {guard} or not {code}:" if guard else f"if not {code}:")
                 src.line(depth + 2, fail())
                 src.line(depth, "except _FAILS:")
                 src.line(depth + 1, fail())
+    flush()
     src.line(depth, f"{src.const(plan.tail)}(env)")
     if source_only:
         return src

@@ -12,6 +12,7 @@ survives retraction and is reused when the instance is nominated again.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 from ..lang.ir import GoalDef, Literal, Negation, Program, Var
@@ -45,8 +46,9 @@ class Goal:
     def key(self) -> tuple:
         return (self.negated, self.literal)
 
-    @property
+    @cached_property
     def text(self) -> str:
+        """The goal as printed, e.g. ``(at me i-1-1)`` (worked out once: a goal's literal never changes)."""
         return format_literal(self.literal, self.negated)
 
     def as_dict(self) -> dict:

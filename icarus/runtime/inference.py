@@ -150,6 +150,12 @@ class Inference:
         self._columns = PerceptColumns(columns, raw)
         self._component_reads = [frozenset().union(*(memo.reads for *_, memo in fulls)) if not recursive else None
                                  for (recursive, _plans), fulls in zip(self.components, self._fulls)]
+        # One entry per component, in order: (recursive, plans, fulls, preds, reads, memos, label of
+        # its last clause, (1, pred) of a non-recursive component's concept)
+        self._steps = [(recursive, plans, fulls, preds, reads, tuple(memo for *_, memo in fulls),
+                        fulls[-1][0] if fulls else None, (1, preds[0]))
+                       for (recursive, plans), fulls, preds, reads in zip(self.components, self._fulls,
+                                                                          self._component_preds, self._component_reads)]
         self._previous: dict[str, Relation] = {}  # last cycle's relations (reused whole when unchanged)
         self._record: tuple[list, list] | None = None  # where emit notes what a running clause derives
 
@@ -227,6 +233,7 @@ class Inference:
         ctx.percepts = index = PerceptIndex(observed)
         ctx.relations = relations = {}
         ctx.delta = {}
+        self._record = None  # (a run that raised last cycle may have left its own)
         # A plan whose sources (percept types, relations) are all in the size class they were in
         # last cycle keeps its build without computing its sizes (see plan.Plan.prepare).
         last = self._last_classes
@@ -244,26 +251,24 @@ class Inference:
         reuse = self.reuse
         dirty = self._columns.changed(index) if reuse else set()
         previous = self._previous
-        for (recursive, plans), fulls, preds, reads in zip(self.components, self._fulls, self._component_preds,
-                                                           self._component_reads):
+        for recursive, plans, fulls, preds, reads, memos, last_label, key in self._steps:
             if not recursive:
                 if reuse and reads.isdisjoint(dirty):  # every clause unchanged: last cycle's relation itself
                     total = 0
-                    for *_, memo in fulls:
+                    for memo in memos:
                         if not memo.valid:
                             break
                         total += memo.candidates
                     else:
                         if meter.candidates + total <= meter.next_check:
                             meter.candidates += total
-                            meter.label = fulls[-1][0]
+                            meter.label = last_label
                             relation = previous.get(preds[0])
                             if relation is not None:
                                 relations[preds[0]] = relation
-                            c = classes[(1, preds[0])] = (len(relation.facts).bit_length() + 2) // 3 \
-                                if relation is not None else 0
-                            if last.get((1, preds[0])) != c:
-                                changed.add((1, preds[0]))
+                            c = classes[key] = (len(relation.facts).bit_length() + 2) // 3 if relation is not None else 0
+                            if last.get(key) != c:
+                                changed.add(key)
                             continue
                 for label, run, sources, memo in fulls:
                     meter.label = label
@@ -280,28 +285,25 @@ class Inference:
                         continue
                     self._record = record = ([], [])
                     before = meter.candidates
-                    try:
-                        run((), bool(changed) and (None in changed or not sources.isdisjoint(changed)))
-                    except BaseException:
-                        memo.valid = False
-                        raise
-                    finally:
-                        self._record = None
+                    was_valid, memo.valid = memo.valid, False  # stays False if the run raises
+                    run((), bool(changed) and (None in changed or not sources.isdisjoint(changed)))
                     blob = fingerprint(record)
-                    if blob is None or not memo.valid or blob != memo.blob:
-                        dirty.add((1, memo.pred))
+                    if blob is None or not was_valid or blob != memo.blob:
+                        dirty.add(key)
                     memo.args, memo.degrees = record
                     memo.blob = blob
                     memo.candidates = meter.candidates - before
                     memo.valid = True
+                self._record = None
             else:
                 self._fixpoint(plans)
                 dirty.update((1, pred) for pred in preds)
             for pred in preds:
                 r = relations.get(pred)
-                c = classes[(1, pred)] = (len(r.facts).bit_length() + 2) // 3 if r is not None else 0
-                if last.get((1, pred)) != c:
-                    changed.add((1, pred))
+                k = (1, pred)
+                c = classes[k] = (len(r.facts).bit_length() + 2) // 3 if r is not None else 0
+                if last.get(k) != c:
+                    changed.add(k)
         self._last_classes = classes
         self._previous = relations if reuse else {}
         ctx.settled = (settled or 0) + 1

@@ -137,7 +137,7 @@ class Plan:
         groups: dict[Any, list[int]] = {}
         for k, node in enumerate(self._axis_nodes):
             pivots = _names(node) & body.pivot if not isinstance(node, (Literal, Negation)) else set()
-            groups.setdefault(("pivot", pivots.pop()) if len(pivots) == 1 else k, []).append(k)
+            groups.setdefault(("pivot", next(iter(pivots))) if len(pivots) == 1 else k, []).append(k)
         self.axis_groups = [tuple(g) for g in groups.values()]
         self.merge = axis_merger(self.axis_groups)
         self.tail = finish(self)

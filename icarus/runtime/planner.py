@@ -100,8 +100,19 @@ def _pattern_terms(p: PerceptPattern) -> list:
     return ([p.name] if p.name is not None else []) + [v for _, v in p.attrs]
 
 
-def _names(expr: Expr) -> set[str]:
-    return {v.name for v in expr_vars(expr)}
+def _names(expr: Expr) -> frozenset[str]:
+    """The names of the variables in ``expr`` (remembered per expression object: plans ask often)."""
+    known = _NAMES.get(id(expr))
+    if known is not None and known[0] is expr:
+        return known[1]
+    names = frozenset(v.name for v in expr_vars(expr))
+    if len(_NAMES) >= 65536:
+        _NAMES.clear()
+    _NAMES[id(expr)] = (expr, names)  # the expression is kept, so its id is not reused meanwhile
+    return names
+
+
+_NAMES: dict[int, tuple] = {}
 
 
 def _is_index_const(term) -> bool:

@@ -26,7 +26,7 @@ from .errors import RuntimeProblem, location
 from .functions import UNBOUND, EvalFailure, compile_expr
 from .goals import is_satisfied, is_var
 from .plan import Body, Context, compile_plan
-from .values import ANY, bind_terms, const_value, format_literal, sort_key
+from .values import ANY, bind_terms, const_value, format_literal, sort_bindings
 
 
 @dataclass
@@ -71,6 +71,7 @@ class SkillRunner:
         self._labels: dict[int, tuple] = {}  # clause index -> (head, location), for budget messages
         self._solutions: list = []
         self._actions: dict[tuple, list] = {}  # compiled action arguments by (action, bound names)
+        self._kept_names: dict[int, tuple] = {}  # id(clause) -> (clause, names a kept path holds on to)
 
     # ---------------------------------------------------------------- skill memory
 
@@ -145,8 +146,7 @@ class SkillRunner:
         self._solutions.clear()
         plan.run([bindings[n] for n in names])
         found = list(self._solutions)
-        if len(found) > 1:
-            found.sort(key=lambda b: sort_key(tuple((k, b[k]) for k in sorted(b))))
+        sort_bindings(found)
         return found
 
     def match(self, index: int, bindings: dict[str, Any], entering: bool = True) -> list[dict[str, Any]]:
@@ -257,18 +257,21 @@ class SkillRunner:
 
     def _kept(self, clause: SkillClause, bindings: dict[str, Any]) -> dict[str, Any]:
         """The object bindings a kept path holds on to: head, percept names and start conditions."""
-        names = {v.name for v in condition_vars(clause.head)}
-        names |= {p.name.name for p in clause.percepts if isinstance(p.name, Var)}
-        for cond in clause.start:
-            names |= {v.name for v in condition_vars(cond)}
-        return {n: v for n, v in bindings.items() if n in names}
+        names = self._kept_names.get(id(clause))
+        if names is None:
+            names = {v.name for v in condition_vars(clause.head)}
+            names |= {p.name.name for p in clause.percepts if isinstance(p.name, Var)}
+            for cond in clause.start:
+                names |= {v.name for v in condition_vars(cond)}
+            self._kept_names[id(clause)] = names = (clause, frozenset(names))  # the clause keeps its id unique
+        return {n: v for n, v in bindings.items() if n in names[1]}
 
     def _action(self, clause: SkillClause, action, bindings: dict[str, Any]) -> tuple[str, tuple]:
         names = tuple(sorted(bindings))
         key = (id(action), names)
         compiled = self._actions.get(key)
-        where = location(self.program.path, action.span)
         if compiled is None:
+            where = location(self.program.path, action.span)
             slots = {n: i for i, n in enumerate(names)}
             for arg in action.args:
                 missing = [v.name for v in expr_vars(arg) if v.name not in bindings]
@@ -284,7 +287,7 @@ class SkillRunner:
                 values.append(fn(env))
             except EvalFailure as failure:
                 raise RuntimeProblem(f"action `{action}` of skill `{clause.head}`: cannot evaluate `{arg}` ({failure})",
-                                     where) from None
+                                     location(self.program.path, action.span)) from None
         return action.name, tuple(values)
 
     def describe(self, path: Path) -> dict:

@@ -160,6 +160,32 @@ def sort_key(value: Any) -> tuple:
     return (_TYPE_RANK.get(type(value), 5), value if value is not None else 0)
 
 
+_NATIVE = frozenset((str, int, float, type(None)))
+
+
+def sort_bindings(found: list[dict]) -> None:
+    """Sort binding dicts in place as ``key=sort_key(tuple((k, b[k]) for k in sorted(b)))`` does,
+    cheaply where that is the same: when every dict binds the same names to symbols, numbers or
+    nil, that key compares the values name by name, each as ``(type rank, value)``; values of one
+    rank compare natively the same way, and where ranks differ (a symbol against a number or nil)
+    the native comparison raises TypeError, and the full key is used."""
+    if len(found) < 2:
+        return
+    first = found[0].keys()
+    if all(b.keys() == first for b in found):
+        names = sorted(first)
+        rows = [tuple([b[k] for k in names]) for b in found]
+        if all(_NATIVE.issuperset(map(type, row)) for row in rows):
+            try:
+                order = sorted(range(len(found)), key=rows.__getitem__)
+            except TypeError:
+                pass
+            else:
+                found[:] = [found[i] for i in order]
+                return
+    found.sort(key=lambda b: sort_key(tuple((k, b[k]) for k in sorted(b))))
+
+
 ANY = object()
 """A value that matches any term without binding it (a query's own variable)."""
 

@@ -74,3 +74,25 @@ def test_order_independence_on_a_large_random_world():
     percepts = world([random.Random(7).randint(1, 6) for _ in range(30)])
     shuffled = list(reversed(percepts))
     assert icarus.infer(PROGRAM, percepts) == icarus.infer(PROGRAM, shuffled)
+
+
+VALUES = st.one_of(st.none(), st.integers(-3, 3), st.floats(-3, 3) | st.just(float("nan")), st.sampled_from(["a", "b", "c"]),
+                   st.just(-0.0), st.just(0.0))
+
+
+@given(st.lists(st.dictionaries(st.sampled_from(["?x", "?y", "?z"]), VALUES, min_size=2), max_size=8),
+       st.booleans())
+@settings(max_examples=300, deadline=None)
+def test_sorting_bindings_orders_as_the_full_sort_key(found, same_names):
+    """values.sort_bindings (a native sort where that is the same) against the definition it
+    stands for, sort_key over each dict's (name, value) pairs in name order; the dicts either all
+    bind the same names (the fast path) or not (the fallback)."""
+    from icarus.runtime.values import sort_bindings, sort_key
+
+    if same_names:
+        names = sorted({k for b in found for k in b})
+        found = [{k: b.get(k, i) for k in names} for i, b in enumerate(found)]
+    expected = sorted(found, key=lambda b: sort_key(tuple((k, b[k]) for k in sorted(b))))
+    got = list(found)
+    sort_bindings(got)
+    assert [id(b) for b in got] == [id(b) for b in expected]
