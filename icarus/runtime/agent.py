@@ -159,7 +159,7 @@ class Agent:
         t1 = perf_counter()
         self.relations = self.inference.run(observed)
         t2 = perf_counter()
-        goals = self.nominator.nominate(self.relations)
+        goals = self.nominator.nominate(self.relations, self.inference.dirty)
         listed = self.memory.update(goals, cycle)
         self.goals = goals
         t3 = perf_counter()

@@ -8,7 +8,8 @@ of the same build enumerates, in the same order, writes the same slots (bindings
 and reach the slot list just before something reads it: a closure or the finish step), the same
 axes and the same meter figures, and calls the plan's finish step once per solution. Where a step or a test is
 outside what is generated here, the generated function calls the step's own closure (a key
-builder, a test compiled by :func:`~icarus.runtime.functions.compile_expr`, a graded degree), so
+builder, a test compiled by :func:`~icarus.runtime.functions.compile_expr`, the degree of a graded
+chain of more than two sides; a two-sided graded test is written out), so
 every program runs, and runs the same; probes (explanations) keep the closure chain.
 
 Safety (programs are data, docs/architecture.md): the generated source is built only from this
@@ -34,7 +35,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from ..lang.ir import Call, Const, Var
+from ..lang.ir import Call, Const, Var, expr_vars
+from .degrees import MIRROR, curve
 from .functions import FAILED, IMPLEMENTATIONS, UNBOUND, EvalFailure
 from .values import T, const_value
 
@@ -224,6 +226,17 @@ class Expression:
         return None
 
 
+def _graded_sides(test: Call, pivot: frozenset[str]):
+    """``(op, x, c)`` of a two-sided graded test with the pivot in ``x`` (``plan._graded_pair``'s
+    choice), or None for a chain of more comparisons (their closure grades each pair)."""
+    if len(test.args) != 2:
+        return None
+    a, b = test.args
+    if {v.name for v in expr_vars(a)} & pivot:
+        return test.fn, a, b
+    return MIRROR[test.fn], b, a
+
+
 def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool = False):
     """The entry function of one build (see the module docstring), or None when Python cannot
     compile it (more nested loops than it allows: the closures run instead); ``source_only``
@@ -399,12 +412,31 @@ def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool
                 src.line(depth + 1, fail())
                 src.line(depth, f"{src.const(plan.axes)}[{part.axis}] = d{i}")
         elif kind == "graded":
-            degree_of = _graded_degree(op.node, plan.body.pivot, plan.body.tolerance, slots, cache)
-            flush()
-            src.line(depth, "try:")
-            src.line(depth + 1, f"d{i} = {src.const(degree_of)}(env)")
-            src.line(depth, "except _EvalFailure:")
-            src.line(depth + 1, fail())
+            sides = _graded_sides(op.node, plan.body.pivot)
+            expr = Expression(src, slots, cache)
+            inline = None if sides is None else [expr.value(e, True) for e in sides[1:]]
+            if inline is None or None in inline:
+                degree_of = _graded_degree(op.node, plan.body.pivot, plan.body.tolerance, slots, cache)
+                flush()
+                src.line(depth, "try:")
+                src.line(depth + 1, f"d{i} = {src.const(degree_of)}(env)")
+                src.line(depth, "except _EvalFailure:")
+                src.line(depth + 1, fail())
+            else:
+                # plan._graded_pair, written out: both sides numbers (else no match), then the curve
+                # (outside the try, as there: it fails on nothing that is a number)
+                guard = expr.guard(numeric)
+                src.line(depth, "try:")
+                if guard:
+                    src.line(depth + 1, f"if {guard}:")
+                    src.line(depth + 2, fail())
+                src.line(depth + 1, f"x{i} = {inline[0]}")
+                src.line(depth + 1, f"c{i} = {inline[1]}")
+                src.line(depth, "except _FAILS:")
+                src.line(depth + 1, fail())
+                numeric.update(expr.numbers)
+                src.line(depth, f"d{i} = {src.const(curve)}({src.const(sides[0])}, x{i}, c{i}, "
+                                f"{src.const(plan.body.tolerance)})")
             src.line(depth, f"{src.const(plan.axes)}[{axis_of[i]}] = d{i}")
         elif kind == "let":
             key = str(op.node)

@@ -1,9 +1,14 @@
 """Reactive goal management: nomination, priorities, retraction and the record of retracted goals.
 
 Contract (docs/language.md, "Goals"): :class:`Nominator` compiles each long-term goal's conditions into a
-plan; ``nominate(relations)`` returns this cycle's short-term goals, one per distinct instantiated
-literal (highest priority kept), in priority order (ties: the long-term goal's program order,
-then the bindings' order). A variable the conditions do not bind stays a variable (``"?x"``).
+plan; ``nominate(relations, dirty=None)`` returns this cycle's short-term goals, one per distinct
+instantiated literal (highest priority kept), in priority order (ties: the long-term goal's program
+order, then the bindings' order). A variable the conditions do not bind stays a variable (``"?x"``).
+``dirty`` (inference's keys of what is not exactly last cycle's, ``(1, pred)`` for a relation;
+None: unknown) lets a long-term goal none of whose conditions' relations changed nominate again
+what it nominated last cycle instead of running, counting the join candidates it counted then, as
+an unchanged concept clause does (docs/architecture.md, "The cycle"; ``Nominator.reuse = False``
+runs every goal).
 :class:`GoalMemory` compares each cycle's goals with the last cycle's to give each a status
 (``nominated``, ``kept``, ``retracted``) and keeps a :class:`GoalRecord` per instance that
 survives retraction and is reused when the instance is nominated again.
@@ -104,8 +109,22 @@ def is_satisfied(relations: dict[str, Relation], pred: str, args: tuple, negated
     return any(relation.facts[f] >= SATISFIED_DEGREE for f in found)
 
 
+class _LastNomination:
+    """What one long-term goal's plan nominated when it last ran, and the join candidates it counted."""
+
+    __slots__ = ("reads", "found", "candidates", "valid")
+
+    def __init__(self, goal: GoalDef) -> None:
+        self.reads = frozenset((1, (c.literal if isinstance(c, Negation) else c).pred) for c in goal.nominate)
+        self.found: list = []
+        self.candidates = 0
+        self.valid = False
+
+
 class Nominator:
     """The compiled long-term goal memory."""
+
+    reuse = True  # nominate again what a goal with unchanged inputs nominated (False: run every goal)
 
     def __init__(self, program: Program, ctx: Context, combine, is_continuous) -> None:
         self.defs = program.goals
@@ -119,7 +138,8 @@ class Nominator:
             plan = compile_plan(body, (), ctx, self._finish(index, goal, literal, combine, is_continuous),
                                 is_continuous, extra_vars=names)
             self.plans.append(plan)
-        self._labelled = [((g.head, location(program.path, g.span)), plan) for g, plan in zip(program.goals, self.plans)]
+        self._labelled = [((g.head, location(program.path, g.span)), plan, _LastNomination(g))
+                          for g, plan in zip(program.goals, self.plans)]
 
     def _finish(self, index: int, goal: GoalDef, literal: Literal, combine, is_continuous):
         graded = any(is_continuous(c.pred) for c in goal.nominate)
@@ -144,15 +164,27 @@ class Nominator:
             return emit
         return finish
 
-    def nominate(self, relations: dict[str, Relation]) -> list[Goal]:
-        """This cycle's short-term goals, in priority order."""
-        self._found.clear()
+    def nominate(self, relations: dict[str, Relation], dirty: set | None = None) -> list[Goal]:
+        """This cycle's short-term goals, in priority order (``dirty``: see the module docstring)."""
+        found = self._found
+        found.clear()
         meter = self.ctx.meter
-        for label, plan in self._labelled:
+        reuse = self.reuse and dirty is not None
+        for label, plan, memo in self._labelled:
             meter.label = label
+            if reuse and memo.valid and memo.reads.isdisjoint(dirty) and \
+                    meter.candidates + memo.candidates <= meter.next_check:  # no budget check falls inside
+                meter.candidates += memo.candidates
+                found += memo.found
+                continue
+            start, before = len(found), meter.candidates
+            memo.valid = False  # stays so if the run raises
             plan.run()
+            memo.found = found[start:]
+            memo.candidates = meter.candidates - before
+            memo.valid = True
         best: dict[tuple, Goal] = {}
-        for index, args, degree in self._found:
+        for index, args, degree in found:
             goal_def = self.defs[index]
             negated = isinstance(goal_def.head, Negation)
             pred = goal_def.name
@@ -161,7 +193,9 @@ class Nominator:
             old = best.get(key)
             if old is None or priority > old.priority:
                 best[key] = Goal((pred, *args), negated, priority, degree, source=index)
-        goals = sorted(best.values(), key=lambda g: (-g.priority, g.source, sort_key(g.literal[1:])))
+        goals = list(best.values())
+        if len(goals) > 1:
+            goals.sort(key=lambda g: (-g.priority, g.source, sort_key(g.literal[1:])))
         for g in goals:
             g.satisfied = is_satisfied(relations, g.literal[0], g.literal[1:], g.negated)
         return goals

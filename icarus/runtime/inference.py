@@ -157,6 +157,10 @@ class Inference:
                        for (recursive, plans), fulls, preds, reads in zip(self.components, self._fulls,
                                                                           self._component_preds, self._component_reads)]
         self._previous: dict[str, Relation] = {}  # last cycle's relations (reused whole when unchanged)
+        # After a run: the keys of what is not exactly last cycle's (percept columns, (1, pred) for
+        # relations: every relation not in it holds last cycle's beliefs, degrees and order); None
+        # before the first run.
+        self.dirty: set | None = None
         self._record: tuple[list, list] | None = None  # where emit notes what a running clause derives
 
     def is_continuous(self, pred: str) -> bool:
@@ -307,6 +311,8 @@ class Inference:
         self._last_classes = classes
         self._previous = relations if reuse else {}
         ctx.settled = (settled or 0) + 1
+        ctx.moved = None if None in changed else frozenset(changed)
+        self.dirty = dirty
         meter.check()  # the figures of small cycles too, which may end before a periodic check
         return relations
 

@@ -49,15 +49,19 @@ class Context:
 
     ``settled`` is a number that changes whenever the percepts or beliefs may have changed size,
     or None while they are changing (during inference); plans that run after inference (goals,
-    skills, explanations) reuse their size classes while it stays the same."""
+    skills, explanations) reuse their size classes while it stays the same. ``moved`` holds the
+    sources (``(0, type)``, ``(1, pred)``) whose size class the last inference changed (None:
+    unknown), so a plan that last prepared at the previous ``settled`` and reads none of them
+    keeps its classes too."""
 
-    __slots__ = ("percepts", "relations", "delta", "settled", "meter")
+    __slots__ = ("percepts", "relations", "delta", "settled", "meter", "moved")
 
     def __init__(self) -> None:
         self.percepts = None
         self.relations: dict[str, Relation] = {}
         self.delta: dict[str, Relation] = {}
         self.settled: int | None = None
+        self.moved: frozenset | None = None
         self.meter = Meter()  # join candidates against the cycle's budgets (runtime/budget.py)
 
     def relation(self, pred: str) -> Relation:
@@ -169,9 +173,15 @@ class Plan:
         if self.sequence is not None:
             sig = ()
         else:
-            settled = self.ctx.settled
-            if settled is not None and settled == self._settled:
-                return
+            ctx = self.ctx
+            settled = ctx.settled
+            if settled is not None:
+                if settled == self._settled:
+                    return
+                if self._sig is not None and self._settled is not None and settled == self._settled + 1 \
+                        and ctx.moved is not None and self.source_keys.isdisjoint(ctx.moved):
+                    self._settled = settled  # none of its sources changed class: the same signature
+                    return
             self._settled = settled
             sig = self._signature()
         if sig == self._sig:

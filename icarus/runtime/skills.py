@@ -72,6 +72,7 @@ class SkillRunner:
         self._solutions: list = []
         self._actions: dict[tuple, list] = {}  # compiled action arguments by (action, bound names)
         self._kept_names: dict[int, tuple] = {}  # id(clause) -> (clause, names a kept path holds on to)
+        self._heads: dict[tuple, tuple] = {}  # (id(clause), goal) -> (clause, head bindings or None)
 
     # ---------------------------------------------------------------- skill memory
 
@@ -130,8 +131,20 @@ class SkillRunner:
         return plan
 
     def _unify_head(self, clause: SkillClause, goal: tuple) -> dict[str, Any] | None:
-        """Bindings the goal gives the clause head; the goal's own variables (``"?x"``) bind nothing."""
-        return bind_terms(_lit(clause.head).args, tuple(ANY if is_var(v) else v for v in goal[1][1:]))
+        """Bindings the goal gives the clause head; the goal's own variables (``"?x"``) bind nothing.
+        Remembered per (clause, goal) for goals of symbols (numbers equal as keys that the runtime
+        tells apart, such as 1 and 1.0): callers read the dict, never change it."""
+        key = (id(clause), goal)
+        known = self._heads.get(key)
+        if known is not None and known[0] is clause:
+            return known[1]
+        bindings = bind_terms(_lit(clause.head).args, tuple(ANY if is_var(v) else v for v in goal[1][1:]))
+        if not all(type(v) is str for v in goal[1]):
+            return bindings
+        if len(self._heads) >= 4096:
+            self._heads.clear()
+        self._heads[key] = (clause, bindings)  # the clause is kept, so its id is not reused meanwhile
+        return bindings
 
     def _match(self, index: int, bindings: dict[str, Any], entering: bool) -> list[dict[str, Any]]:
         names = tuple(sorted(bindings))

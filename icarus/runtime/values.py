@@ -85,6 +85,7 @@ def observe(percepts, wanted: frozenset | None = None, deferred: list | None = N
     clause reads is canonicalised only when asked for (:func:`observe_deferred`)."""
     out = []
     append = out.append
+    types: dict = {}  # a type as given -> (lower-case, wanted?), worked out once a call
     for i, p in enumerate(percepts):
         if type(p) is tuple and len(p) == 3:  # the common form, unpacked without a try
             type_, name, attrs = p
@@ -95,9 +96,13 @@ def observe(percepts, wanted: frozenset | None = None, deferred: list | None = N
                 type_, name, attrs = p
             except (TypeError, ValueError):
                 raise TypeError(f"a percept is (type, name, {{attribute: value}}), got {p!r}") from None
-        if not isinstance(type_, str):
-            raise TypeError(f"a percept's type must be a string, got {type_!r}")
-        if wanted is not None and type_.lower() not in wanted:
+        known = types.get(type_) if type(type_) is str else None
+        if known is None:
+            if not isinstance(type_, str):
+                raise TypeError(f"a percept's type must be a string, got {type_!r}")
+            lowered = type_.lower()
+            known = types[type_] = (lowered, wanted is None or lowered in wanted)
+        if not known[1]:
             if type(name) not in _SIMPLE:
                 canonical(name)  # raises what canonicalising it would
             if attrs:
@@ -120,7 +125,7 @@ def observe(percepts, wanted: frozenset | None = None, deferred: list | None = N
             kind = type(v)
             if kind is not float and kind is not int:
                 values[k] = v.lower() if kind is str else canonical(v)
-        append(Observed(type_.lower(), name.lower() if type(name) is str else canonical(name), values, raw, i))
+        append(Observed(known[0], name.lower() if type(name) is str else canonical(name), values, raw, i))
     return out
 
 

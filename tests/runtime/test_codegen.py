@@ -146,6 +146,44 @@ def test_generated_tests_agree_with_the_closures_on_random_expressions(seed):
     assert generated == closures
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_generated_graded_tests_agree_with_the_closures(seed):
+    """Graded comparisons (pivot ?a) of random expressions: the same beliefs and degrees."""
+    rng = random.Random(100 + seed)
+    kept = []
+    for i in range(40):
+        op = rng.choice(["<", "<=", ">", ">=", "="])
+        x, c = random_expr(rng, 2), random_expr(rng, 2)
+        if rng.random() < 0.5:
+            x, c = c, x
+        clause = (f"((g{i} ?x ?y) :percepts ((p ?x a ?a b ?b) (q ?y c ?c)) :tests (({op} {x} {c}))"
+                  f" :pivot (?a) :tolerance {rng.choice(['0.5', '2', '1e-300'])})")
+        try:
+            icarus.loads(f"(create-concepts {clause})")
+        except icarus.ProgramError:  # a random arity or a pivot the analyzer refuses
+            continue
+        kept.append(clause)
+    assert len(kept) > 10
+    program = icarus.loads("(create-concepts " + "\n".join(kept) + ")")
+    percepts = [("p", f"p{i}", {"a": rng.choice(VALUES), "b": rng.choice(VALUES)}) for i in range(8)]
+    percepts += [("q", f"q{i}", {"c": rng.choice(VALUES)}) for i in range(4)]
+    generated, closures = run_both(program, percepts)
+    assert generated == closures
+
+
+def test_a_two_sided_graded_test_is_written_out():
+    """(< (+ ?a 1) 3) with ?a = 3 and tolerance 2: degree 1 - (4 - 3) / 2 = 0.5 (by hand), from
+    the generated function's own curve call (no closure for the degree)."""
+    program = icarus.loads("(create-concepts ((near ?x) :percepts ((p ?x a ?a)) :tests ((< (+ ?a 1) 3))"
+                           " :pivot (?a) :tolerance 2))")
+    percepts = [("p", "p1", {"a": 3}), ("p", "p2", {"a": "red"}), ("p", "p3", {"a": 1})]
+    [text] = sources_of(program, percepts)
+    assert re.search(r"x\d+ = \(v\d+ \+ K\d+\)", text)
+    assert len(re.findall(r"K\d+\(env\)", text)) == 1  # the finish step only: no closure for the degree
+    generated, closures = run_both(program, percepts)
+    assert generated == closures == [(("near", "p1"), 0.5), (("near", "p3"), 1.0)]
+
+
 @pytest.mark.parametrize("name", ["driving.icr", "driving-fixed-goals.icr"])
 def test_a_driving_trace_is_the_same_with_generated_functions(name):
     import sim

@@ -14,6 +14,7 @@ import pytest
 import icarus
 from icarus.runtime.changes import PerceptColumns, fingerprint
 from icarus.runtime.store import NAME, PerceptIndex
+from icarus.runtime.goals import Nominator
 from icarus.runtime.inference import Inference, beliefs_of
 from icarus.runtime.values import observe
 
@@ -98,16 +99,16 @@ def _run(name, scenario, reuse, cycles):
     import sim
     from icarus.drive import Drive
 
-    Inference.reuse = reuse
+    Inference.reuse = Nominator.reuse = reuse
     try:
         drive = Drive(icarus.load(ROOT / "programs" / name), sim.load_scenario(scenario), record_beliefs=True)
         lines, candidates = [], []
         for _ in range(cycles):
             lines.append(json.dumps(drive.cycle().record, sort_keys=True))
-            candidates.append(drive.agent.inference.ctx.meter.candidates)
+            candidates.append(drive.agent.inference.ctx.meter.candidates)  # inference, goals and skills
         return lines, candidates
     finally:
-        Inference.reuse = True
+        Inference.reuse = Nominator.reuse = True
 
 
 @pytest.mark.parametrize("name,scenario", [("driving.icr", "default"), ("driving-fixed-goals.icr", "cruiser")])
@@ -153,3 +154,19 @@ def test_percepts_no_clause_reads_are_checked_and_listed_in_order():
     bad = icarus.Agent(program, ScriptedEnv(lambda cycle: [("obj", "a", {}), ("wall", "w", {"h": object()})], {}))
     with pytest.raises(TypeError, match="a percept value must be a number"):
         bad.step()
+
+
+def test_goal_nominations_are_reused_when_their_relations_did_not_change():
+    """In the default city most long-term goals' conditions are unchanged from one cycle to the
+    next, so their plans mostly do not run (else the trace equality above proves little)."""
+    import sim
+    from icarus.drive import Drive
+
+    drive = Drive(icarus.load(ROOT / "programs" / "driving.icr"), sim.load_scenario("default"))
+    runs = []
+    for _label, plan, _memo in drive.agent.nominator._labelled:
+        plan.run = lambda *args, run=plan.run: runs.append(1) or run(*args)
+    for _ in range(80):
+        drive.cycle()
+    goals = len(drive.agent.nominator._labelled)
+    assert goals >= 3 and len(runs) < 0.6 * 80 * goals
