@@ -226,6 +226,34 @@ class Expression:
         return None
 
 
+def generate_values(exprs, slots: dict[str, int]):
+    """``f(env) -> tuple`` of the values of ``exprs`` (e.g. a skill's action arguments) over a
+    slot list, computed as :func:`~icarus.runtime.functions.compile_expr`'s closures compute them,
+    or None (the function's result) where one of them would fail: the caller then evaluates the
+    closures, which say why. None (instead of a function) when an expression is outside what is
+    generated here. Program values enter as factory constants, as in :func:`generate_entry`."""
+    src = Source()
+    expr = Expression(src, slots, {})
+    codes = [expr.value(e, False) for e in exprs]
+    if None in codes:
+        return None
+    width = len(slots)
+    if width:
+        src.line(2, ", ".join(f"v{i}" for i in range(width)) + ("," if width == 1 else "") + " = env")
+    guard = expr.guard()
+    src.line(2, "try:")
+    if guard:
+        src.line(3, f"if {guard}:")
+        src.line(4, "return None")
+    src.line(3, "return (" + "".join(f"{c}, " for c in codes) + ")")
+    src.line(2, "except _FAILS:")
+    src.line(3, "return None")
+    try:
+        return src.function()
+    except (SyntaxError, RecursionError, MemoryError):
+        return None
+
+
 def _graded_sides(test: Call, pivot: frozenset[str]):
     """``(op, x, c)`` of a two-sided graded test with the pivot in ``x`` (``plan._graded_pair``'s
     choice), or None for a chain of more comparisons (their closure grades each pair)."""

@@ -25,6 +25,7 @@ from ..lang.ir import Condition, Literal, Negation, Program, SkillClause, Var, c
 from .errors import RuntimeProblem, location
 from .functions import UNBOUND, EvalFailure, compile_expr
 from .goals import is_satisfied, is_var
+from . import codegen
 from .plan import Body, Context, compile_plan
 from .values import ANY, bind_terms, const_value, format_literal, sort_bindings
 
@@ -292,10 +293,18 @@ class SkillRunner:
                     raise RuntimeProblem(f"action `{action}` of skill `{clause.head}` has unbound "
                                          f"{'variable' if len(missing) == 1 else 'variables'} {', '.join(missing)}",
                                          where)
-            compiled = self._actions[key] = [(arg, compile_expr(arg, slots)) for arg in action.args]
+            compiled = self._actions[key] = [[(arg, compile_expr(arg, slots)) for arg in action.args], None, 0]
+        closures, fast, runs = compiled
         env = [bindings[n] for n in names]
+        if fast is None and runs >= codegen.HOT and codegen.GENERATE:  # used often: its arguments generated
+            fast = compiled[1] = codegen.generate_values(action.args, {n: i for i, n in enumerate(names)}) or False
+        compiled[2] = runs + 1
+        if fast:
+            values = fast(env)
+            if values is not None:
+                return action.name, values
         values = []
-        for arg, fn in compiled:
+        for arg, fn in closures:
             try:
                 values.append(fn(env))
             except EvalFailure as failure:

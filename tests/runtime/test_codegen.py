@@ -211,3 +211,38 @@ def test_a_build_runs_its_closure_chain_first_then_its_generated_function():
             kinds.append(plan.entry.__code__.co_filename == "<icarus plan>")
     assert kinds == [False, False, True, True]
     assert beliefs == [[(("big", "a", 2), 1.0)], [(("big", "a", 3), 1.0)], [], [(("big", "a", 5), 1.0)]]
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_generated_values_agree_with_the_closures(seed):
+    """codegen.generate_values (skill action arguments) against compile_expr on random
+    expressions and values: the same value (type and every bit: repr) or, where the closure fails,
+    None (the caller then asks the closure why)."""
+    from icarus.runtime.functions import EvalFailure, compile_expr
+
+    rng = random.Random(200 + seed)
+    slots = {"?a": 0, "?b": 1, "?c": 2}
+    checked = 0
+    for _ in range(60):
+        text = random_expr(rng, 3)
+        try:
+            [action] = icarus.loads("(create-concepts ((g ?a ?b ?c) :percepts ((p ?a a ?b b ?c))))"
+                                    f"(create-skills ((g ?a ?b ?c) :actions ((*do {text}))))").skills[0].actions
+        except icarus.ProgramError:
+            continue
+        [expr] = action.args
+        fast = codegen.generate_values([expr], slots)
+        if fast is None:
+            continue
+        closure = compile_expr(expr, slots)
+        for _ in range(12):
+            env = [rng.choice(VALUES) for _ in range(3)]
+            try:
+                expected = closure(env)
+            except EvalFailure:
+                assert fast(env) is None, text
+                continue
+            [got] = fast(env)
+            assert (type(got), repr(got)) == (type(expected), repr(expected)), (text, env)
+            checked += 1
+    assert checked > 50
