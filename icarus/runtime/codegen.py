@@ -6,7 +6,9 @@ keys, :func:`~icarus.runtime.planner.order_ops`) and the per-step parts ``plan.p
 its closures, and returns ``entry(env)``: it enumerates exactly the solutions the closure chain
 of the same build enumerates, in the same order, writes the same slots (bindings live in locals
 and reach the slot list just before something reads it: a closure or the finish step), the same
-axes and the same meter figures, and calls the plan's finish step once per solution. Where a step or a test is
+axes and the same meter figures, and calls the plan's finish step once per solution (a concept
+clause's finish step, :class:`ConceptTail`, is written out instead: the same head, degree and
+store). Where a step or a test is
 outside what is generated here, the generated function calls the step's own closure (a key
 builder, a test compiled by :func:`~icarus.runtime.functions.compile_expr`, the degree of a graded
 chain of more than two sides; a two-sided graded test is written out), so
@@ -59,6 +61,23 @@ _COMPARE = {"=": "==", "<": "<", "<=": "<=", ">": ">", ">=": ">="}
 _UNARY = {"abs": "_abs({})", "sin": "_sin(_radians({}))", "cos": "_cos(_radians({}))",
           "tan": "_tan(_radians({}))", "sqrt": "_sqrt({})", "floor": "_floor({})", "round": "_round({})",
           "1+": "({} + 1)", "1-": "({} - 1)"}
+
+
+class ConceptTail:
+    """What a concept clause's finish step does (``Inference._emitter``), for writing it out at the
+    end of the generated function: the head's arguments (``(True, slot)`` or ``(False, value)``),
+    the degree (``combine`` over the plan's axes, ``merge``d first when given; 1.0 when not
+    ``graded``), stored above ``threshold`` as ``owner`` stores it: into ``owner._sink`` during a
+    recursive round, else into ``ctx.relations[pred]`` (a new ``relation_type()`` when missing)
+    and ``owner._record``. The finish step itself still runs where a head variable is unbound (it
+    says so)."""
+
+    __slots__ = ("pred", "getters", "graded", "combine", "merge", "axes", "threshold", "owner", "ctx",
+                 "relation_type")
+
+    def __init__(self, **fields) -> None:
+        for name, value in fields.items():
+            setattr(self, name, value)
 
 
 class Source:
@@ -324,6 +343,41 @@ def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool
         src.line(depth, f"if {name} is {missing}:")
         src.line(depth + 1, fail())
 
+    def concept_tail(t: ConceptTail) -> None:
+        """The finish step of a concept clause written out (see :class:`ConceptTail`)."""
+        nonlocal depth
+        values = [f"v{x}" if is_slot else src.const(x) for is_slot, x in t.getters]
+        src.line(depth, "h0 = " + ("()" if not values else f"({values[0]},)" if len(values) == 1
+                                   else "(" + ", ".join(values) + ")"))
+        if any(is_slot for is_slot, _ in t.getters):
+            src.line(depth, "if _UNBOUND in h0:")
+            depth += 1
+            flush()
+            src.line(depth, f"{src.const(plan.tail)}(env)")  # raises: a head variable is unbound
+            src.line(depth, fail())
+            depth -= 1
+        if not t.graded:
+            degree = "1.0"
+        elif t.merge is None:
+            degree = f"{src.const(t.combine)}({src.const(t.axes)})"
+        else:
+            degree = f"{src.const(t.combine)}({src.const(t.merge)}({src.const(t.axes)}))"
+        owner, pred, rels = src.const(t.owner), src.const(t.pred), f"{src.const(t.ctx)}.relations"
+        src.line(depth, f"g0 = {degree}")
+        src.line(depth, f"if g0 > {src.const(t.threshold)}:")
+        src.line(depth + 1, f"s0 = {owner}._sink")
+        src.line(depth + 1, "if s0 is not None:")
+        src.line(depth + 2, f"s0.append(({pred}, h0, g0))")
+        src.line(depth + 1, "else:")
+        src.line(depth + 2, f"r0 = {rels}.get({pred})")
+        src.line(depth + 2, "if r0 is None:")
+        src.line(depth + 3, f"r0 = {rels}[{pred}] = {src.const(t.relation_type)}()")
+        src.line(depth + 2, "r0.add(h0, g0)")
+        src.line(depth + 2, f"q0 = {owner}._record")
+        src.line(depth + 2, "if q0 is not None:")
+        src.line(depth + 3, "q0[0].append(h0)")
+        src.line(depth + 3, "q0[1].append(g0)")
+
     def write(slot: int, value: str) -> None:
         src.line(depth, f"v{slot} = {value}")
         pending.append(slot)
@@ -504,8 +558,12 @@ def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool
                 src.line(depth + 2, fail())
                 src.line(depth, "except _FAILS:")
                 src.line(depth + 1, fail())
-    flush()
-    src.line(depth, f"{src.const(plan.tail)}(env)")
+    tail = getattr(plan.tail, "inline", None)
+    if tail is None:
+        flush()
+        src.line(depth, f"{src.const(plan.tail)}(env)")
+    else:
+        concept_tail(tail)
     if source_only:
         return src
     try:

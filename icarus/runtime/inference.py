@@ -21,6 +21,7 @@ from ..lang.deps import strata
 from ..lang.ir import ConceptClause, Const, Literal, Negation, Program, Var
 from .budget import Budgets, Meter
 from .changes import PerceptColumns, fingerprint
+from .codegen import ConceptTail
 from .degrees import COMBINERS
 from .errors import RuntimeProblem, location
 from .functions import UNBOUND
@@ -226,6 +227,9 @@ class Inference:
                         if record is not None:
                             record[0].append(args)
                             record[1].append(degree)
+            # the same, for generated functions to write out (runtime/codegen.py)
+            emit.inline = ConceptTail(pred=pred, getters=getters, graded=graded, combine=combine, merge=merge,
+                                      axes=axes, threshold=threshold, owner=self, ctx=ctx, relation_type=Relation)
             return emit
         return finish
 
@@ -241,9 +245,14 @@ class Inference:
         # A plan whose sources (percept types, relations) are all in the size class they were in
         # last cycle keeps its build without computing its sizes (see plan.Plan.prepare).
         last = self._last_classes
-        classes = {(0, t): (len(ps).bit_length() + 2) // 3 for t, ps in index.by_type.items()}
-        changed = {k for k, c in classes.items() if last.get(k) != c}
-        changed.update(k for k in last if k[0] == 0 and k not in classes)
+        seen = {(0, t): (len(ps).bit_length() + 2) // 3 for t, ps in index.by_type.items()}
+        changed = {k for k, c in seen.items() if last.get(k) != c}
+        gone = [k for k in last if k[0] == 0 and k not in seen]
+        changed.update(gone)
+        classes = dict(last)  # a relation reused whole keeps last cycle's class; the others are set below
+        for k in gone:
+            del classes[k]
+        classes.update(seen)
         if not last:
             changed.add(None)  # the first cycle: every plan plans
         meter = ctx.meter
@@ -270,10 +279,7 @@ class Inference:
                             relation = previous.get(preds[0])
                             if relation is not None:
                                 relations[preds[0]] = relation
-                            c = classes[key] = (len(relation.facts).bit_length() + 2) // 3 if relation is not None else 0
-                            if last.get(key) != c:
-                                changed.add(key)
-                            continue
+                            continue  # the same relation (or none): its class is last cycle's, in classes
                 for label, run, sources, memo in fulls:
                     meter.label = label
                     if reuse and memo.valid and memo.reads.isdisjoint(dirty) and \
