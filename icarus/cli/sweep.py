@@ -34,10 +34,10 @@ from .programs import load_or_exit, program_path, with_option
               help="Instead of the city, your own environment (docs/api.md); --set then sweeps factory "
                    "arguments, and each seed is its `seed` argument when it takes one.")
 @click.option("--problem", "problem_texts", multiple=True, metavar="LITERALS",
-              help="With --world: a problem for the solver in every run, e.g. '((on a b) (on b c))' (repeatable; "
-                   "as for `icarus run`).")
+              help="With --world or --env: a problem for the solver in every run, e.g. '((on a b) (on b c))' "
+                   "(repeatable; as for `icarus run`).")
 @click.option("--solve/--no-solve", default=None,
-              help="With --world: problem solving on or off (default as for `icarus run`: on in a world).")
+              help="With --world or --env: problem solving on or off (default as for `icarus run`: on there).")
 @click.option("--seeds", "seeds_text", default="0:10", show_default=True, metavar="A:B|LIST",
               help="Seeds to run: A:B (A..B-1), N, or a comma-separated list of them.")
 @click.option("--set", "settings_text", multiple=True, metavar="KEY=V1,V2,...",
@@ -79,8 +79,9 @@ def sweep(program: str, with_files: tuple[str, ...], scenario: str, world_spec: 
         load_or_exit("sweep", program, vocabulary, with_files)
     else:
         load_or_exit("sweep", program, with_files=with_files)   # diagnostics once, before any worker starts
-    if (problem_texts or solve is not None) and world_spec is None:
-        click.echo("icarus sweep: --problem and --solve/--no-solve are for sweeps in a classic --world", err=True)
+    if (problem_texts or solve is not None) and world_spec is None and env_spec is None:
+        click.echo("icarus sweep: --problem and --solve/--no-solve are for sweeps in a classic --world or an --env",
+                   err=True)
         sys.exit(2)
     from .solving import read_problems
     read_problems(problem_texts, "sweep")     # a malformed problem is a usage error (exit 2), as for `icarus run`

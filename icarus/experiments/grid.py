@@ -94,7 +94,7 @@ class RunSpec:
     world: bool = False      # a classic world (icarus.worlds): settings are its ARGS, the seed its seed
     env: bool = False        # a user environment (--env module:factory): settings and seed are factory args
     with_files: tuple[str, ...] = ()   # program files loaded beside `program` (--with), in order
-    problems: tuple[str, ...] = ()     # --problem texts, posed in order (in a world)
+    problems: tuple[str, ...] = ()     # --problem texts, posed in order (in a world or an --env)
     solve: bool | None = None          # --solve/--no-solve; None: as `icarus run` decides
 
     @property
@@ -122,7 +122,9 @@ class Grid:
     world: str | None = None
     env: str | None = None
     """A user environment's ``module:factory[:ARGS]`` (icarus.userenv): the settings become further
-    keyword arguments of the factory, and the seed its ``seed`` argument when it takes one."""
+    keyword arguments of the factory, and the seed its ``seed`` argument when it takes one (and the
+    solver's seed); ``problems`` and ``solve`` mean what they mean for ``icarus run --env``, and a run
+    is the run ``icarus run PROGRAM --env SPEC --seed SEED`` makes, SPEC holding the run's arguments."""
     with_files: tuple[str, ...] = ()
     problems: tuple[str, ...] = ()
     solve: bool | None = None
@@ -165,7 +167,10 @@ class Grid:
             from ..userenv import load_env
 
             load_env(self.env_spec(combo, self.seeds[0] if self.seeds else 0))   # EnvSpecError names the problem
-            return _digest(self.env_spec(combo, 0).encode())
+            spec = self.env_spec(combo, 0)
+            if self.problems or self.solve is not None:   # as in a world: the task is part of the run
+                return _digest(json.dumps([spec, list(self.problems), self.solve]).encode())
+            return _digest(spec.encode())
         if self.world is not None:
             from ..worlds import open_world
 
@@ -179,8 +184,8 @@ class Grid:
 
     def validate(self) -> dict:
         """Resolve every combination once; raise ScenarioError (naming the key) or GridError."""
-        if (self.problems or self.solve is not None) and self.world is None:
-            raise GridError("--problem and --solve/--no-solve are for sweeps in a classic --world")
+        if (self.problems or self.solve is not None) and self.world is None and self.env is None:
+            raise GridError("--problem and --solve/--no-solve are for sweeps in a classic --world or an --env")
         for text in self.problems:
             from ..lang.loader import parse_problem
 

@@ -32,9 +32,11 @@ IDENTITY = ("seed", "cycles", "program-hash", "scenario-hash")
 _programs: dict[tuple[str, str], Any] = {}
 
 
-ENV_METRICS = ("finished", "cycles-run", "actions")
-"""A user environment's run: whether its ``finished()`` said so (False when it has none), the
-cycles run (a run stops once it is finished), the actions the agent sent."""
+ENV_METRICS = ("finished", "cycles-run", "actions", "solved", "nodes", "failures", "backtracks")
+"""A user environment's run, which is the run ``icarus run PROGRAM --env SPEC --seed SEED`` makes
+(the same problem solving, the same stopping rule): whether its ``finished()`` said so at the end
+(False when it has none), the cycles run, the actions the agent sent, then ``--format json``'s
+``solved``, ``nodes``, ``failures`` and ``backtracks``."""
 
 
 def metrics_of(world: bool, env: bool = False) -> tuple[str, ...]:
@@ -55,7 +57,7 @@ def _program(spec: RunSpec):
 
 
 def _world_agent(spec: RunSpec, program, world):
-    """The agent ``icarus run PROGRAM --world SPEC --seed SEED [--problem ...]`` makes."""
+    """The agent ``icarus run PROGRAM --world SPEC --seed SEED [--problem ...]`` makes (or ``--env SPEC``)."""
     import icarus
     from .. import solving
     from ..lang.loader import parse_problem
@@ -91,20 +93,21 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
         else:
             world = sim.load_scenario(spec.scenario, overrides={**dict(spec.settings), "seed": spec.seed})
         program = _program(spec)
-        agent = _world_agent(spec, program, world) if spec.world else icarus.Agent(program, world)
+        classic = spec.world or spec.env
+        agent = _world_agent(spec, program, world) if classic else icarus.Agent(program, world)
         ran = 0
         for _ in range(spec.cycles):
             agent.step()
             ran += 1
-            if spec.world and solving.finished(agent, world, program, True):
-                break
-            if spec.env and world.finished():
+            if classic and solving.finished(agent, world, program, True):
                 break
         metrics = world.metrics()
-        if spec.env:
-            metrics = {"finished": world.finished(), "cycles-run": ran, "actions": world.actions_sent}
-        elif spec.world:
+        if classic:
             outcome = solving.result(agent, [], ran, world)
+        if spec.env:
+            metrics = {"finished": world.finished(), "cycles-run": ran, "actions": world.actions_sent,
+                       **{m: outcome[m] for m in ("solved", "nodes", "failures", "backtracks")}}
+        elif spec.world:
             metrics = {"goals-hold": bool(metrics.get("goals-hold", False)), "cycles-run": ran,
                        "actions": metrics.get("actions"), "refused": metrics.get("refused"),
                        **{m: outcome[m] for m in ("solved", "nodes", "failures", "backtracks")}}

@@ -108,3 +108,34 @@ def test_sweep_over_a_user_environment(tmp_path):
         Grid(PROGRAM, "default", [], (0, 1), 20, env=f"{WORLD}:make").runs()
     r = CliRunner().invoke(cli, ["sweep", PROGRAM, "--env", f"{WORLD}:broken", "--out", str(tmp_path / "c")])
     assert r.exit_code == 2 and "raised RuntimeError" in r.output
+
+
+def test_sweep_over_a_user_environment_takes_the_solver_options_of_run(tmp_path):
+    """`icarus sweep --env` applies --problem and --solve/--no-solve as `icarus run --env` does,
+    and each row says what that run's `--format json` says (the expected figures are that run's)."""
+    program = str(HERE / "count-problem.icr")   # the counter's skill and no goal: only a problem makes it count
+    env = f"{WORLD}:make"
+    r = CliRunner().invoke(cli, ["sweep", program, "--env", env, "--set", "limit=2,3", "--seeds", "0",
+                                 "--cycles", "20", "--problem", "((done c))", "--out", str(tmp_path / "p")])
+    assert r.exit_code == 0, r.output
+    rows = [json.loads(x) for x in (tmp_path / "p" / "rows.jsonl").read_text().splitlines()]
+    rows.sort(key=lambda row: row["index"])
+    for row, limit in zip(rows, (2, 3)):
+        ran = CliRunner().invoke(cli, ["run", program, "--env", f"{env}:limit={limit}", "--cycles", "20",
+                                       "--seed", "0", "--problem", "((done c))", "--format", "json"])
+        assert ran.exit_code == 0, ran.output
+        outcome = json.loads(ran.output)
+        assert outcome["solved"] and len(outcome["actions"]) == limit   # the run it must agree with counts to the limit
+        assert (row["error"], row["finished"], row["solved"], row["cycles-run"], row["actions"], row["nodes"]) == \
+            (None, True, True, outcome["cycles"], limit, outcome["nodes"])
+    # --no-solve: the problem is not taken up, nothing counts, and the run goes on to --cycles
+    r = CliRunner().invoke(cli, ["sweep", program, "--env", f"{env}:limit=2", "--seeds", "0", "--cycles", "20",
+                                 "--problem", "((done c))", "--no-solve", "--out", str(tmp_path / "n")])
+    assert r.exit_code == 0, r.output
+    (row,) = [json.loads(x) for x in (tmp_path / "n" / "rows.jsonl").read_text().splitlines()]
+    assert (row["finished"], row["solved"], row["cycles-run"], row["actions"]) == (False, False, 20, 0)
+    # the task is part of the run: the two sweeps' runs have different scenario hashes (--resume keeps them apart)
+    assert row["scenario-hash"] != rows[0]["scenario-hash"]
+    # a malformed problem is a usage error, as for `icarus run`
+    r = CliRunner().invoke(cli, ["sweep", program, "--env", env, "--problem", "((done c)", "--out", str(tmp_path / "m")])
+    assert r.exit_code == 2 and "--problem '((done c)'" in r.output
