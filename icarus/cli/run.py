@@ -378,8 +378,9 @@ class _Narrator:
             if session is not None:
                 lines.append(f"  beliefs: {len(session.agent.beliefs)}")
             for path in record.get("paths", []):
-                steps = " > ".join(f"{skill} (line {line})" for skill, line in zip(path.get("skills", []),
-                                                                                  path.get("lines", [])))
+                files = path.get("files") or [None] * len(path.get("lines", []))
+                steps = " > ".join(f"{skill} ({f'{file} ' if file else ''}line {line})"
+                                   for skill, line, file in zip(path.get("skills", []), path.get("lines", []), files))
                 lines.append(f"  path for {path.get('goal', '?')}: {steps or 'none'}")
         self._last_actions = names
         if lines:

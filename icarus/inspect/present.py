@@ -116,16 +116,19 @@ def answers_text(query: str, answers: list[Any]) -> str:
 
 def paths_text(paths: Iterable[Any], actions: Iterable[Any] = (), program_path: str = "") -> str:
     """The skill paths chosen last cycle, as the cycle record describes them (``goal``, ``skills``
-    top to bottom, ``lines`` of their clauses, ``executed``), each with the actions it issued."""
+    top to bottom, ``lines`` of their clauses and, for clauses not in ``program_path``, ``files``,
+    ``executed``), each with the actions it issued."""
     actions = list(actions)
     blocks = []
     for path in paths:
         goal = literal_text(field_of(path, "goal", default="?"))
         skills = list(field_of(path, "skills", "steps", default=()) or ())
         lines = list(field_of(path, "lines", default=()) or ())
+        files = list(field_of(path, "files", default=()) or ())
         out = [goal]
         for depth, skill in enumerate(skills, start=1):
-            where = f"  ({program_path}:{lines[depth - 1]})" if depth - 1 < len(lines) else ""
+            file = (files[depth - 1] if depth - 1 < len(files) else None) or program_path
+            where = f"  ({file}:{lines[depth - 1]})" if depth - 1 < len(lines) else ""
             out.append("  " * depth + "-> " + literal_text(skill) + where)
         issued = [a for a in actions if literal_text(field_of(a, "goal", default="")) == goal]
         for action in issued:

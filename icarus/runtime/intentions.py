@@ -37,6 +37,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..lang.ir import Condition, Const, Literal, Negation, Program, SkillClause, Var, condition_vars, expr_vars
+from .errors import clause_lines
 from .goals import is_satisfied, is_var
 from .values import ANY, bind_terms, const_value, format_literal
 
@@ -306,4 +307,4 @@ class Operators:
         skills = self.program.skills
         heads = [self._head_text(skills[f.clause], f.bindings) for f in intention.frames]
         clauses = [f.clause for f in intention.frames]
-        return {"skills": heads, "clauses": clauses, "lines": [skills[i].span.line for i in clauses]}
+        return {"skills": heads, "clauses": clauses, **clause_lines(self.program, clauses)}

@@ -25,7 +25,9 @@ ACTION = {"type": "object", "required": ["action", "args"],
 PATH = {"type": "object", "required": ["goal", "skills", "clauses", "lines", "executed"],
         "properties": {"goal": {"type": "string"}, "skills": {"type": "array", "items": {"type": "string"}},
                        "clauses": {"type": "array", "items": {"type": "integer"}},
-                       "lines": {"type": "array", "items": {"type": "integer"}}, "executed": {"type": "boolean"}}}
+                       "lines": {"type": "array", "items": {"type": "integer"}},
+                       "files": {"type": "array", "items": {"type": ["string", "null"]}},
+                       "executed": {"type": "boolean"}}}
 BELIEF = {"type": "object", "required": ["literal", "degree"],
           "properties": {"literal": {"type": "string"}, "degree": {"type": "number"}}}
 

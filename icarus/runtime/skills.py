@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..lang.ir import Condition, Literal, Negation, Program, SkillClause, Var, condition_vars, expr_vars, pattern_vars
-from .errors import RuntimeProblem, location
+from .errors import RuntimeProblem, clause_lines, location
 from .functions import UNBOUND, EvalFailure, compile_expr
 from .goals import is_satisfied, is_var
 from . import codegen
@@ -314,12 +314,11 @@ class SkillRunner:
 
     def describe(self, path: Path) -> dict:
         """The path as the trace records it: printed skill heads top to bottom and their clauses."""
-        heads, clauses, lines = [], [], []
+        heads, clauses = [], []
         for step in path.steps:
             clause = self.program.skills[step.clause]
             literal = _lit(clause.head)
             args = tuple(step.bindings.get(t.name, t.name) if isinstance(t, Var) else const_value(t) for t in literal.args)
             heads.append(format_literal((literal.pred, *args), isinstance(clause.head, Negation)))
             clauses.append(step.clause)
-            lines.append(clause.span.line)
-        return {"skills": heads, "clauses": clauses, "lines": lines}
+        return {"skills": heads, "clauses": clauses, **clause_lines(self.program, clauses)}

@@ -116,3 +116,57 @@ def test_the_api_and_run_time_locations_name_the_file_of_the_clause(tmp_path) ->
     # a runtime error about a skill clause names the file and line the clause is at
     assert location(program.path, program.skills[0].span) == f"{skills}:2:3"
     assert location(program.path, program.concepts[0].span) == f"{concepts}:2:3"
+
+
+COUNTER = ROOT / "tests" / "cli" / "userenv" / "counter_world.py"
+SPLIT_PATHS = {   # dialect: (main program, the --with file), each clause on a line we count by hand
+    "teleoreactive": ("; Counts to the limit through a skill that another file gives.\n"
+                      "(concepts\n"
+                      "  ((done ?c) :percepts ((counter ?c value ?v limit ?l)) :tests ((>= ?v ?l)))\n"
+                      "  ((counted ?c) :percepts ((counter ?c value ?v limit ?l)) :tests ((>= ?v ?l))))\n"
+                      "(skills\n"
+                      "  ((done ?c) :percepts ((counter ?c)) :subgoals ((counted ?c))))\n"      # line 6
+                      "(goals (done ?c))\n",
+                      "; The primitive skill the main program's calls.\n"
+                      "\n"
+                      "(skills\n"
+                      "  ((counted ?c) :percepts ((counter ?c)) :actions ((*inc))))\n"),          # line 4
+    "operator": ("; Counts to the limit with operators, one from another file.\n"
+                 "(create-concepts\n"
+                 "  ((done ?c) :percepts ((counter ?c value ?v limit ?l)) :tests ((>= ?v ?l))))\n"
+                 "(create-skills\n"
+                 "  ((done ?c) :percepts ((counter ?c)) :effects ((done ?c)) :subskills ((bump ?c))))\n"  # line 5
+                 "(create-goals (done ?c))\n",
+                 "; The primitive operator.\n"
+                 "\n"
+                 "(create-skills\n"
+                 "  ((bump ?c) :percepts ((counter ?c)) :action (*inc)))\n"),                # line 4
+}
+
+
+def test_a_paths_clauses_from_a_with_file_name_that_file(tmp_path) -> None:
+    for dialect, (main_text, more_text) in SPLIT_PATHS.items():
+        main, more = tmp_path / f"{dialect}-main.icr", tmp_path / f"{dialect}-more.icr"
+        main.write_text(main_text, encoding="utf-8")
+        more.write_text(more_text, encoding="utf-8")
+        env = ("--env", f"{COUNTER}:make:limit=2")
+        trace = tmp_path / f"{dialect}.jsonl"
+        ran = invoke("run", main, "--with", more, *env, "--cycles", "5", "-q", "--trace-json", trace)
+        assert ran.exit_code == 0, ran.output
+        cycle = next(json.loads(x) for x in trace.read_text().splitlines() if '"paths"' in x)
+        (path,) = cycle["paths"]
+        top = 6 if dialect == "teleoreactive" else 5
+        # the top clause is the main program's (None: no file named), the one below it the --with file's line 4
+        assert (path["clauses"], path["lines"], path["files"]) == ([0, 1], [top, 4], [None, str(more)])
+        verbose = invoke("run", main, "--with", more, *env, "--cycles", "1", "-vv")
+        assert f"(line {top}) > " in verbose.stdout and f"({more} line 4)" in verbose.stdout
+        session = invoke("repl", main, "--with", more, *env, input=":step\n:path\n")
+        upper, lower = path["skills"]
+        assert f"-> {upper}  ({main}:{top})" in session.stdout and f"-> {lower}  ({more}:4)" in session.stdout
+        # one file: no `files`, the record is what it always was
+        whole = tmp_path / f"{dialect}-whole.icr"
+        whole.write_text(main_text + more_text, encoding="utf-8")
+        trace.unlink()
+        invoke("run", whole, *env, "--cycles", "5", "-q", "--trace-json", trace)
+        cycle = next(json.loads(x) for x in trace.read_text().splitlines() if '"paths"' in x)
+        assert "files" not in cycle["paths"][0] and cycle["paths"][0]["lines"] == [top, len(main_text.splitlines()) + 4]
