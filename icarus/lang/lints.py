@@ -80,7 +80,7 @@ def _unreachable_skills(program: Program, sink: DiagnosticSink) -> None:
 
 
 def _unreachable_operators(program: Program, sink: DiagnosticSink) -> None:
-    """Operators no goal or problem can reach, as the problem solver chains (problem-solving.md §2).
+    """Operators no goal or problem can reach, as the problem solver chains (docs/solving.md, "Skill chaining").
 
     A concept is *wanted* when a goal or problem names it, when a reachable skill or operator has
     it in its conditions (skill chaining), or when it is a relation of a wanted concept (concept

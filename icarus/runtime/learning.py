@@ -1,4 +1,5 @@
-"""Learning teleoreactive skill clauses from the problem solver's solutions (problem-solving.md §3).
+"""Learning teleoreactive skill clauses from the problem solver's solutions (after Langley & Choi,
+"Learning recursive control programs from problem solving", JMLR 7, 2006).
 
 Contract (docs/learning.md):
 

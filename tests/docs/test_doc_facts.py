@@ -167,3 +167,18 @@ def test_the_run_synopsis_lists_every_option_of_run() -> None:
         if long_flags and long_flags[0] != "--help":
             short = [f for f in param.opts if not f.startswith("--")]
             assert any(f in synopsis for f in long_flags + short), f"the synopsis of `icarus run` lacks {long_flags[0]}"
+
+
+SHIPPED = [REPO / "README.md"] + [p for top in ("icarus", "docs", "programs") for p in sorted((REPO / top).rglob("*"))
+                                  if p.is_file() and "__pycache__" not in p.parts]
+OUTSIDE = ("../shared", "/work/", "shared/design", "problem-solving.md")
+"""What points outside the repository: the project's private design notes and its working directories,
+which users do not have (docs/solving.md and docs/learning.md cite the published papers instead)."""
+
+
+def test_no_shipped_file_points_outside_the_repository() -> None:
+    assert len(SHIPPED) > 100 and REPO / "docs" / "solving.md" in SHIPPED   # the walk found the tree
+    for path in SHIPPED:
+        text = path.read_bytes().decode("utf-8", errors="replace")
+        for needle in OUTSIDE:
+            assert needle not in text, f"{path.relative_to(REPO)} refers to {needle!r}, which users do not have"

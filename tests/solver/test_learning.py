@@ -1,4 +1,4 @@
-"""Learning teleoreactive clauses from solved problems (problem-solving.md §3, docs/learning.md).
+"""Learning teleoreactive clauses from solved problems (docs/learning.md).
 
 The expected clauses are composed by hand from the solver's ``solutions`` record of the Sussman
 anomaly, whose steps docs/solving.md walks through cycle by cycle (tests/solver/

@@ -1,4 +1,4 @@
-"""One test per rule of the solver (problem-solving.md §2) on FlagWorld (tests/solver/flags.py).
+"""One test per rule of the solver (docs/solving.md) on FlagWorld (tests/solver/flags.py).
 
 Each program is a few lines; the expected choices follow from the rule under test and the
 documented candidate order (docs/solving.md), worked by hand.

@@ -1,4 +1,4 @@
-"""Means-ends problem solving on impasse and for posed problems (problem-solving.md §2, docs/solving.md).
+"""Means-ends problem solving on impasse and for posed problems (docs/solving.md).
 
 Modules: :mod:`.match` (patterns and partial matching against beliefs), :mod:`.knowledge`
 (achievers, unchainable conditions, argument types: computed once per program),

@@ -7,7 +7,7 @@ degree 1 matches it; a negated one when no belief matches, unbound variables mat
 :func:`instances` lists the bindings of a positive pattern's variables, sorted;
 :func:`partial_match` finds the first binding (in a deterministic order) that satisfies as many
 patterns of a conjunction as possible, with the *required* ones (unchainable conditions) all
-satisfied -- the maximal partial match of problem-solving.md §2. :func:`state_key` is a hashable
+satisfied -- the maximal partial match of docs/solving.md, "The problem stack". :func:`state_key` is a hashable
 snapshot of the belief state for loop checks.
 """
 

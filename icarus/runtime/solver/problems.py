@@ -3,7 +3,7 @@
 Contract: a :class:`Problem` is a conjunctive (``kind == "all"``) or disjunctive (``"any"``,
 from falsifying a derived belief) set of goal patterns, with its failure memory, the belief
 states it has seen and its current :class:`Option`. A :class:`Choice` is the record kept for
-learning (issue 12) when an option achieved its focus: ``Choice.as_dict()`` gives
+learning (docs/learning.md) when an option achieved its focus: ``Choice.as_dict()`` gives
 
 - ``goal``: the focus achieved, e.g. ``"(holding a)"``;
 - ``method``: ``"skill"`` (skill chaining) or ``"concept"`` (concept chaining);

@@ -1,4 +1,4 @@
-"""Means-ends problem solving interleaved with execution (problem-solving.md §2, docs/solving.md).
+"""Means-ends problem solving interleaved with execution (docs/solving.md).
 
 Contract: :class:`Solver` ``(program, skills, **options)``. ``pose(goals, source)`` queues a
 problem (a conjunction of IR conditions or patterns); ``step(relations, percepts, cycle)`` takes
