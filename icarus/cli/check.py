@@ -140,12 +140,21 @@ def _expand(name: str) -> list[str]:
     return found or [name]
 
 
+def _stdin_bytes() -> bytes:
+    """Standard input's bytes (its binary buffer; a text-only stand-in's text as UTF-8); OSError when
+    there is no standard input (Python sets ``sys.stdin`` to None when it is closed)."""
+    if sys.stdin is None:
+        raise OSError("standard input is closed")
+    data = getattr(sys.stdin, "buffer", sys.stdin).read()
+    return data.encode("utf-8") if isinstance(data, str) else data
+
+
 def _check_one(name: str, vocabulary: Vocabulary | None, environments: Mapping[str, Vocabulary],
                with_files: tuple[str, ...] = ()) -> CheckResult:
     if name == "-":
         try:
-            data = click.get_binary_stream("stdin").read()
-        except (RuntimeError, OSError):     # standard input is closed (`<&-`) or unreadable
+            data = _stdin_bytes()
+        except (RuntimeError, OSError, ValueError):     # standard input is closed (`<&-`) or unreadable
             return CheckResult(None, None, (Diagnostic("E0001", "error", "cannot read standard input: it is closed",
                                                        "<stdin>", None),))
         try:

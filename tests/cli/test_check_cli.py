@@ -111,6 +111,20 @@ def test_stdin_dash() -> None:
     assert b"<stdin>:1:66: error[E0102]" in proc.stdout
 
 
+def test_stdin_dash_uses_no_deprecated_click_api_and_reports_a_closed_stdin() -> None:
+    # click 8.2 deprecated get_binary_stream ("will be removed in Click 9.0"): with deprecation
+    # warnings as errors, reading `-` must still work, in a real process whose stdin is a pipe
+    code = "import sys; from icarus.cli import main; main(sys.argv[1:])"
+    proc = subprocess.run([sys.executable, "-W", "error::DeprecationWarning", "-c", code, "check", "-"],
+                          input=CLEAN.encode(), capture_output=True, timeout=60)
+    assert proc.returncode == 0 and b"no problems found in 1 file" in proc.stdout, proc.stderr
+    assert b"Warning" not in proc.stderr
+    # `<&-`: Python starts with sys.stdin None; that is E0001, exit 2, no traceback
+    proc = subprocess.run(["sh", "-c", f'"{sys.executable}" -c "{code}" check - <&-'], capture_output=True, timeout=60)
+    assert proc.returncode == 2 and b"<stdin>: error[E0001]: cannot read standard input: it is closed" in proc.stdout
+    assert_no_traceback(proc)
+
+
 def test_env_flag_checks_the_city_vocabulary(tmp_path) -> None:
     program = tmp_path / "drive.icr"
     program.write_text("(create-concepts ((fast ?s) :percepts ((self ?s sped ?v)) :tests ((> ?v 20))))\n", encoding="utf-8")
