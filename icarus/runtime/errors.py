@@ -1,8 +1,8 @@
 """Errors the runtime raises for problems it meets while running a program.
 
 A :class:`RuntimeProblem` always names where in the program it arose (a skill, a clause, a span)
-so that the CLI can print it as a one-line message instead of a traceback; :func:`location` and
-:func:`clause_lines` say where a node or a path's clauses are.
+so that the CLI can print it as a one-line message instead of a traceback; :func:`location`,
+:func:`line_text` and :func:`clause_lines` say where a node, a clause or a path's clauses are.
 """
 
 from __future__ import annotations
@@ -26,6 +26,14 @@ def location(path: str, span) -> str:
     if span is None or (span.line, span.col, span.start, span.end) == (1, 1, 0, 0):
         return path
     return f"{getattr(span, 'file', '') or path}:{span.line}:{span.col}"
+
+
+def line_text(program, span) -> str:
+    """``line 12`` for a clause's span; ``line 12 of learned.icr`` when it is in another file than
+    the main program (``--with``)."""
+    if span.file and span.file != program.path:
+        return f"line {span.line} of {span.file}"
+    return f"line {span.line}"
 
 
 def clause_lines(program, clauses) -> dict:

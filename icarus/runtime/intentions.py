@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..lang.ir import Condition, Const, Literal, Negation, Program, SkillClause, Var, condition_vars, expr_vars
-from .errors import clause_lines
+from .errors import clause_lines, line_text
 from .goals import is_satisfied, is_var
 from .values import ANY, bind_terms, const_value, format_literal
 
@@ -193,7 +193,7 @@ class Operators:
             solutions = self.applicable(index, head)
             if solutions:
                 return Frame(index, self._kept(index, solutions[0]), call), ""
-            reasons.append(f"line {clause.span.line}: {self._why_not(clause, head)}")
+            reasons.append(f"{line_text(self.program, clause.span)}: {self._why_not(clause, head)}")
         if not reasons:
             return None, f"no clause of `{name}` matches the call {text}"
         return None, f"no clause of `{name}` can start for {text} (" + "; ".join(reasons) + ")"

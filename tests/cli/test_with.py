@@ -170,3 +170,20 @@ def test_a_paths_clauses_from_a_with_file_name_that_file(tmp_path) -> None:
         invoke("run", whole, *env, "--cycles", "5", "-q", "--trace-json", trace)
         cycle = next(json.loads(x) for x in trace.read_text().splitlines() if '"paths"' in x)
         assert "files" not in cycle["paths"][0] and cycle["paths"][0]["lines"] == [top, len(main_text.splitlines()) + 4]
+
+
+def test_an_intentions_failure_names_the_with_file_of_the_clause_that_cannot_start(tmp_path) -> None:
+    main, more = tmp_path / "main.icr", tmp_path / "more.icr"
+    main.write_text(SPLIT_PATHS["operator"][0], encoding="utf-8")
+    # bump's condition (done c) is what count-up is for, so it never holds when bump is called
+    more.write_text("; A primitive operator that cannot start.\n"
+                    "(create-skills\n"
+                    "  ((bump ?c) :conditions ((done ?c)) :action (*inc)))\n", encoding="utf-8")   # line 3
+    trace = tmp_path / "t.jsonl"
+    ran = invoke("run", main, "--with", more, "--env", f"{COUNTER}:make:limit=2", "--cycles", "1", "--no-solve",
+                 "-q", "--trace-json", trace)
+    assert ran.exit_code == 0, ran.output
+    cycle = json.loads(trace.read_text().splitlines()[1])
+    (failed,) = [e for e in cycle["intentions"] if e["status"] == "failed"]
+    assert failed["reason"] == ("subskill (bump c) of (done c) cannot start: no clause of `bump` can start for "
+                                f"(bump c) (line 3 of {more}: its condition (done c) does not hold)")
