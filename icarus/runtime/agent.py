@@ -115,6 +115,7 @@ class Agent:
         self._observed: list = []
         self._deferred: list = []
         self._percept_types = _percept_types(program)
+        self._resources_seen: tuple | None = None  # (declared actions, resources) of the last cycle
         self.last_record: CycleRecord | None = None
         self._order = _pred_order(program)
         self.phase_seconds = {"perception": 0.0, "inference": 0.0, "goals": 0.0, "skills": 0.0, "recording": 0.0}
@@ -437,12 +438,22 @@ class Agent:
         return is_satisfied(self.relations, literal[0], literal[1:], negated)
 
     def _resources(self) -> dict[str, frozenset[str]]:
+        """The environment's actions and the resources each uses; last cycle's answer when the
+        environment declares the same actions with the same strings (callers only read it)."""
         declared = self.environment.actions() or {}
+        snapshot = tuple(declared.items())
+        seen = self._resources_seen
+        if seen is not None and seen[0] == snapshot:
+            return seen[1]
         out = {}
         for name, uses in declared.items():
             if isinstance(uses, str):
                 uses = (uses,)
             out[str(name).lower()] = frozenset(str(u) for u in (uses or ()))
+        if all(type(k) is str and (v is None or type(v) is str or
+                                   (type(v) in (tuple, frozenset) and all(type(u) is str for u in v)))
+               for k, v in snapshot):  # only values that cannot change under us are remembered
+            self._resources_seen = (snapshot, out)
         return out
 
     def _events(self) -> list:

@@ -220,10 +220,21 @@ def _class_size(c: int) -> float:
 
 
 def canonical_key(node) -> tuple:
-    """How conditions are sorted before planning: by kind, then printed form."""
+    """How conditions are sorted before planning: by kind, then printed form (remembered per
+    condition object, as :func:`_names` is)."""
+    known = _KEYS.get(id(node))
+    if known is not None and known[0] is node:
+        return known[1]
     rank = 0 if isinstance(node, PerceptPattern) else 1 if isinstance(node, Literal) else \
         2 if isinstance(node, Negation) else 3
-    return rank, str(node)
+    key = (rank, str(node))
+    if len(_KEYS) >= 65536:
+        _KEYS.clear()
+    _KEYS[id(node)] = (node, key)
+    return key
+
+
+_KEYS: dict[int, tuple] = {}
 
 
 def _generators(body: Body, delta_at: int | None) -> list[tuple[str, Any]]:
