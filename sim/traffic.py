@@ -229,7 +229,7 @@ class Traffic:
         near = on_lane & (city.stop_s - old_s - HALF_LEN < 4.0) & (self.v < 0.3)
         self.stopped_at[near & ~self.stopped_ok] = t
         self.stopped_ok |= near
-        self._cross_stop_line(on_lane, old_s, colors, ev)
+        self._cross_stop_line(on_lane, old_s, colors, ev, agent_int)
         self._transitions(on_lane, ev)
         self.lat = np.sign(self.lat) * np.maximum(np.abs(self.lat) - LAT_RATE * dt, 0.0)
         self.lc_cool -= dt
@@ -390,7 +390,7 @@ class Traffic:
                             np.full(k, bx), np.full(k, by), np.full(k, h), 4.5, 1.8)
         return not hit.any()
 
-    def _cross_stop_line(self, on_lane, old_s, colors, ev):
+    def _cross_stop_line(self, on_lane, old_s, colors, ev, agent_int=-1):
         city = self.city
         crossed = on_lane & (old_s < city.stop_s) & (self.s >= city.stop_s) & ~self.crashed
         if not crossed.any():
@@ -408,6 +408,22 @@ class Traffic:
                 self.broke_rule[i] = True
                 ev.append({"kind": "car-rolled-stop-sign", "car": f"car{i + 1}", "intersection": city.int_names[it],
                            "text": f"car{i + 1} rolled the stop sign at {city.int_names[it]}"})
+            elif ctl == 0 and self._box_taken_across(i, it, agent_int):
+                # without controls a violator goes without yielding: into a box that a car of
+                # another direction (or the agent's car) is in
+                self.broke_rule[i] = True
+                ev.append({"kind": "car-failed-to-yield", "car": f"car{i + 1}", "intersection": city.int_names[it],
+                           "text": f"car{i + 1} failed to yield at {city.int_names[it]}"})
+
+    def _box_taken_across(self, i: int, it: int, agent_int: int) -> bool:
+        """Whether the agent's car or a drone coming from another direction than car i's is in the
+        box of intersection it."""
+        if agent_int == it:
+            return True
+        city = self.city
+        d = city.path_dir[self.path[i]]
+        inside = (city.path_kind[self.path] == 1) & (city.path_int[self.path] == it) & ~self.crashed
+        return bool((inside & (city.path_dir[self.path] != d)).any())
 
     def _transitions(self, on_lane, ev):
         city = self.city

@@ -317,7 +317,7 @@ class World:
                         self.m_caused += at_fault
                         car.v = 0.0
                         why = "" if at_fault else (f" (car{p + 1} ran into it standing still)" if standing else
-                                                   " (car{} ran a red light, rolled a stop sign or turned illegally)".format(p + 1)
+                                                   " (car{} ran a red light, rolled a stop sign, failed to yield or turned illegally)".format(p + 1)
                                                    if tr.broke_rule[p] else f" (car{p + 1} ran into it from behind)")
                         ev.append({"kind": "crash", "objects": [f"car{p + 1}", "me"],
                                    "fault": "me" if at_fault else f"car{p + 1}",
@@ -414,8 +414,9 @@ class World:
 
     def _agent_at_fault(self, p: int) -> bool:
         """Whether the agent caused its crash with drone p (docs/sim.md, "Collisions"): not when the
-        drone broke a rule on its current movement (ran a red light, rolled a stop sign, turned from
-        the wrong lane), nor when the drone ran into the agent from behind -- both heading the same
+        drone broke a rule on its current movement (ran a red light, rolled a stop sign, went into
+        an uncontrolled box a car of another direction was in, turned from the wrong lane), nor when
+        the drone ran into the agent from behind -- both heading the same
         way (within 30 degrees), the agent more than 2 m ahead along the drone's heading and
         overlapping its width -- in a lane the agent had been in for at least 3 s (so not a cut-in,
         nor a turn or crossing into the drone's lane).  Every other crash is the agent's."""

@@ -460,3 +460,25 @@ def test_a_granted_drone_stuck_behind_one_that_is_not_loses_its_grant_and_does_n
     w.advance()
     assert not w.traffic.granted[2]
     assert _time_entering(w, 0, 10.0) is not None and _crashes(w) == 0
+
+
+@pytest.mark.parametrize("illegal", [1.0, 0.0])
+def test_a_violator_going_into_an_uncontrolled_box_the_agent_is_in_fails_to_yield(illegal):
+    # default city, seed 3, cycle 68,357: an oncoming violator turned left across the agent, who
+    # was in the box of the uncontrolled i-0-1 going straight on; the crash was charged to the agent
+    w = sim.load_scenario("default", overrides={
+        "city.h_streets": 3, "city.v_streets": 3, "city.signal": "none", "traffic.cars": 0,
+        "traffic.illegal": illegal, "pedestrians.count": 0, "agent.street": "oak-street", "agent.block": 1,
+        "traffic.place": [{"street": "elm-street", "block": 1, "direction": "east", "lane": 1, "offset": 80.0,
+                           "speed": 8.0, "turns": "straight", "lane_changes": False}]})
+    w.agent.place(123.5, 117.0, math.pi / 2, 0.0)           # in i-1-1's box, heading north, standing
+    w.advance()
+    assert w.ctx.kind == "int"
+    kinds = []
+    for _ in range(int(6.0 / w.dt)):
+        w.advance()
+        kinds += [e["kind"] for e in w.events()]
+    if illegal:
+        assert "car-failed-to-yield" in kinds and w.traffic.broke_rule[0]
+    else:      # it waits for the box: nothing failed
+        assert "car-failed-to-yield" not in kinds and not _entered_box(w, 0) and not w.traffic.broke_rule[0]
