@@ -7,7 +7,8 @@ prints per run:
 - `agent stop s`: the longest stretch, in simulated seconds, with the agent stopped (under 0.3 m/s)
   other than at a red or yellow light: a stretch ends when the agent moves, and ticks where the
   light of its approach (on its segment) is not green do not count (waiting for a green is bounded
-  by the signal cycle).  Waiting at a stop sign or for a car does count.  `at cycle`: where that
+  by the signal cycle; only within 60 m of its line).  Waiting at a stop sign or for a car does
+  count.  `at cycle`: where that
   stretch began.
 - `drones stop s`: the longest stretch with every drone stopped (under 0.3 m/s; crashed ones
   stand still too), and where it began.
@@ -68,10 +69,15 @@ class Stretches:
             self.drones = 0
 
 
+QUEUE = 60.0           # m before a light's stop line where standing counts as waiting for it
+
+
 def _at_light(world: sim.World) -> bool:
-    """The agent is on a segment whose next intersection has a signal not green for its approach."""
+    """The agent is within QUEUE m of the stop line of a signal that is not green for its approach
+    (further back a red light does not hold it up: busy city, seed 5, the agent stood for good
+    just past a corner, 100 m before a light, and only the green ticks counted)."""
     ctx = world.ctx
-    if ctx.kind != "seg" or ctx.next_int is None:
+    if ctx.kind != "seg" or ctx.next_int is None or ctx.stop_dist is None or ctx.stop_dist > QUEUE:
         return False
     it = ctx.next_int
     return int(world.city.control[it]) == 2 and int(world.colors[it, ctx.d % 2]) != 0
