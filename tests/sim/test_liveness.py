@@ -482,3 +482,30 @@ def test_a_violator_going_into_an_uncontrolled_box_the_agent_is_in_fails_to_yiel
         assert "car-failed-to-yield" in kinds and w.traffic.broke_rule[0]
     else:      # it waits for the box: nothing failed
         assert "car-failed-to-yield" not in kinds and not _entered_box(w, 0) and not w.traffic.broke_rule[0]
+
+
+def test_a_car_stopped_just_out_of_a_turn_and_off_its_lane_drives_on(driving):
+    # busy city, seed 5, cycle 73,197: stopped just out of the turn at the corner i-0-0, 40 degrees
+    # off its new lane, the agent's turn path steered at full lock and gave no gas: a standing car's
+    # wheel turns nothing, so it stood there for good (the drones queued behind it, 2,600 s).
+    # Rebuilt: turning right from oak-street-1 onto 1st-avenue-1, it is held standing for 3 s
+    # the moment it is on the avenue over 20 degrees off the lane (measured: 57 degrees).
+    w = sim.load_scenario("default", overrides={
+        "city.h_streets": 3, "city.v_streets": 3, "city.signal": "none", "traffic.cars": 0, "pedestrians.count": 0,
+        "agent.street": "oak-street", "agent.block": 1, "agent.direction": "west", "agent.offset": 60.0,
+        "agent.speed": 8.0})
+    d = Drive(driving, w, record_world=False)
+    held = None
+    for k in range(int(60.0 / w.dt)):
+        d.cycle()
+        angle = w.percepts()[0][2]["lane-angle"]
+        if held is None and w.ctx.kind == "seg" and w.city.seg_names[w.ctx.where] == "1st-avenue-1" and abs(angle) > 20:
+            held = k
+        if held is not None and k < held + 30:
+            w.agent.v = 0.0
+        if held is not None and k == held + int(30.0 / w.dt):
+            break
+    assert held is not None
+    me = w.percepts()[0][2]
+    assert me["segment"] in ("1st-avenue-1", "1st-avenue-2") and abs(me["lane-angle"]) < 5 and w.agent.v > 5.0
+    assert _crashes(w) == 0
