@@ -4,8 +4,9 @@ violations, as structure-of-arrays state.
 Contract: `Traffic(city, cfg, traffic_rng, violation_rng, spawn_rng)` holds one array per
 attribute: `path` (lane or turn connector), `s` (m along it), `v`, `v0` (desired speed), `lat`
 (m left of the path, non-zero while changing lanes), `turn` (planned movement at the lane's end),
-`violate` (this approach ignores the control), `broke_rule` (this movement ran a red light, rolled a
-stop sign or turned from the wrong lane), `granted` (may cross the stop line), `crashed`,
+`violate` (this approach ignores the control), `broke_rule` (this movement -- until 10 m down the
+next lane -- ran a red light, rolled a stop sign, failed to yield or turned from the wrong lane),
+`granted` (may cross the stop line), `crashed`,
 and the derived pose `x`, `y`, `hdg`. `step(t, dt, colors, obstacles, agent_int, agent_approach,
 agent_parked)` advances one tick and returns event dicts; the agent's car is traffic, or once
 parked an obstacle (docs/sim.md, "Right of way and standoffs"). Each tick, in order: leaders are found by sorting every car and virtual
@@ -117,6 +118,7 @@ class Traffic:
             self.granted[i] = False
             self.stopped_ok[i] = False
             self.stopped_at[i] = np.inf
+            self.broke_rule[i] = False
         self._plan(np.asarray(idx, dtype=np.int64))
         self.update_pose()
 
@@ -142,7 +144,6 @@ class Traffic:
         self.granted[idx] = False
         self.stopped_ok[idx] = False
         self.stopped_at[idx] = np.inf
-        self.broke_rule[idx] = False
         self.stats["approaches"] += len(idx)
         self.stats["violating_approaches"] += int(self.violate[idx].sum())
 
@@ -230,6 +231,11 @@ class Traffic:
         self.stopped_at[near & ~self.stopped_ok] = t
         self.stopped_ok |= near
         self._cross_stop_line(on_lane, old_s, colors, ev, agent_int)
+        # a rule broken on a movement stays broken until the car is well clear of that box (10 m
+        # down its next lane): a crash just as it leaves the box is still its fault (default city,
+        # seed 1, cycle 94,067: a car that ran a red light hit the agent as it left the box)
+        now_on_lane = city.path_kind[self.path] == 0
+        self.broke_rule[now_on_lane & (self.s > 10.0) & (self.s < city.stop_s - 5.0)] = False
         self._transitions(on_lane, ev)
         self.lat = np.sign(self.lat) * np.maximum(np.abs(self.lat) - LAT_RATE * dt, 0.0)
         self.lc_cool -= dt

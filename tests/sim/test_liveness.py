@@ -509,3 +509,22 @@ def test_a_car_stopped_just_out_of_a_turn_and_off_its_lane_drives_on(driving):
     me = w.percepts()[0][2]
     assert me["segment"] in ("1st-avenue-1", "1st-avenue-2") and abs(me["lane-angle"]) < 5 and w.agent.v > 5.0
     assert _crashes(w) == 0
+
+
+def test_a_broken_rule_stays_with_the_car_until_it_is_10_m_down_its_next_lane():
+    # default city, seed 1, cycle 94,067: a car that ran a red light hit the agent the tick it left
+    # the box, when its next movement began -- and the crash was charged to the agent
+    w = sim.load_scenario("default", overrides={
+        "city.h_streets": 3, "city.v_streets": 3, "traffic.cars": 0, "pedestrians.count": 0,
+        "agent.street": "oak-street", "agent.block": 1, "agent.offset": 5.0,
+        "traffic.place": [{"street": "elm-street", "block": 2, "direction": "east", "lane": 1, "offset": 2.0,
+                           "speed": 5.0, "set_speed": 5.0, "turns": "straight", "lane_changes": False}]})
+    tr = w.traffic
+    tr.broke_rule[0] = True                          # as if it had just run the light behind it
+    w.advance()
+    assert tr.broke_rule[0] and tr.s[0] < 10.0
+    while tr.s[0] <= 10.0:
+        assert tr.broke_rule[0]
+        w.advance()
+    w.advance()
+    assert not tr.broke_rule[0]
