@@ -230,7 +230,7 @@ class Traffic:
         near = on_lane & (city.stop_s - old_s - HALF_LEN < 4.0) & (self.v < 0.3)
         self.stopped_at[near & ~self.stopped_ok] = t
         self.stopped_ok |= near
-        self._cross_stop_line(on_lane, old_s, colors, ev, agent_int)
+        self._cross_stop_line(on_lane, old_s, colors, ev, agent_int, agent_approach)
         # a rule broken on a movement stays broken until the car is well clear of that box (10 m
         # down its next lane): a crash just as it leaves the box is still its fault (default city,
         # seed 1, cycle 94,067: a car that ran a red light hit the agent as it left the box)
@@ -396,7 +396,7 @@ class Traffic:
                             np.full(k, bx), np.full(k, by), np.full(k, h), 4.5, 1.8)
         return not hit.any()
 
-    def _cross_stop_line(self, on_lane, old_s, colors, ev, agent_int=-1):
+    def _cross_stop_line(self, on_lane, old_s, colors, ev, agent_int=-1, agent_approach=None):
         city = self.city
         crossed = on_lane & (old_s < city.stop_s) & (self.s >= city.stop_s) & ~self.crashed
         if not crossed.any():
@@ -414,12 +414,20 @@ class Traffic:
                 self.broke_rule[i] = True
                 ev.append({"kind": "car-rolled-stop-sign", "car": f"car{i + 1}", "intersection": city.int_names[it],
                            "text": f"car{i + 1} rolled the stop sign at {city.int_names[it]}"})
-            elif ctl == 0 and self._box_taken_across(i, it, agent_int):
-                # without controls a violator goes without yielding: into a box that a car of
-                # another direction (or the agent's car) is in
+            elif (ctl == 0 and self._box_taken_across(i, it, agent_int)) or (
+                    ctl == 2 and self.turn[i] == LEFT and self._agent_oncoming(i, it, agent_approach)):
+                # a violator goes without yielding: without controls, into a box that a car of
+                # another direction (or the agent's car) is in; turning left on green, across the
+                # agent's car coming the other way (default city, seed 1, cycle 94,067)
                 self.broke_rule[i] = True
                 ev.append({"kind": "car-failed-to-yield", "car": f"car{i + 1}", "intersection": city.int_names[it],
                            "text": f"car{i + 1} failed to yield at {city.int_names[it]}"})
+
+    def _agent_oncoming(self, i: int, it: int, agent_approach) -> bool:
+        """Whether the agent's car approaches intersection it (within 35 m or 4 s of its line, as
+        left-turners yield to it) from the direction opposite car i's."""
+        d = int(self.city.path_dir[self.path[i]])
+        return agent_approach is not None and tuple(agent_approach) == (it, (d + 2) % 4)
 
     def _box_taken_across(self, i: int, it: int, agent_int: int) -> bool:
         """Whether the agent's car or a drone coming from another direction than car i's is in the

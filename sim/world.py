@@ -415,7 +415,8 @@ class World:
     def _agent_at_fault(self, p: int) -> bool:
         """Whether the agent caused its crash with drone p (docs/sim.md, "Collisions"): not when the
         drone broke a rule on its current movement (ran a red light, rolled a stop sign, went into
-        an uncontrolled box a car of another direction was in, turned from the wrong lane), nor when
+        an uncontrolled box a car of another direction was in, turned left on green across the
+        agent coming the other way, turned from the wrong lane), nor when
         the drone ran into the agent from behind -- both heading the same
         way (within 30 degrees), the agent more than 2 m ahead along the drone's heading and
         overlapping its width -- in a lane the agent had been in for at least 3 s (so not a cut-in,

@@ -528,3 +528,29 @@ def test_a_broken_rule_stays_with_the_car_until_it_is_10_m_down_its_next_lane():
         w.advance()
     w.advance()
     assert not tr.broke_rule[0]
+
+
+@pytest.mark.parametrize("violator", [True, False])
+def test_a_violator_turning_left_on_green_across_the_agent_coming_the_other_way_fails_to_yield(violator):
+    # default city, seed 1, cycle 94,067: an oncoming violator turned left on green across the
+    # agent going straight through the box, and the crash was charged to the agent.  Here the agent
+    # coasts east at 8 m/s towards i-1-1 (42 m from its line, green), a drone comes west turning left
+    w = sim.load_scenario("default", overrides={
+        "city.h_streets": 3, "city.v_streets": 3, "city.signal": "signal", "traffic.cars": 0,
+        "pedestrians.count": 0, "agent.street": "elm-street", "agent.block": 1, "agent.offset": 60.0,
+        "agent.speed": 8.0,
+        "traffic.place": [{"street": "elm-street", "block": 2, "direction": "west", "lane": 2, "offset": 85.0,
+                           "speed": 5.0, "set_speed": 5.0, "lane_changes": False}]})
+    it = w.city.int_index["i-1-1"]
+    w.traffic.turn[0] = LEFT
+    w.traffic.violate[0] = violator
+    kinds = []
+    for _ in range(int(10.0 / w.dt)):
+        w.advance()
+        assert w.colors[it, 0] == 0                      # green for both of them throughout
+        kinds += [e["kind"] for e in w.events()]
+    if violator:
+        assert "car-failed-to-yield" in kinds and "crash" in kinds
+        assert w.metrics()["collisions-involved"] == 1 and w.metrics()["collisions-caused"] == 0
+    else:      # it yields to the agent coming the other way
+        assert "car-failed-to-yield" not in kinds and _crashes(w) == 0
