@@ -489,7 +489,7 @@ def test_a_car_stopped_just_out_of_a_turn_and_off_its_lane_drives_on(driving):
     # off its new lane, the agent's turn path steered at full lock and gave no gas: a standing car's
     # wheel turns nothing, so it stood there for good (the drones queued behind it, 2,600 s).
     # Rebuilt: turning right from oak-street-1 onto 1st-avenue-1, it is held standing for 3 s
-    # the moment it is on the avenue over 20 degrees off the lane (measured: 57 degrees).
+    # the moment it is on the avenue over 20 degrees off the lane, steering to align.
     w = sim.load_scenario("default", overrides={
         "city.h_streets": 3, "city.v_streets": 3, "city.signal": "none", "traffic.cars": 0, "pedestrians.count": 0,
         "agent.street": "oak-street", "agent.block": 1, "agent.direction": "west", "agent.offset": 60.0,
@@ -497,10 +497,11 @@ def test_a_car_stopped_just_out_of_a_turn_and_off_its_lane_drives_on(driving):
     d = Drive(driving, w, record_world=False)
     held = None
     for k in range(int(60.0 / w.dt)):
-        d.cycle()
+        record = d.cycle().record
         angle = w.percepts()[0][2]["lane-angle"]
-        if held is None and w.ctx.kind == "seg" and w.city.seg_names[w.ctx.where] == "1st-avenue-1" and abs(angle) > 20:
-            held = k
+        aligning = any(p["skills"][-1] == "(aligned-with-lane me)" and p["executed"] for p in record["paths"])
+        if held is None and aligning and w.city.seg_names[w.ctx.where] == "1st-avenue-1" and abs(angle) > 20:
+            held = k                 # the path that steers is kept from a cycle the car was moving
         if held is not None and k < held + 30:
             w.agent.v = 0.0
         if held is not None and k == held + int(30.0 / w.dt):
