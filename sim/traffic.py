@@ -155,7 +155,7 @@ class Traffic:
 
     # ------------------------------------------------------------------ one tick
     def step(self, t, dt, colors, obstacles, agent_int: int, agent_approach=None, agent_parked=None,
-             agent_waiting=None):
+             agent_waiting=None, agent_from=None):
         """obstacles: (path, s, v, half_len, car_like) arrays of virtual leaders (agent, pedestrians);
         agent_int: the intersection the agent is in, else -1; agent_approach: (intersection, direction)
         the agent is approaching within 35 m of its stop line, else None (left-turners yield to it);
@@ -164,7 +164,8 @@ class Traffic:
         intersection it stands in when their movement passes clear of its body; agent_waiting:
         (intersection, time) when the agent's car stands at the line of an all-way stop since that
         time and is not parked -- drones that stopped there later wait for it (first come, first
-        served)."""
+        served); agent_from: (intersection, direction) of the approach the agent's car is in the box
+        of, or over the line of, from (only for the fault rule of a violator turning left)."""
         city = self.city
         self.t = t
         ev = []
@@ -230,7 +231,7 @@ class Traffic:
         near = on_lane & (city.stop_s - old_s - HALF_LEN < 4.0) & (self.v < 0.3)
         self.stopped_at[near & ~self.stopped_ok] = t
         self.stopped_ok |= near
-        self._cross_stop_line(on_lane, old_s, colors, ev, agent_int, agent_approach)
+        self._cross_stop_line(on_lane, old_s, colors, ev, agent_int, agent_approach, agent_from)
         # a rule broken on a movement stays broken until the car is well clear of that box (10 m
         # down its next lane): a crash just as it leaves the box is still its fault (default city,
         # seed 1, cycle 94,067: a car that ran a red light hit the agent as it left the box)
@@ -396,7 +397,7 @@ class Traffic:
                             np.full(k, bx), np.full(k, by), np.full(k, h), 4.5, 1.8)
         return not hit.any()
 
-    def _cross_stop_line(self, on_lane, old_s, colors, ev, agent_int=-1, agent_approach=None):
+    def _cross_stop_line(self, on_lane, old_s, colors, ev, agent_int=-1, agent_approach=None, agent_from=None):
         city = self.city
         crossed = on_lane & (old_s < city.stop_s) & (self.s >= city.stop_s) & ~self.crashed
         if not crossed.any():
@@ -415,7 +416,7 @@ class Traffic:
                 ev.append({"kind": "car-rolled-stop-sign", "car": f"car{i + 1}", "intersection": city.int_names[it],
                            "text": f"car{i + 1} rolled the stop sign at {city.int_names[it]}"})
             elif (ctl == 0 and self._box_taken_across(i, it, agent_int)) or (
-                    ctl == 2 and self.turn[i] == LEFT and self._agent_oncoming(i, it, agent_approach)):
+                    ctl == 2 and self.turn[i] == LEFT and self._agent_oncoming(i, it, agent_approach, agent_from)):
                 # a violator goes without yielding: without controls, into a box that a car of
                 # another direction (or the agent's car) is in; turning left on green, across the
                 # agent's car coming the other way (default city, seed 1, cycle 94,067)
@@ -423,11 +424,11 @@ class Traffic:
                 ev.append({"kind": "car-failed-to-yield", "car": f"car{i + 1}", "intersection": city.int_names[it],
                            "text": f"car{i + 1} failed to yield at {city.int_names[it]}"})
 
-    def _agent_oncoming(self, i: int, it: int, agent_approach) -> bool:
+    def _agent_oncoming(self, i: int, it: int, agent_approach, agent_from=None) -> bool:
         """Whether the agent's car approaches intersection it (within 35 m or 4 s of its line, as
-        left-turners yield to it) from the direction opposite car i's."""
-        d = int(self.city.path_dir[self.path[i]])
-        return agent_approach is not None and tuple(agent_approach) == (it, (d + 2) % 4)
+        left-turners yield to it), or is in its box, from the direction opposite car i's."""
+        opposite = (it, (int(self.city.path_dir[self.path[i]]) + 2) % 4)
+        return any(a is not None and tuple(a) == opposite for a in (agent_approach, agent_from))
 
     def _box_taken_across(self, i: int, it: int, agent_int: int) -> bool:
         """Whether the agent's car or a drone coming from another direction than car i's is in the

@@ -79,6 +79,7 @@ class World:
         self.m_caused = 0                      # collisions the agent is at fault for (see _agent_at_fault)
         self.m_tows = 0
         self._off_since = None                 # time the agent's car last left the road (ctx "off")
+        self._came_from = None                 # (intersection, direction) of the approach it is on or came from
         self._lane_entered = 0.0               # time the agent last entered its current lane
         self._in_building = False
         self._bld_near = None
@@ -210,7 +211,14 @@ class World:
                 and not self.agent.crashed and parked is None):
             approach = (ctx.next_int, ctx.d)
         waiting = (ctx.next_int, wait[1]) if wait is not None and parked is None else None
-        ev += self.traffic.step(self.t, dt, self.colors, ob, agent_int, approach, parked, waiting)
+        # the approach it is in the box from (kept while it is in that box), for the fault rule of
+        # a violator turning left across it
+        if ctx.kind == "seg" and ctx.next_int is not None:
+            self._came_from = (ctx.next_int, ctx.d)
+        elif ctx.kind != "int" or self._came_from is None or self._came_from[0] != ctx.where:
+            self._came_from = None
+        ev += self.traffic.step(self.t, dt, self.colors, ob, agent_int, approach, parked, waiting,
+                                self._came_from if agent_int >= 0 else None)
         t = self.t
         ev += self.peds.step(t, dt, lambda i, axis: self.signals.red_left(i, axis, t))
         self._collisions(ev)

@@ -555,3 +555,25 @@ def test_a_violator_turning_left_on_green_across_the_agent_coming_the_other_way_
         assert w.metrics()["collisions-involved"] == 1 and w.metrics()["collisions-caused"] == 0
     else:      # it yields to the agent coming the other way
         assert "car-failed-to-yield" not in kinds and _crashes(w) == 0
+
+
+def test_a_violator_turning_left_on_green_across_the_agent_already_in_the_box_fails_to_yield():
+    # default city, seed 3, cycle 68,357: the oncoming violator crossed its line when the agent was
+    # already in the box (no longer "approaching"), and the crash was charged to the agent
+    w = sim.load_scenario("default", overrides={
+        "city.h_streets": 3, "city.v_streets": 3, "city.signal": "signal", "traffic.cars": 0,
+        "pedestrians.count": 0, "agent.street": "elm-street", "agent.block": 1, "agent.offset": 95.0,
+        "agent.speed": 6.0,
+        "traffic.place": [{"street": "elm-street", "block": 2, "direction": "west", "lane": 2, "offset": 94.0,
+                           "speed": 4.0, "set_speed": 4.0, "lane_changes": False}]})
+    w.traffic.turn[0] = LEFT
+    w.traffic.violate[0] = True
+    it = w.city.int_index["i-1-1"]
+    kinds, in_box_when_crossed = [], None
+    for _ in range(int(8.0 / w.dt)):
+        w.advance()
+        assert w.colors[it, 0] == 0
+        if in_box_when_crossed is None and w.traffic.s[0] >= w.city.stop_s:
+            in_box_when_crossed = w.ctx.kind == "int"
+        kinds += [e["kind"] for e in w.events()]
+    assert in_box_when_crossed and "car-failed-to-yield" in kinds
