@@ -374,11 +374,15 @@ class World:
         self._in_building = inside
 
     def _tow_if_stranded(self, ev) -> None:
-        """After `agent.tow` s off the road (on a sidewalk, in a building, outside the city), the
-        agent's car is towed back: put standing on the nearest free spot of a lane, heading down it.
-        The car never reverses, so from a building's wall (or facing away from every street) it
-        could never get back by itself; `agent.tow = 0` leaves it there."""
-        if self.ctx.kind != "off":
+        """After `agent.tow` s off the road (on a sidewalk, in a building, outside the city), or
+        standing that long over the centre line (in the other direction's lanes), the agent's car
+        is towed back: put standing on the nearest free spot of a lane, heading down it.  The car
+        never reverses, so from a building's wall, or nose to nose with the queue it faces in the
+        other direction's lane (busy city, seed 5, cycle 95,985), it could never get back by
+        itself; `agent.tow = 0` leaves it there."""
+        ctx = self.ctx
+        wrong_side = ctx.kind == "seg" and ctx.lane > self.city.n and self.agent.v < 0.3
+        if ctx.kind != "off" and not wrong_side:
             self._off_since = None
             return
         if self._off_since is None:
@@ -401,7 +405,7 @@ class World:
         ev.append({"kind": "tow", "object": "me",
                    "text": f"the agent was towed back onto {city.seg_names[city.path_seg[lane]]}, lane "
                            f"{int(city.path_lane[lane])} heading {DIR_NAMES[city.path_dir[lane]]}, after "
-                           f"{tow:g} s off the road"})
+                           f"{tow:g} s {'off the road' if ctx.kind == 'off' else 'standing over the centre line'}"})
 
     def _nearest_free_lane_spot(self) -> tuple[int, float]:
         """The lane and distance along it nearest the agent's car, at least 5 m from either end of

@@ -577,3 +577,22 @@ def test_a_violator_turning_left_on_green_across_the_agent_already_in_the_box_fa
             in_box_when_crossed = w.ctx.kind == "int"
         kinds += [e["kind"] for e in w.events()]
     assert in_box_when_crossed and "car-failed-to-yield" in kinds
+
+
+@pytest.mark.parametrize("tow", [30.0, 0.0])
+def test_a_car_standing_over_the_centre_line_for_agent_tow_seconds_is_towed(tow):
+    # busy city, seed 5, cycle 95,985: standing in the other direction's inner lane nose to nose with
+    # a drone 5.5 m ahead (too close to creep round it), the queue behind that drone waiting for it:
+    # the car cannot reverse, so it stood for good.  Here: standing in oak-street-1's westbound
+    # lane 2 heading east, no program driving it
+    w = sim.load_scenario("default", overrides={
+        "city.h_streets": 3, "city.v_streets": 3, "traffic.cars": 0, "pedestrians.count": 0,
+        "agent.street": "oak-street", "agent.block": 1, "agent.offset": 50.0, "agent.tow": tow})
+    w.agent.place(w.agent.cx, 1.75, 0.0, 0.0)            # half a lane width north of the centre line
+    w.advance()
+    assert w.ctx.kind == "seg" and w.ctx.lane == 3
+    w.step(int(30.0 / w.dt) + 1)
+    if tow:
+        assert w.metrics()["tows"] == 1 and w.ctx.lane in (1, 2) and w.agent.v == 0.0
+    else:
+        assert w.metrics()["tows"] == 0 and w.ctx.lane == 3
