@@ -531,20 +531,27 @@ def test_a_broken_rule_stays_with_the_car_until_it_is_10_m_down_its_next_lane():
     assert not tr.broke_rule[0]
 
 
+def _left_turner_on_green(agent_offset, agent_speed, drone_offset, drone_speed, violator):
+    """A 3x3 city of signals: the agent coasting east on elm-street-1 towards i-1-1 (green), one
+    drone coming west on elm-street-2 that turns left there; a violator or not."""
+    w = sim.load_scenario("default", overrides={
+        "city.h_streets": 3, "city.v_streets": 3, "city.signal": "signal", "traffic.cars": 0,
+        "pedestrians.count": 0, "agent.street": "elm-street", "agent.block": 1, "agent.offset": agent_offset,
+        "agent.speed": agent_speed,
+        "traffic.place": [{"street": "elm-street", "block": 2, "direction": "west", "lane": 2,
+                           "offset": drone_offset, "speed": drone_speed, "set_speed": drone_speed,
+                           "lane_changes": False}]})
+    w.traffic.turn[0] = LEFT
+    w.traffic.violate[0] = violator
+    return w, w.city.int_index["i-1-1"]
+
+
 @pytest.mark.parametrize("violator", [True, False])
 def test_a_violator_turning_left_on_green_across_the_agent_coming_the_other_way_fails_to_yield(violator):
     # default city, seed 1, cycle 94,067: an oncoming violator turned left on green across the
     # agent going straight through the box, and the crash was charged to the agent.  Here the agent
     # coasts east at 8 m/s towards i-1-1 (42 m from its line, green), a drone comes west turning left
-    w = sim.load_scenario("default", overrides={
-        "city.h_streets": 3, "city.v_streets": 3, "city.signal": "signal", "traffic.cars": 0,
-        "pedestrians.count": 0, "agent.street": "elm-street", "agent.block": 1, "agent.offset": 60.0,
-        "agent.speed": 8.0,
-        "traffic.place": [{"street": "elm-street", "block": 2, "direction": "west", "lane": 2, "offset": 85.0,
-                           "speed": 5.0, "set_speed": 5.0, "lane_changes": False}]})
-    it = w.city.int_index["i-1-1"]
-    w.traffic.turn[0] = LEFT
-    w.traffic.violate[0] = violator
+    w, it = _left_turner_on_green(60.0, 8.0, 85.0, 5.0, violator)
     kinds = []
     for _ in range(int(10.0 / w.dt)):
         w.advance()
@@ -560,15 +567,7 @@ def test_a_violator_turning_left_on_green_across_the_agent_coming_the_other_way_
 def test_a_violator_turning_left_on_green_across_the_agent_already_in_the_box_fails_to_yield():
     # default city, seed 3, cycle 68,357: the oncoming violator crossed its line when the agent was
     # already in the box (no longer "approaching"), and the crash was charged to the agent
-    w = sim.load_scenario("default", overrides={
-        "city.h_streets": 3, "city.v_streets": 3, "city.signal": "signal", "traffic.cars": 0,
-        "pedestrians.count": 0, "agent.street": "elm-street", "agent.block": 1, "agent.offset": 95.0,
-        "agent.speed": 6.0,
-        "traffic.place": [{"street": "elm-street", "block": 2, "direction": "west", "lane": 2, "offset": 94.0,
-                           "speed": 4.0, "set_speed": 4.0, "lane_changes": False}]})
-    w.traffic.turn[0] = LEFT
-    w.traffic.violate[0] = True
-    it = w.city.int_index["i-1-1"]
+    w, it = _left_turner_on_green(95.0, 6.0, 94.0, 4.0, True)
     kinds, in_box_when_crossed = [], None
     for _ in range(int(8.0 / w.dt)):
         w.advance()
