@@ -30,16 +30,16 @@ class ScriptedEnv:
         return self.log[cycle_index]
 
 
-# A box to get done by pushing it left or right, whichever side is open; the goal is nominated
-# while the box is wanted (so it can be retracted and nominated again).
-WANTED_BOX_PROGRAM = """
-(create-concepts
-  ((wanted ?x) :percepts ((box ?x want t)))
+# A box to get done by pushing it left or right, whichever side is open.
+BOX_CONCEPTS = """
   ((done ?x) :percepts ((box ?x done t)))
   ((left-open ?x) :percepts ((box ?x left t)))
-  ((right-open ?x) :percepts ((box ?x right t))))
+  ((right-open ?x) :percepts ((box ?x right t)))"""
+BOX_SKILLS = """
 (create-skills
   ((done ?x) :percepts ((box ?x)) :start ((left-open ?x)) :actions ((*push-left ?x)))
-  ((done ?x) :percepts ((box ?x)) :start ((right-open ?x)) :actions ((*push-right ?x))))
-(goals ((done ?x) :nominate ((wanted ?x))))
-"""
+  ((done ?x) :percepts ((box ?x)) :start ((right-open ?x)) :actions ((*push-right ?x))))"""
+
+# The goal nominated while the box is wanted (so it can be retracted and nominated again).
+WANTED_BOX_PROGRAM = ("(create-concepts\n  ((wanted ?x) :percepts ((box ?x want t)))" + BOX_CONCEPTS + ")"
+                      + BOX_SKILLS + "\n(goals ((done ?x) :nominate ((wanted ?x))))\n")

@@ -7,7 +7,7 @@ import pytest
 import icarus
 from icarus.lang import Source, parse_source
 
-from .envs import WANTED_BOX_PROGRAM, ScriptedEnv
+from .envs import BOX_CONCEPTS, BOX_SKILLS, WANTED_BOX_PROGRAM, ScriptedEnv
 
 CRUISER = """
 (create-concepts
@@ -82,16 +82,7 @@ def test_trace_lines_are_deterministic_json():
     assert {"literal": "(ahead me c1)", "degree": 1.0} in data["beliefs"]
 
 
-PERSIST = """
-(create-concepts
-  ((done ?x) :percepts ((box ?x done t)))
-  ((left-open ?x) :percepts ((box ?x left t)))
-  ((right-open ?x) :percepts ((box ?x right t))))
-(create-skills
-  ((done ?x) :percepts ((box ?x)) :start ((left-open ?x)) :actions ((*push-left ?x)))
-  ((done ?x) :percepts ((box ?x)) :start ((right-open ?x)) :actions ((*push-right ?x))))
-(goals ((done ?x) :nominate nil))
-"""
+PERSIST = "(create-concepts" + BOX_CONCEPTS + ")" + BOX_SKILLS + "\n(goals ((done ?x) :nominate nil))\n"
 
 
 def box(**flags):
