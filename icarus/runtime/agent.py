@@ -103,7 +103,7 @@ class Agent:
         if budgets is not None:                 # else the program's (options :max-...) or the defaults
             ctx.meter = Meter(budgets)
         self.nominator = Nominator(program, ctx, self.inference.combine, self.inference.is_continuous)
-        self.skills = SkillRunner(program, ctx, self.inference.is_continuous, max_path_depth)
+        self.skills = SkillRunner(program, ctx, self.inference.is_continuous, max_path_depth, self.inference)
         self.operators = Operators(program, self.skills)
         self.intentions: dict[tuple, Intention] = {}  # running intentions by goal key (or problem key)
         self._problem_plans = [self._problem_plan(p) for p in program.problems]

@@ -69,6 +69,23 @@ class _ClausePlans:
         self.label = (clause.head, "")  # (head, location) for budget messages (runtime/budget.py)
 
 
+def reads_of(patterns, conditions) -> frozenset[tuple]:
+    """The keys of :mod:`icarus.runtime.changes` that a clause with these percept ``patterns`` and
+    relation ``conditions`` reads: ``(type, NAME)`` and ``(type, attr)`` for each pattern and
+    attribute it mentions, ``(type, attr, "raw")`` where it compares one with a quoted string, and
+    ``(1, pred)`` for each condition's predicate (skill clauses' reads too, runtime/skills.py)."""
+    reads: set[tuple] = set()
+    for p in patterns:
+        reads.add((p.type, NAME))
+        for attr, value in p.attrs:
+            reads.add((p.type, attr))
+            if isinstance(value, Const) and value.is_string:
+                reads.add((p.type, attr, "raw"))
+    for r in conditions:
+        reads.add((1, (r.literal if isinstance(r, Negation) else r).pred))
+    return frozenset(reads)
+
+
 class _LastRun:
     """What a clause of a non-recursive component read and derived when it last ran: the keys of
     :mod:`icarus.runtime.changes` it reads, the arguments and degrees it derived in order (and
@@ -77,17 +94,8 @@ class _LastRun:
     __slots__ = ("pred", "reads", "args", "degrees", "blob", "candidates", "valid")
 
     def __init__(self, clause: ConceptClause) -> None:
-        reads: set[tuple] = set()
-        for p in clause.percepts:
-            reads.add((p.type, NAME))
-            for attr, value in p.attrs:
-                reads.add((p.type, attr))
-                if isinstance(value, Const) and value.is_string:
-                    reads.add((p.type, attr, "raw"))
-        for r in clause.relations:
-            reads.add((1, (r.literal if isinstance(r, Negation) else r).pred))
         self.pred = clause.name
-        self.reads = frozenset(reads)
+        self.reads = reads_of(clause.percepts, clause.relations)
         self.args: list = []
         self.degrees: list = []
         self.blob: bytes | None = None
@@ -149,6 +157,10 @@ class Inference:
                         if key[1] != NAME:
                             (raw if len(key) == 3 else columns).setdefault(key[0], set()).add(key[1])
         self._columns = PerceptColumns(columns, raw)
+        # The percept keys ``dirty`` reports on (relations, ``(1, pred)``, are all reported): the
+        # columns of clauses that may be reused (runtime/skills.py reuses skill matches by them).
+        self.watched = frozenset(key for fulls in self._fulls for *_, last in fulls
+                                 for key in (last.reads if last is not None else ()) if key[0] != 1)
         self._component_reads = [frozenset().union(*(memo.reads for *_, memo in fulls)) if not recursive else None
                                  for (recursive, _plans), fulls in zip(self.components, self._fulls)]
         # One entry per component, in order: (recursive, plans, fulls, preds, reads, memos, label of
@@ -160,8 +172,9 @@ class Inference:
         self._previous: dict[str, Relation] = {}  # last cycle's relations (reused whole when unchanged)
         # After a run: the keys of what is not exactly last cycle's (percept columns, (1, pred) for
         # relations: every relation not in it holds last cycle's beliefs, degrees and order); None
-        # before the first run.
+        # before the first run and while a run is under way (so also after one that raised).
         self.dirty: set | None = None
+        self.runs = 0  # calls of run(), those that raised too: ``dirty`` compares run ``runs`` with the one before
         self._record: tuple[list, list] | None = None  # where emit notes what a running clause derives
 
     def is_continuous(self, pred: str) -> bool:
@@ -236,6 +249,8 @@ class Inference:
     def run(self, observed: list) -> dict[str, Relation]:
         """All beliefs for one cycle's percepts: ``{pred: Relation}``."""
         ctx = self.ctx
+        self.runs += 1
+        self.dirty = None
         settled = ctx.settled
         ctx.settled = None
         ctx.percepts = index = PerceptIndex(observed)

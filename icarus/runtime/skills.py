@@ -25,6 +25,7 @@ from ..lang.ir import Condition, Literal, Negation, Program, SkillClause, Var, c
 from .errors import RuntimeProblem, clause_lines, location
 from .functions import UNBOUND, EvalFailure, compile_expr
 from .goals import is_satisfied, is_var
+from .inference import reads_of
 from . import codegen
 from .plan import Body, Context, compile_plan
 from .values import ANY, bind_terms, const_value, format_literal, sort_bindings
@@ -55,14 +56,39 @@ def _lit(cond: Condition) -> Literal:
     return cond.literal if isinstance(cond, Negation) else cond
 
 
-class SkillRunner:
-    """The compiled skill memory of one program."""
+class _LastMatch:
+    """A clause's solutions under one set of input bindings, the join candidates counting them
+    took, and the inference run (``Inference.runs``) they were last known to hold in."""
 
-    def __init__(self, program: Program, ctx: Context, is_continuous, max_depth: int | None = None) -> None:
+    __slots__ = ("found", "candidates", "run")
+
+    def __init__(self, found: list, candidates: int, run: int) -> None:
+        self.found = found
+        self.candidates = candidates
+        self.run = run
+
+
+class SkillRunner:
+    """The compiled skill memory of one program.
+
+    ``changes`` (the agent's :class:`~icarus.runtime.inference.Inference`: its ``runs``,
+    ``dirty`` and ``watched``), when given, lets a clause matched under the same symbols as in
+    the last or this inference run give the solutions it gave then, without running, when none
+    of what it reads changed since: the percept columns of its patterns and the relations of its
+    conditions (runtime/changes.py), counting the join candidates it counted then, as an
+    unchanged concept clause does (``reuse = False`` runs every match)."""
+
+    reuse = True  # give again the solutions of a clause whose inputs did not change (False: run every match)
+
+    def __init__(self, program: Program, ctx: Context, is_continuous, max_depth: int | None = None,
+                 changes=None) -> None:
         self.program = program
         self.max_depth = max_depth or program.options.max_path_depth
         self.ctx = ctx
         self.is_continuous = is_continuous
+        self.changes = changes
+        self._memos: dict[tuple, _LastMatch] = {}  # (clause, entering, names, symbols) -> last solutions
+        self._reads: dict[tuple, frozenset | None] = {}  # (clause, entering) -> its reads (None: not all watched)
         self.by_head: dict[tuple[bool, str], list[int]] = {}
         for i, clause in enumerate(program.skills):
             if clause.is_operator:
@@ -149,7 +175,6 @@ class SkillRunner:
 
     def _match(self, index: int, bindings: dict[str, Any], entering: bool) -> list[dict[str, Any]]:
         names = tuple(sorted(bindings))
-        plan = self._plan(index, entering, names)
         meter = self.ctx.meter
         label = self._labels.get(index)
         if label is None:
@@ -157,15 +182,51 @@ class SkillRunner:
             label = self._labels[index] = (clause.head, location(self.program.path, clause.span))
         meter.label = label
         meter.node()  # one search node: a clause tried with the goal's bindings (runtime/budget.py)
+        values = [bindings[n] for n in names]
+        changes = self.changes
+        key = None
+        if changes is not None and self.reuse and changes.dirty is not None and \
+                all(type(v) is str for v in values):  # symbols: equal keys are equal values
+            key = (index, entering, names, tuple(values))
+            memo = self._memos.get(key)
+            if memo is not None and meter.candidates + memo.candidates <= meter.next_check and \
+                    self._unchanged(memo, index, entering, changes):  # (no budget check falls inside)
+                meter.candidates += memo.candidates
+                memo.run = changes.runs
+                return list(memo.found)
+        plan = self._plan(index, entering, names)
+        before = meter.candidates
         self._solutions.clear()
-        plan.run([bindings[n] for n in names])
+        plan.run(values)
         found = list(self._solutions)
         sort_bindings(found)
+        if key is not None:
+            if len(self._memos) >= 4096:
+                self._memos.clear()
+            self._memos[key] = _LastMatch(found, meter.candidates - before, changes.runs)
+            return list(found)
         return found
+
+    def _unchanged(self, memo: _LastMatch, index: int, entering: bool, changes) -> bool:
+        """Whether ``memo`` holds now: found in this inference run, or in the one before and
+        nothing clause ``index`` reads (``entering``: its start conditions too) changed since."""
+        if memo.run == changes.runs:
+            return True
+        if memo.run != changes.runs - 1 or not changes.reuse:
+            return False
+        reads = self._reads.get((index, entering), ...)
+        if reads is ...:
+            clause = self.program.skills[index]
+            reads = reads_of(clause.percepts, (*clause.start, *clause.requires) if entering else clause.requires)
+            if not all(k[0] == 1 or k in changes.watched for k in reads):
+                reads = None  # a percept column no reused concept clause reads: its changes are not known
+            self._reads[(index, entering)] = reads
+        return reads is not None and reads.isdisjoint(changes.dirty)
 
     def match(self, index: int, bindings: dict[str, Any], entering: bool = True) -> list[dict[str, Any]]:
         """Solutions (sorted) of clause ``index``'s percepts, tests and (``entering``: start) conditions
-        under ``bindings``; also how operators (:mod:`icarus.runtime.intentions`) match theirs."""
+        under ``bindings``; also how operators (:mod:`icarus.runtime.intentions`) match theirs.
+        The solutions' dicts may be the ones given before (callers read them, never change them)."""
         return self._match(index, bindings, entering)
 
     def evaluate_action(self, clause: SkillClause, action, bindings: dict[str, Any]) -> tuple[str, tuple]:

@@ -1,6 +1,7 @@
 """Reusing what a clause derived last cycle when none of its inputs changed (runtime/changes.py,
-``Inference.run``): the beliefs, their degrees and order, and the join candidates counted, are
-exactly those of running every clause (``Inference.reuse = False``), including when a value
+``Inference.run``; goal nominations and skill matches likewise): the beliefs, their degrees and
+order, the traces and the join candidates counted, are exactly those of running every clause
+(``Inference.reuse = False``, ``Nominator.reuse``, ``SkillRunner.reuse``), including when a value
 changes only in ways ``==`` does not see (``1`` and ``1.0``, ``0.0`` and ``-0.0``) or only in the
 environment's raw form (``"RED"`` and ``"red"``, which a quoted string in a pattern tells apart).
 Expected beliefs are written out by hand.
@@ -16,6 +17,7 @@ from icarus.runtime.changes import PerceptColumns, fingerprint
 from icarus.runtime.store import NAME, PerceptIndex
 from icarus.runtime.goals import Nominator
 from icarus.runtime.inference import Inference, beliefs_of
+from icarus.runtime.skills import SkillRunner
 from icarus.runtime.values import observe
 
 from .envs import ScriptedEnv
@@ -99,7 +101,7 @@ def _run(name, scenario, reuse, cycles):
     import sim
     from icarus.drive import Drive
 
-    Inference.reuse = Nominator.reuse = reuse
+    Inference.reuse = Nominator.reuse = SkillRunner.reuse = reuse
     try:
         drive = Drive(icarus.load(ROOT / "programs" / name), sim.load_scenario(scenario), record_beliefs=True)
         lines, candidates = [], []
@@ -108,7 +110,7 @@ def _run(name, scenario, reuse, cycles):
             candidates.append(drive.agent.inference.ctx.meter.candidates)  # inference, goals and skills
         return lines, candidates
     finally:
-        Inference.reuse = Nominator.reuse = True
+        Inference.reuse = Nominator.reuse = SkillRunner.reuse = True
 
 
 @pytest.mark.parametrize("name,scenario", [("driving.icr", "default"), ("driving-fixed-goals.icr", "cruiser")])
@@ -170,3 +172,76 @@ def test_goal_nominations_are_reused_when_their_relations_did_not_change():
         drive.cycle()
     goals = len(drive.agent.nominator._labelled)
     assert goals >= 3 and len(runs) < 0.6 * 80 * goals
+
+
+def test_skill_matches_are_reused_when_what_they_read_did_not_change():
+    """In the default city about half the skill clauses the path search matches read only what
+    did not change since last cycle (the car's own lane lines and the relations of their
+    conditions), so their plans run for fewer than 80 percent of the matches (else the trace
+    equality above proves little for skills)."""
+    import sim
+    from icarus.drive import Drive
+
+    drive = Drive(icarus.load(ROOT / "programs" / "driving.icr"), sim.load_scenario("default"))
+    skills = drive.agent.skills
+    matches, runs = [], []
+    match = skills._match
+    skills._match = lambda *args, **kw: matches.append(1) or match(*args, **kw)
+    plan_of = skills._plan
+
+    def counted(*args):
+        plan = plan_of(*args)
+        if not getattr(plan, "counted", False):
+            plan.run = lambda *a, run=plan.run: runs.append(1) or run(*a)
+            plan.counted = True
+        return plan
+    skills._plan = counted
+    for _ in range(400):
+        drive.cycle()
+    assert len(matches) > 400 and len(runs) < 0.8 * len(matches)
+
+
+class _Sensors:
+    """A world of one dial whose value the program reads through a skill's percept, and one light
+    whose colour only a skill reads (no concept clause does: its changes are not in ``dirty``)."""
+
+    def __init__(self, dials, lights):
+        self.dials, self.lights, self.cycle, self.done = dials, lights, 0, []
+
+    def percepts(self):
+        return [("dial", "d", {"v": self.dials[self.cycle]}), ("light", "l", {"colour": self.lights[self.cycle]})]
+
+    def actions(self):
+        return {"*show": "display"}
+
+    def execute(self, name, args):
+        self.done.append(args)
+
+    def advance(self):
+        self.cycle += 1
+
+
+SENSORS = """
+(create-concepts
+  ((reading ?d) :percepts ((dial ?d v ?v)) :tests ((> ?v 0)))
+  ((shown ?d) :percepts ((dial ?d v ?v)) :tests ((< ?v -100))))
+(create-skills
+  ((shown ?d) :percepts ((dial ?d v ?v)) :requires ((reading ?d)) :actions ((*show ?v)))
+  ((shown ?d) :percepts ((dial ?d v ?v) (light ?l colour ?c)) :actions ((*show ?c ?v))))
+(create-goals ((shown d) :nominate nil :priority 1))
+"""
+
+
+def test_a_reused_skill_match_sees_every_change_of_what_it_reads():
+    """By hand: the first clause reads the dial (a column a concept reads) and (reading d), and
+    holds while the dial is above 0; then the second, which also reads the light's colour (no
+    concept reads it: never reused), is kept. The shown values follow every change, 1 -> 1.0
+    and 0 -> 0.0 -> -0.0 too (``==`` does not tell those apart)."""
+    dials = [1, 1, 1.0, 0, 0.0, 0.0, -0.0]
+    lights = ["red", "red", "red", "red", "red", "green", "green"]  # cycle 6: only the light changes
+    env = _Sensors(dials, lights)
+    agent = icarus.Agent(icarus.loads(SENSORS), env)
+    for _ in range(len(dials)):
+        agent.step()
+    assert [repr(a) for a in env.done] == ["(1,)", "(1,)", "(1.0,)", "('red', 0)", "('red', 0.0)", "('green', 0.0)",
+                                           "('green', -0.0)"]
