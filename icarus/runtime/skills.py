@@ -100,6 +100,9 @@ class SkillRunner:
         self._actions: dict[tuple, list] = {}  # compiled action arguments by (action, bound names)
         self._kept_names: dict[int, tuple] = {}  # id(clause) -> (clause, names a kept path holds on to)
         self._heads: dict[tuple, tuple] = {}  # (id(clause), goal) -> (clause, head bindings or None)
+        self._head_names: dict[int, list] = {}  # clause index -> its head's variable names (None: a constant)
+        self._described: dict[tuple, tuple] = {}  # (clause, head symbols) per step -> (heads, clauses, lines)
+        self._subgoals: dict[int, tuple] = {}  # id(clause) -> (clause, its subgoals as templates)
 
     # ---------------------------------------------------------------- skill memory
 
@@ -109,6 +112,7 @@ class SkillRunner:
         from dataclasses import replace
         index = len(self.program.skills)
         self.program = replace(self.program, skills=(*self.program.skills, clause))
+        self._described.clear()  # (a path's lines are the program's: worked out again for the new one)
         self.by_head.setdefault((isinstance(clause.head, Negation), clause.name), []).append(index)
         return index
 
@@ -299,15 +303,21 @@ class SkillRunner:
             on_path.add(subgoal)
         return None
 
-    @staticmethod
-    def first_unsatisfied(clause: SkillClause, bindings: dict[str, Any], relations) -> tuple | None:
+    def first_unsatisfied(self, clause: SkillClause, bindings: dict[str, Any], relations) -> tuple | None:
         """The first of ``clause``'s subgoals, instantiated by ``bindings``, that does not hold now
         (``(negated, literal)``; unbound variables stay their names), or None when all hold."""
-        for sub in clause.subgoals:
-            literal = _lit(sub)
-            args = tuple(bindings.get(t.name, t.name) if isinstance(t, Var) else const_value(t) for t in literal.args)
-            if not is_satisfied(relations, literal.pred, args, isinstance(sub, Negation)):
-                return (isinstance(sub, Negation), (literal.pred, *args))
+        known = self._subgoals.get(id(clause))
+        if known is None or known[0] is not clause:
+            templates = []
+            for sub in clause.subgoals:
+                literal = _lit(sub)
+                templates.append((isinstance(sub, Negation), literal.pred,
+                                  [(True, t.name) if isinstance(t, Var) else (False, const_value(t)) for t in literal.args]))
+            known = self._subgoals[id(clause)] = (clause, templates)  # the clause keeps its id unique
+        for negated, pred, terms in known[1]:
+            args = tuple([bindings.get(x, x) if var else x for var, x in terms])
+            if not is_satisfied(relations, pred, args, negated):
+                return (negated, (pred, *args))
         return None
 
     def _candidates(self, goal: tuple, previous: list[PathStep], level: int | None, keep: bool):
@@ -374,12 +384,32 @@ class SkillRunner:
         return action.name, tuple(values)
 
     def describe(self, path: Path) -> dict:
-        """The path as the trace records it: printed skill heads top to bottom and their clauses."""
-        heads, clauses = [], []
+        """The path as the trace records it: printed skill heads top to bottom and their clauses.
+        A path of the same clauses with the same symbols in their heads as one described before
+        is described as that was (worked out once; the lists returned are new each time)."""
+        key = []
         for step in path.steps:
-            clause = self.program.skills[step.clause]
-            literal = _lit(clause.head)
-            args = tuple(step.bindings.get(t.name, t.name) if isinstance(t, Var) else const_value(t) for t in literal.args)
-            heads.append(format_literal((literal.pred, *args), isinstance(clause.head, Negation)))
-            clauses.append(step.clause)
-        return {"skills": heads, "clauses": clauses, **clause_lines(self.program, clauses)}
+            names = self._head_names.get(step.clause)
+            if names is None:
+                literal = _lit(self.program.skills[step.clause].head)
+                names = self._head_names[step.clause] = [t.name if isinstance(t, Var) else None for t in literal.args]
+            bindings = step.bindings
+            key.append((step.clause, *[bindings.get(n, n) for n in names if n is not None]))
+        key = tuple(key)
+        known = self._described.get(key)
+        if known is None:
+            heads, clauses = [], []
+            for step in path.steps:
+                clause = self.program.skills[step.clause]
+                literal = _lit(clause.head)
+                args = tuple(step.bindings.get(t.name, t.name) if isinstance(t, Var) else const_value(t)
+                             for t in literal.args)
+                heads.append(format_literal((literal.pred, *args), isinstance(clause.head, Negation)))
+                clauses.append(step.clause)
+            known = (heads, clauses, clause_lines(self.program, clauses))
+            if all(type(v) is str for k in key for v in k[1:]):  # symbols: equal keys print alike
+                if len(self._described) >= 4096:
+                    self._described.clear()
+                self._described[key] = known
+        heads, clauses, lines = known
+        return {"skills": list(heads), "clauses": list(clauses), **{k: list(v) for k, v in lines.items()}}
