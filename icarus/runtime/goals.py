@@ -17,7 +17,6 @@ survives retraction and is reused when the instance is nominated again.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import cached_property
 from typing import Any
 
 from ..lang.ir import GoalDef, Literal, Negation, Program, Var
@@ -46,15 +45,15 @@ class Goal:
     status: str = "nominated"
     since: int = 0
     source: int = 0  # index of the long-term goal in the program
+    text: str = field(default=None, compare=False, repr=False)  # as printed, e.g. ``(at me i-1-1)``; worked out when not given
+
+    def __post_init__(self) -> None:
+        if self.text is None:
+            self.text = format_literal(self.literal, self.negated)
 
     @property
     def key(self) -> tuple:
         return (self.negated, self.literal)
-
-    @cached_property
-    def text(self) -> str:
-        """The goal as printed, e.g. ``(at me i-1-1)`` (worked out once: a goal's literal never changes)."""
-        return format_literal(self.literal, self.negated)
 
     def as_dict(self) -> dict:
         return {"goal": self.text, "priority": self.priority, "degree": self.degree, "satisfied": self.satisfied,
@@ -131,6 +130,7 @@ class Nominator:
         self.ctx = ctx
         self.plans = []
         self._found: list = []
+        self._texts: dict[tuple, str] = {}  # goal key -> the goal as printed (goals of symbols only)
         for index, goal in enumerate(program.goals):
             literal = goal.head.literal if isinstance(goal.head, Negation) else goal.head
             names = tuple(t.name for t in literal.args if isinstance(t, Var))
@@ -184,6 +184,7 @@ class Nominator:
             memo.candidates = meter.candidates - before
             memo.valid = True
         best: dict[tuple, Goal] = {}
+        texts = self._texts
         for index, args, degree in found:
             goal_def = self.defs[index]
             negated = isinstance(goal_def.head, Negation)
@@ -192,7 +193,14 @@ class Nominator:
             key = (negated, (pred, *args))
             old = best.get(key)
             if old is None or priority > old.priority:
-                best[key] = Goal((pred, *args), negated, priority, degree, source=index)
+                text = texts.get(key)
+                if text is None:
+                    text = format_literal(key[1], negated)
+                    if all(type(a) is str for a in args):  # symbols: equal keys print alike
+                        if len(texts) >= 4096:
+                            texts.clear()
+                        texts[key] = text
+                best[key] = Goal(key[1], negated, priority, degree, source=index, text=text)
         goals = list(best.values())
         if len(goals) > 1:
             goals.sort(key=lambda g: (-g.priority, g.source, sort_key(g.literal[1:])))
@@ -233,7 +241,7 @@ class GoalMemory:
         for key, old in previous.items():
             if key not in now:
                 gone = Goal(old.literal, old.negated, old.priority, old.degree, old.satisfied, "retracted",
-                            old.since, old.source)
+                            old.since, old.source, old.text)
                 retracted.append(gone)
         self.current = now
         return list(goals) + retracted
