@@ -13,7 +13,9 @@ Where the old path no longer works, the search goes on from that level: clauses 
 bindings in a deterministic order, satisfied subgoals skipped, no instantiated goal twice. The
 search is iterative (no Python recursion); a path deeper than ``max_depth`` levels (the program's
 ``:max-path-depth``, default :data:`~icarus.lang.ir.MAX_PATH_DEPTH`) is a :class:`RuntimeProblem`
-at the clause where it went too deep, naming the goal.
+at the clause where it went too deep, naming the goal. A clause none of whose inputs changed
+since it was last matched under the same bindings gives the same solutions without running
+(see :class:`SkillRunner`).
 """
 
 from __future__ import annotations
