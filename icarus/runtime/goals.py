@@ -102,6 +102,13 @@ def matches_literal(relation: Relation | None, args: tuple) -> list[tuple]:
 def is_satisfied(relations: dict[str, Relation], pred: str, args: tuple, negated: bool) -> bool:
     """A goal holds when a belief matches it with degree 1; a negated goal when none matches."""
     relation = relations.get(pred)
+    if relation is not None:
+        for a in args:
+            if isinstance(a, str) and a.startswith("?"):
+                break
+        else:  # no variable: one lookup (what matches_literal does then)
+            degree = relation.facts.get(args)
+            return degree is None if negated else degree is not None and degree >= SATISFIED_DEGREE
     found = matches_literal(relation, args)
     if negated:
         return not found

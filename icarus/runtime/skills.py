@@ -54,6 +54,9 @@ class Path:
     actions: list[tuple[str, tuple]]
 
 
+_SYMBOLS = frozenset((str,))
+
+
 def _lit(cond: Condition) -> Literal:
     return cond.literal if isinstance(cond, Negation) else cond
 
@@ -192,12 +195,12 @@ class SkillRunner:
         changes = self.changes
         key = None
         if changes is not None and self.reuse and changes.dirty is not None and \
-                all(type(v) is str for v in values):  # symbols: equal keys are equal values
+                _SYMBOLS.issuperset(map(type, values)):  # symbols: equal keys are equal values
             key = (index, entering, names, tuple(values))
             memo = self._memos.get(key)
             if memo is not None and meter.candidates + memo.candidates <= meter.next_check and \
-                    self._unchanged(memo, index, entering, changes):  # (no budget check falls inside)
-                meter.candidates += memo.candidates
+                    (memo.run == changes.runs or self._unchanged(memo, index, entering, changes)):
+                meter.candidates += memo.candidates  # (no budget check falls inside)
                 memo.run = changes.runs
                 return list(memo.found)
         plan = self._plan(index, entering, names)
