@@ -77,7 +77,8 @@ class AgentCar:
     def _number(name: str, args: tuple) -> float:
         """The argument as a float: any finite real number (Python or numpy; not bool)."""
         x = args[0]
-        if isinstance(x, bool) or not isinstance(x, numbers.Real):     # numpy ints and floats are Real, numpy bools not
+        if type(x) is not float and type(x) is not int and \
+                (isinstance(x, bool) or not isinstance(x, numbers.Real)):  # numpy ints and floats are Real, numpy bools not
             raise ActionError(f"{name} needs a finite number, got {_show(x)}")
         try:
             f = float(x)

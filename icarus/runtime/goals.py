@@ -46,14 +46,12 @@ class Goal:
     since: int = 0
     source: int = 0  # index of the long-term goal in the program
     text: str = field(default=None, compare=False, repr=False)  # as printed, e.g. ``(at me i-1-1)``; worked out when not given
+    key: tuple = field(init=False, compare=False, repr=False)  # ``(negated, literal)``, as goal memories index it
 
     def __post_init__(self) -> None:
+        self.key = (self.negated, self.literal)
         if self.text is None:
             self.text = format_literal(self.literal, self.negated)
-
-    @property
-    def key(self) -> tuple:
-        return (self.negated, self.literal)
 
     def as_dict(self) -> dict:
         return {"goal": self.text, "priority": self.priority, "degree": self.degree, "satisfied": self.satisfied,
