@@ -262,8 +262,8 @@ def choose_order(body: Body, inputs: tuple[str, ...], sizes: list[float], delta_
     """
     gens = _generators(body, delta_at)
     n = len(gens)
-    if n == 0:
-        return []
+    if n <= 1:
+        return list(range(n))  # one generator (or none) has one order
     tests = sorted(body.tests, key=lambda t: str(t))
     crisp = [t for t in tests if not _is_graded(t, body.pivot)]
     filters = [frozenset(_names(t)) for t in tests]
