@@ -40,6 +40,7 @@ from typing import Any
 from ..lang.ir import Call, Const, Var, expr_vars
 from .degrees import MIRROR, curve
 from .functions import FAILED, IMPLEMENTATIONS, UNBOUND, EvalFailure
+from .planner import _gen_vars
 from .values import T, const_value
 
 GENERATE = True  # plans generate one function per build (False: closure chains only; for tests)
@@ -349,7 +350,12 @@ def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool
         values = [f"v{x}" if is_slot else src.const(x) for is_slot, x in t.getters]
         src.line(depth, "h0 = " + ("()" if not values else f"({values[0]},)" if len(values) == 1
                                    else "(" + ", ".join(values) + ")"))
-        if any(is_slot for is_slot, _ in t.getters):
+        # A head variable a generator binds always holds a value here; the check (and the finish
+        # step's message) is written only for one that none binds, e.g. an input or a test's alone.
+        generated = {name for op in ops if op.kind in ("percept", "relation", "delta")
+                     for name in _gen_vars(op.kind, op.node)}
+        names = {slot: name for name, slot in slots.items()}
+        if any(is_slot and names.get(x) not in generated for is_slot, x in t.getters):
             src.line(depth, "if _UNBOUND in h0:")
             depth += 1
             flush()
@@ -382,9 +388,27 @@ def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool
         src.line(depth, f"v{slot} = {value}")
         pending.append(slot)
 
+    tests_open = False  # an open ``try`` that consecutive inline tests share (see close_tests)
+
+    def close_tests() -> None:
+        """End the ``try`` of a run of inline tests. One ``try`` serves them all: each fails the
+        binding on an arithmetic or domain error, as its own ``try`` would, and a shorter source
+        compiles faster."""
+        nonlocal tests_open
+        if tests_open:
+            src.line(depth, "except _FAILS:")
+            src.line(depth + 1, fail())
+            tests_open = False
+
     for i, op in enumerate(ops):
         kind = op.kind
         part = parts[i]
+        inline_test = None
+        if kind == "test":
+            test_expr = Expression(src, slots, cache)
+            inline_test = test_expr.boolean(op.node)
+        if inline_test is None:
+            close_tests()
         if kind == "percept":
             ptype = src.const(part.type)
             cands = f"c{i}"
@@ -529,19 +553,18 @@ def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool
                 fn = compile_expr(op.node, slots, {k: v for k, v in cache.items() if k != key})
                 flush()
                 src.line(depth, "try:")
-                src.line(depth + 1, f"e{i} = {src.const(fn)}(env)")
+                src.line(depth + 1, f"v{slot} = {src.const(fn)}(env)")
                 src.line(depth, "except _EvalFailure:")
-                src.line(depth + 1, f"e{i} = _FAILED")
+                src.line(depth + 1, f"v{slot} = _FAILED")
             else:
                 guard = expr.guard(numeric)  # evaluated first: a leaf that would fail gives _FAILED at once
                 src.line(depth, "try:")
-                src.line(depth + 1, f"e{i} = _FAILED if {guard} else {code}" if guard else f"e{i} = {code}")
+                src.line(depth + 1, f"v{slot} = _FAILED if {guard} else {code}" if guard else f"v{slot} = {code}")
                 src.line(depth, "except _FAILS:")
-                src.line(depth + 1, f"e{i} = _FAILED")
-            write(slot, f"e{i}")
+                src.line(depth + 1, f"v{slot} = _FAILED")
+            pending.append(slot)  # the value is in its local: env gets it when something reads env
         else:  # a crisp test
-            expr = Expression(src, slots, cache)
-            code = expr.boolean(op.node)
+            expr, code = test_expr, inline_test
             if code is None:
                 fn = compile_expr(op.node, slots, cache)
                 flush()
@@ -553,11 +576,12 @@ def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool
             else:
                 guard = expr.guard(numeric)  # first: a leaf that would fail fails the test before it is computed
                 numeric.update(expr.numbers)  # deeper steps run only where these are numbers
-                src.line(depth, "try:")
+                if not tests_open:
+                    src.line(depth, "try:")
+                    tests_open = True
                 src.line(depth + 1, f"if {guard} or not {code}:" if guard else f"if not {code}:")
                 src.line(depth + 2, fail())
-                src.line(depth, "except _FAILS:")
-                src.line(depth + 1, fail())
+    close_tests()
     tail = getattr(plan.tail, "inline", None)
     if tail is None:
         flush()

@@ -51,20 +51,28 @@ def run_both(program, percepts):
     return out
 
 
+class recorded_sources:
+    """Inside it, every generated function's text is appended to the list it gives."""
+
+    def __enter__(self) -> list[str]:
+        self.texts: list[str] = []
+        self.original = original = codegen.Source.function
+        texts = self.texts
+
+        def record(source):
+            texts.append(source.text())
+            return original(source)
+        codegen.Source.function = record
+        return texts
+
+    def __exit__(self, *exc):
+        codegen.Source.function = self.original
+
+
 def sources_of(program, percepts) -> list[str]:
     """The text of every function generated while inferring from ``percepts``."""
-    texts = []
-    original = codegen.Source.function
-
-    def record(self):
-        texts.append(self.text())
-        return original(self)
-    codegen.Source.function = record
-    try:
-        with mode():
-            Inference(program).run(observe(percepts))
-    finally:
-        codegen.Source.function = original
+    with recorded_sources() as texts, mode():
+        Inference(program).run(observe(percepts))
     return texts
 
 
@@ -147,6 +155,31 @@ def test_generated_tests_agree_with_the_closures_on_random_expressions(seed):
 
 
 @pytest.mark.parametrize("seed", range(4))
+def test_a_run_of_tests_sharing_one_try_agrees_with_the_closures(seed):
+    """Three random tests a clause, some failing by an error (division by zero, a symbol where a
+    number is needed, math domain errors): the tests written into one ``try`` fail a binding
+    exactly where each test's own closure would."""
+    rng = random.Random(200 + seed)
+    kept = []
+    for i in range(30):
+        tests = " ".join(random_expr(rng, 2) for _ in range(3))
+        clause = f"((t{i} ?x ?y) :percepts ((p ?x a ?a b ?b) (q ?y c ?c)) :tests ({tests}))"
+        try:
+            icarus.loads(f"(create-concepts {clause})")
+        except icarus.ProgramError:  # a random arity the analyzer refuses
+            continue
+        kept.append(clause)
+    program = icarus.loads("(create-concepts " + "\n".join(kept) + ")")
+    percepts = [("p", f"p{i}", {"a": rng.choice(VALUES), "b": rng.choice(VALUES)}) for i in range(8)]
+    percepts += [("q", f"q{i}", {"c": rng.choice(VALUES)}) for i in range(4)]
+    shared = [t for t in sources_of(program, percepts)
+              if re.search(r"try:\n( +)if .*\n +continue\n\1if ", t)]
+    assert shared, "no clause had a run of inline tests in one try"
+    generated, closures = run_both(program, percepts)
+    assert generated == closures
+
+
+@pytest.mark.parametrize("seed", range(4))
 def test_generated_graded_tests_agree_with_the_closures(seed):
     """Graded comparisons (pivot ?a) of random expressions: the same beliefs and degrees."""
     rng = random.Random(100 + seed)
@@ -179,9 +212,25 @@ def test_a_two_sided_graded_test_is_written_out():
     percepts = [("p", "p1", {"a": 3}), ("p", "p2", {"a": "red"}), ("p", "p3", {"a": 1})]
     [text] = sources_of(program, percepts)
     assert re.search(r"x\d+ = \(v\d+ \+ K\d+\)", text)
-    assert len(re.findall(r"K\d+\(env\)", text)) == 1  # the finish step only: no closure for the degree
+    # no closure at all: not for the degree, and not the finish step's unbound-head fallback
+    # (the pattern binds ?x, so the head can never be unbound and no check is written)
+    assert len(re.findall(r"K\d+\(env\)", text)) == 0
+    assert "_UNBOUND in h0" not in text
     generated, closures = run_both(program, percepts)
     assert generated == closures == [(("near", "p1"), 0.5), (("near", "p3"), 1.0)]
+
+
+def test_a_head_variable_no_pattern_binds_is_still_checked_in_generated_code():
+    """The analyzer rejects this clause; run unchecked, the generated function keeps the check and
+    fails as the closures do (test_inference's message), not with a head holding no value."""
+    from icarus.lang import Source, parse_source
+
+    program, _ = parse_source(Source("bad.icr", "(create-concepts ((bad ?x ?y) :percepts ((v ?x))))"))
+    with recorded_sources() as texts, mode(), \
+            pytest.raises(icarus.RuntimeProblem, match=r"bad.icr:1:19: .* has a head variable"):
+        Inference(program).run(observe([("v", "a", {})]))
+    [text] = texts  # the failure came from the generated function's check
+    assert "_UNBOUND in h0" in text
 
 
 @pytest.mark.parametrize("name", ["driving.icr", "driving-fixed-goals.icr"])
