@@ -14,7 +14,8 @@ Run: ``python benchmarks/inference.py`` (``--quick`` for fewer repetitions; ``pi
    skills and recording (``Agent.phase_seconds``), and the agent's own time per cycle as
    ``icarus run`` counts it at 400 and at 1000 cycles, alternately with another checkout's
    (``--baseline DIR``, each checkout on its own programs/driving.icr): medians, the ratio and
-   the rounds' own ratios, and the same split of both. ``--agent-only`` prints only that.
+   the rounds' own ratios, and the same split of both; also at 3000 cycles (1000 is the length of
+   ``icarus run``'s default run). ``--agent-only`` prints only that.
 
 Times are CPU time of the process (``time.process_time``), so that other work on a shared
 machine does not count; CLIPS runs in the same process.
@@ -330,6 +331,9 @@ agent_us = 1e6 * drive.agent_seconds / cycles
 print(agent_us, 1e6 * drive.sim_seconds / cycles, *split, agent_us - sum(split))
 """
 SPLIT = ("observe", "inference", "goals", "skill search", "the rest")
+# Run lengths the agent's time is measured over: a short drive, where building plans and the first
+# full garbage collection weigh most; `icarus run`'s default run (1000 cycles); a longer drive.
+AGENT_WINDOWS = (400, 1000, 3000)
 
 
 def agent_us(root: Path, cycles: int) -> list[float]:
@@ -366,13 +370,13 @@ def main() -> None:
                         help="another checkout (e.g. git worktree add /tmp/base 22a2b5c) whose driving agent "
                              "is timed alternately with this one")
     parser.add_argument("--agent-only", action="store_true",
-                        help="only the driving agent's own time (against --baseline), at 400 and 1000 cycles")
+                        help="only the driving agent's own time (against --baseline), at 400, 1000 and 3000 cycles")
     parser.add_argument("--rounds", type=int, metavar="N", help="alternating rounds of the agent's time (default 5)")
     args = parser.parse_args()
     here = Path(__file__).resolve().parents[1]
     rounds = args.rounds or (3 if args.quick else 5)
     if args.agent_only:
-        for cycles in ((100,) if args.quick else (400, 1000)):
+        for cycles in ((100,) if args.quick else AGENT_WINDOWS):
             agent_table(here, args.baseline, cycles, rounds)
         return
     runs = 5 if args.quick else 21
@@ -428,7 +432,7 @@ def main() -> None:
     print("|--------------|----------|")
     for name, us in phases.items():
         print(f"| {name:<12} | {us:8.1f} |")
-    for cycles in ((100,) if args.quick else (400, 1000)):
+    for cycles in ((100,) if args.quick else AGENT_WINDOWS):
         agent_table(here, args.baseline, cycles, rounds)
 
 
