@@ -29,7 +29,9 @@ short-circuits its arguments), so a test fails exactly when one of its nodes fai
 on a non-number where a number is needed, an unbound variable, a failed shared subexpression, or
 an arithmetic error. The generated test first checks the leaves (numbers where numbers are
 needed; not unbound, not failed elsewhere), then evaluates the same Python operations the
-closures apply, in the same order, inside ``try`` (arithmetic and domain errors fail the test).
+closures apply, in the same order, inside ``try`` (arithmetic and domain errors fail the test);
+the one difference, degrees to radians and back as a product with the constant CPython's
+``math.radians`` and ``math.degrees`` multiply by, gives the same float bit for bit.
 """
 
 from __future__ import annotations
@@ -52,15 +54,19 @@ _GLOBALS: dict[str, Any] = {
     "_type": type, "_len": len, "_list": list, "_str": str,
     "_abs": abs, "_min": min, "_max": max, "_round": round,
     "_sin": math.sin, "_cos": math.cos, "_tan": math.tan, "_atan": math.atan, "_atan2": math.atan2,
-    "_degrees": math.degrees, "_radians": math.radians, "_sqrt": math.sqrt, "_floor": math.floor,
-    "_NUMS": (int, float), "_FAILS": (ArithmeticError, ValueError, EvalFailure), "_KeyError": KeyError,
+    "_sqrt": math.sqrt, "_floor": math.floor,
+    # math.radians(x) and math.degrees(x) are x times these very doubles (CPython's degToRad and
+    # radToDeg): the product is the same float, bit for bit, without a call
+    "_D2R": math.pi / 180.0, "_R2D": 180.0 / math.pi,
+    "_NUMS": (float, int),  # floats first: most numbers a world reports are floats
+    "_FAILS": (ArithmeticError, ValueError, EvalFailure), "_KeyError": KeyError,
     "_EvalFailure": EvalFailure, "_UNBOUND": UNBOUND, "_FAILED": FAILED, "_T": T,
 }
 
 _ARITH = {"+": "+", "-": "-", "*": "*", "/": "/", "mod": "%"}
 _COMPARE = {"=": "==", "<": "<", "<=": "<=", ">": ">", ">=": ">="}
-_UNARY = {"abs": "_abs({})", "sin": "_sin(_radians({}))", "cos": "_cos(_radians({}))",
-          "tan": "_tan(_radians({}))", "sqrt": "_sqrt({})", "floor": "_floor({})", "round": "_round({})",
+_UNARY = {"abs": "_abs({})", "sin": "_sin(({}) * _D2R)", "cos": "_cos(({}) * _D2R)",
+          "tan": "_tan(({}) * _D2R)", "sqrt": "_sqrt({})", "floor": "_floor({})", "round": "_round({})",
           "1+": "({} + 1)", "1-": "({} - 1)"}
 
 
@@ -205,7 +211,7 @@ class Expression:
             parts = [self.value(a, True, depth + 1) for a in args]
             if None in parts or n not in (1, 2):
                 return None
-            return f"_degrees(_atan({parts[0]}))" if n == 1 else f"_degrees(_atan2({parts[0]}, {parts[1]}))"
+            return f"(_atan({parts[0]}) * _R2D)" if n == 1 else f"(_atan2({parts[0]}, {parts[1]}) * _R2D)"
         cond = self.boolean(e, depth)
         return None if cond is None else f"(_T if {cond} else None)"
 
@@ -370,19 +376,23 @@ def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool
             degree = f"{src.const(t.combine)}({src.const(t.merge)}({src.const(t.axes)}))"
         owner, pred, rels = src.const(t.owner), src.const(t.pred), f"{src.const(t.ctx)}.relations"
         src.line(depth, f"g0 = {degree}")
-        src.line(depth, f"if g0 > {src.const(t.threshold)}:")
-        src.line(depth + 1, f"s0 = {owner}._sink")
-        src.line(depth + 1, "if s0 is not None:")
-        src.line(depth + 2, f"s0.append(({pred}, h0, g0))")
-        src.line(depth + 1, "else:")
-        src.line(depth + 2, f"r0 = {rels}.get({pred})")
-        src.line(depth + 2, "if r0 is None:")
-        src.line(depth + 3, f"r0 = {rels}[{pred}] = {src.const(t.relation_type)}()")
-        src.line(depth + 2, "r0.add(h0, g0)")
-        src.line(depth + 2, f"q0 = {owner}._record")
-        src.line(depth + 2, "if q0 is not None:")
-        src.line(depth + 3, "q0[0].append(h0)")
-        src.line(depth + 3, "q0[1].append(g0)")
+        if t.graded or not 1.0 > t.threshold:
+            src.line(depth, f"if g0 > {src.const(t.threshold)}:")
+            at = depth + 1
+        else:
+            at = depth  # a crisp clause's degree, 1.0, is above its threshold: nothing to compare
+        src.line(at, f"s0 = {owner}._sink")
+        src.line(at, "if s0 is not None:")
+        src.line(at + 1, f"s0.append(({pred}, h0, g0))")
+        src.line(at, "else:")
+        src.line(at + 1, f"r0 = {rels}.get({pred})")
+        src.line(at + 1, "if r0 is None:")
+        src.line(at + 2, f"r0 = {rels}[{pred}] = {src.const(t.relation_type)}()")
+        src.line(at + 1, "r0.add(h0, g0)")
+        src.line(at + 1, f"q0 = {owner}._record")
+        src.line(at + 1, "if q0 is not None:")
+        src.line(at + 2, "q0[0].append(h0)")
+        src.line(at + 2, "q0[1].append(g0)")
 
     def write(slot: int, value: str) -> None:
         src.line(depth, f"v{slot} = {value}")

@@ -295,3 +295,25 @@ def test_generated_values_agree_with_the_closures(seed):
             assert (type(got), repr(got)) == (type(expected), repr(expected)), (text, env)
             checked += 1
     assert checked > 50
+
+
+def test_degree_conversions_written_as_products_are_the_library_functions_bit_for_bit():
+    """Generated trigonometry multiplies by _D2R / _R2D where the closures call math.radians /
+    math.degrees: the same double, for numbers of every magnitude, ints, zeros of both signs and
+    infinities; a number too large for a float fails (OverflowError) either way."""
+    import math
+    import struct
+
+    d2r, r2d = codegen._GLOBALS["_D2R"], codegen._GLOBALS["_R2D"]
+    rng = random.Random(7)
+    values = [rng.uniform(-720, 720) for _ in range(20000)] + list(range(-1000, 1001))
+    values += [rng.choice((1, -1)) * 10 ** rng.uniform(-320, 308) for _ in range(20000)]
+    values += [0.0, -0.0, math.inf, -math.inf, 5e-324, 1.7976931348623157e308, 2 ** 53 + 1]
+    bits = lambda x: struct.pack("<d", x)  # noqa: E731
+    assert all(bits(math.radians(x)) == bits(x * d2r) for x in values)
+    assert all(bits(math.degrees(x)) == bits(x * r2d) for x in values)
+    for convert, factor in ((math.radians, d2r), (math.degrees, r2d)):
+        with pytest.raises(OverflowError):
+            convert(10 ** 400)
+        with pytest.raises(OverflowError):
+            10 ** 400 * factor
