@@ -331,9 +331,19 @@ def choose_order(body: Body, inputs: tuple[str, ...], sizes: list[float], delta_
     return list(table[(1 << n) - 1][3])
 
 
-def _size(expr: Expr) -> int:
-    """The number of nodes of an expression (what a test costs to evaluate, roughly)."""
-    return 1 + sum(_size(a) for a in expr.args) if isinstance(expr, Call) else 1
+# What one call of these costs beside an arithmetic node (a library call, degree conversions)
+_CALL_COST = {"sin": 5, "cos": 5, "tan": 5, "atan": 5, "sqrt": 3}
+
+
+def _size(expr: Expr, computed: frozenset[str] = frozenset()) -> int:
+    """What a test costs to evaluate, roughly: one per node, more for a trigonometric or square
+    root call, and one for a subexpression in ``computed`` (printed forms of the ``let`` steps:
+    computed once before the tests, then read)."""
+    if not isinstance(expr, Call):
+        return 1
+    if computed and str(expr) in computed:
+        return 1
+    return _CALL_COST.get(expr.fn, 1) + sum(_size(a, computed) for a in expr.args)
 
 
 def _is_graded(test: Expr, pivot: frozenset[str]) -> bool:
@@ -378,7 +388,7 @@ def order_ops(body: Body, inputs: tuple[str, ...], delta_at: int | None = None,
               sequence: list[int] | None = None, shared: list[Call] = ()) -> list[Op]:
     """The steps of a body for one generator sequence (default: canonical order), with keys.
 
-    Tests and negations run as soon as their variables are bound (smaller tests first), each
+    Tests and negations run as soon as their variables are bound (cheaper tests first: :func:`_size`), each
     ``shared`` subexpression in a ``let`` step just before them; each generator takes every key
     part :func:`lookup_keys` finds; an exact key taken from a test makes that test redundant
     (``joined_tests``); a solved (inexact) one leaves it as a filter.
@@ -391,7 +401,8 @@ def order_ops(body: Body, inputs: tuple[str, ...], delta_at: int | None = None,
     bindable = set(bound)
     for kind, node in gens:
         bindable |= _gen_vars(kind, node)
-    tests = sorted(body.tests, key=lambda t: (_size(t), str(t)))  # cheapest first
+    computed = frozenset(str(e) for e in shared)
+    tests = sorted(body.tests, key=lambda t: (_size(t, computed), str(t)))  # cheapest first
     negs = list(negations)
     lets = list(shared)
     ops: list[Op] = []
