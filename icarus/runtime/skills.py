@@ -63,14 +63,23 @@ def _lit(cond: Condition) -> Literal:
 
 class _LastMatch:
     """A clause's solutions under one set of input bindings, the join candidates counting them
-    took, and the inference run (``Inference.runs``) they were last known to hold in."""
+    took, the inference run (``Inference.runs``) they were last known to hold in, and the keys
+    of runtime/changes.py the clause reads (None: some are not known to inference's ``dirty``)."""
 
-    __slots__ = ("found", "candidates", "run")
+    __slots__ = ("found", "candidates", "run", "reads")
 
-    def __init__(self, found: list, candidates: int, run: int) -> None:
+    def __init__(self, found: list, candidates: int, run: int, reads: frozenset | None) -> None:
         self.found = found
         self.candidates = candidates
         self.run = run
+        self.reads = reads
+
+    def holds(self, changes) -> bool:
+        """Whether the solutions hold now: found in this inference run, or in the one before with
+        nothing the clause reads changed since."""
+        runs = changes.runs
+        return self.run == runs or (self.run == runs - 1 and self.reads is not None and changes.reuse
+                                    and self.reads.isdisjoint(changes.dirty))
 
 
 class SkillRunner:
@@ -93,7 +102,6 @@ class SkillRunner:
         self.is_continuous = is_continuous
         self.changes = changes
         self._memos: dict[tuple, _LastMatch] = {}  # (clause, entering, names, symbols) -> last solutions
-        self._reads: dict[tuple, frozenset | None] = {}  # (clause, entering) -> its reads (None: not all watched)
         self.by_head: dict[tuple[bool, str], list[int]] = {}
         for i, clause in enumerate(program.skills):
             if clause.is_operator:
@@ -198,8 +206,7 @@ class SkillRunner:
                 _SYMBOLS.issuperset(map(type, values)):  # symbols: equal keys are equal values
             key = (index, entering, names, tuple(values))
             memo = self._memos.get(key)
-            if memo is not None and meter.candidates + memo.candidates <= meter.next_check and \
-                    (memo.run == changes.runs or self._unchanged(memo, index, entering, changes)):
+            if memo is not None and memo.holds(changes) and meter.candidates + memo.candidates <= meter.next_check:
                 meter.candidates += memo.candidates  # (no budget check falls inside)
                 memo.run = changes.runs
                 return list(memo.found)
@@ -210,27 +217,22 @@ class SkillRunner:
         found = list(self._solutions)
         sort_bindings(found)
         if key is not None:
-            if len(self._memos) >= 4096:
-                self._memos.clear()
-            self._memos[key] = _LastMatch(found, meter.candidates - before, changes.runs)
+            if memo is None:
+                if len(self._memos) >= 4096:
+                    self._memos.clear()
+                memo = self._memos[key] = _LastMatch(found, 0, 0, self._reads_of(index, entering, changes))
+            memo.found, memo.candidates, memo.run = found, meter.candidates - before, changes.runs
             return list(found)
         return found
 
-    def _unchanged(self, memo: _LastMatch, index: int, entering: bool, changes) -> bool:
-        """Whether ``memo`` holds now: found in this inference run, or in the one before and
-        nothing clause ``index`` reads (``entering``: its start conditions too) changed since."""
-        if memo.run == changes.runs:
-            return True
-        if memo.run != changes.runs - 1 or not changes.reuse:
-            return False
-        reads = self._reads.get((index, entering), ...)
-        if reads is ...:
-            clause = self.program.skills[index]
-            reads = reads_of(clause.percepts, (*clause.start, *clause.requires) if entering else clause.requires)
-            if not all(k[0] == 1 or k in changes.watched for k in reads):
-                reads = None  # a percept column no reused concept clause reads: its changes are not known
-            self._reads[(index, entering)] = reads
-        return reads is not None and reads.isdisjoint(changes.dirty)
+    def _reads_of(self, index: int, entering: bool, changes) -> frozenset | None:
+        """What clause ``index`` reads (``entering``: its start conditions too), as the keys of
+        runtime/changes.py; None when a percept column it reads is not one ``changes`` watches."""
+        clause = self.program.skills[index]
+        reads = reads_of(clause.percepts, (*clause.start, *clause.requires) if entering else clause.requires)
+        if not all(k[0] == 1 or k in changes.watched for k in reads):
+            return None  # a column no reused concept clause reads: its changes are not known
+        return reads
 
     def match(self, index: int, bindings: dict[str, Any], entering: bool = True) -> list[dict[str, Any]]:
         """Solutions (sorted) of clause ``index``'s percepts, tests and (``entering``: start) conditions
