@@ -219,7 +219,7 @@ class Agent:
                 actions.append({"action": name, "args": list(args), "goal": goal.text})
                 origins.append(path)
         solver_step = None
-        if self.solver is None:  # with the solver on, it works on the problems
+        if self.solver is None and self.program.problems:  # with the solver on, it works on the problems
             self._problems(intentions, events, resources, used, actions, paths)
             origins += [self._origin(k) for k in self.intentions if k[0] == "problem"] * (len(actions) - len(origins))
         if self.solver is not None:
