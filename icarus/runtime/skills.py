@@ -23,7 +23,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..lang.ir import Condition, Literal, Negation, Program, SkillClause, Var, condition_vars, expr_vars, pattern_vars
+from ..lang.ir import Condition, Const, Literal, Negation, Program, SkillClause, Var, condition_vars, expr_vars, pattern_vars
 from .errors import RuntimeProblem, clause_lines, location
 from .functions import UNBOUND, EvalFailure, compile_expr
 from .goals import is_satisfied, is_var
@@ -55,6 +55,17 @@ class Path:
 
 
 _SYMBOLS = frozenset((str,))
+
+
+def _shape(expr) -> tuple:
+    """A key equal for two expressions exactly when they compute alike: their functions, variable
+    names and constants, each constant with its type and exact repr (``1`` is not ``1.0``, nor
+    ``0.0`` ``-0.0``, nor ``t`` 1), and whether it is a quoted string."""
+    if isinstance(expr, Var):
+        return ("var", expr.name)
+    if isinstance(expr, Const):
+        return ("const", type(expr.value), repr(expr.value), expr.is_string)
+    return ("call", expr.fn, tuple(_shape(a) for a in expr.args))
 
 
 def _lit(cond: Condition) -> Literal:
@@ -111,6 +122,7 @@ class SkillRunner:
         self._labels: dict[int, tuple] = {}  # clause index -> (head, location), for budget messages
         self._solutions: list = []
         self._actions: dict[tuple, list] = {}  # compiled action arguments by (action, bound names)
+        self._shapes: dict[tuple, list] = {}  # the same by (arguments' shapes, names they read): shared
         self._kept_names: dict[int, tuple] = {}  # id(clause) -> (clause, names a kept path holds on to)
         self._heads: dict[tuple, tuple] = {}  # (id(clause), goal) -> (clause, head bindings or None)
         self._head_names: dict[int, list] = {}  # clause index -> its head's variable names (None: a constant)
@@ -363,19 +375,26 @@ class SkillRunner:
         key = (id(action), names)
         compiled = self._actions.get(key)
         if compiled is None:
-            where = location(self.program.path, action.span)
-            slots = {n: i for i, n in enumerate(names)}
+            used: dict[str, None] = {}
             for arg in action.args:
                 missing = [v.name for v in expr_vars(arg) if v.name not in bindings]
                 if missing:
                     raise RuntimeProblem(f"action `{action}` of skill `{clause.head}` has unbound "
                                          f"{'variable' if len(missing) == 1 else 'variables'} {', '.join(missing)}",
-                                         where)
-            compiled = self._actions[key] = [[(arg, compile_expr(arg, slots)) for arg in action.args], None, 0]
-        closures, fast, runs = compiled
-        env = [bindings[n] for n in names]
+                                         location(self.program.path, action.span))
+                used.update((v.name, None) for v in expr_vars(arg))
+            used = tuple(sorted(used))
+            shape = (tuple(_shape(arg) for arg in action.args), used)  # actions of one shape share their code
+            compiled = self._shapes.get(shape)
+            if compiled is None:
+                slots = {n: i for i, n in enumerate(used)}
+                compiled = self._shapes[shape] = [[(arg, compile_expr(arg, slots)) for arg in action.args], None, 0, used]
+            self._actions[key] = compiled
+        closures, fast, runs, used = compiled
+        env = [bindings[n] for n in used]
         if fast is None and runs >= codegen.HOT and codegen.GENERATE:  # used often: its arguments generated
-            fast = compiled[1] = codegen.generate_values(action.args, {n: i for i, n in enumerate(names)}) or False
+            fast = compiled[1] = codegen.generate_values([arg for arg, _ in closures],
+                                                         {n: i for i, n in enumerate(used)}) or False
         compiled[2] = runs + 1
         if fast:
             values = fast(env)
