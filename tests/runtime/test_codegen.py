@@ -317,3 +317,26 @@ def test_degree_conversions_written_as_products_are_the_library_functions_bit_fo
             convert(10 ** 400)
         with pytest.raises(OverflowError):
             10 ** 400 * factor
+
+
+def test_skill_actions_of_one_shape_share_their_code_and_constants_keep_their_types():
+    """Two clauses write ``(*put (+ ?v 1))`` (one also binds ?w): they share one compiled action;
+    ``(*put 1)`` and ``(*put 1.0)`` are not one shape (1 is not 1.0). Twelve cycles, so that the
+    generated functions (after codegen.HOT = 8 runs) run too; the values by hand: v + 1 and the
+    constants with their own types."""
+    from .envs import ScriptedEnv
+
+    program = icarus.loads("""
+        (create-concepts ((a ?x) :percepts ((dial ?x v ?v)) :tests ((< ?v 0)))
+                         ((b ?x) :percepts ((dial ?x v ?v)) :tests ((< ?v 0))))
+        (create-skills ((a ?x) :percepts ((dial ?x v ?v w ?w)) :actions ((*put (+ ?v 1)) (*put 1)))
+                       ((b ?x) :percepts ((dial ?x v ?v)) :actions ((*put (+ ?v 1)) (*put 1.0))))
+        (create-goals ((a d) :nominate nil :priority 2) ((b d) :nominate nil :priority 1))""")
+    env = ScriptedEnv(lambda cycle: [("dial", "d", {"v": cycle, "w": 0})], {"*put": ()})
+    agent = icarus.Agent(program, env)
+    for _ in range(12):
+        agent.step()
+    for cycle in range(12):
+        assert [repr(args) for _name, args in env.executed(cycle)] == [f"({cycle + 1},)", "(1,)", f"({cycle + 1},)",
+                                                                      "(1.0,)"]
+    assert len(agent.skills._actions) == 4 and len(agent.skills._shapes) == 3
