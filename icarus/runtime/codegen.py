@@ -296,6 +296,7 @@ def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool
     compile it (more nested loops than it allows: the closures run instead); ``source_only``
     returns the :class:`Source` instead (for tests and for reading)."""
     from .plan import _EMPTY_RELATION, _MISSING, _graded_degree
+    from .store import _EMPTY as _EMPTY_LIST
     from .functions import compile_expr
 
     src = Source()
@@ -303,6 +304,7 @@ def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool
     ctx = src.const(plan.ctx)
     missing = src.const(_MISSING)
     empty = src.const(_EMPTY_RELATION)
+    empty_list = src.const(_EMPTY_LIST)
     width = plan._width
     if width:
         src.line(2, ", ".join(f"v{i}" for i in range(width)) + ("," if width == 1 else "") + " = env")
@@ -434,7 +436,11 @@ def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool
                     flush()
                     src.line(depth, f"{cands} = {src.const(part.candidates_for)}(env)")
                 else:
-                    src.line(depth, f"{cands} = {ctx}.percepts.lookup({ptype}, {src.const(part.key_attrs)}, {inline})")
+                    # PerceptIndex.lookup with its index read here once it is built (a call less)
+                    index_key = src.const((part.type, part.key_attrs))
+                    src.line(depth, f"x{i} = {ctx}.percepts.by_attr.get({index_key})")
+                    src.line(depth, f"{cands} = x{i}.get({inline}, {empty_list}) if x{i} is not None else "
+                                    f"{ctx}.percepts.lookup({ptype}, {src.const(part.key_attrs)}, {inline})")
             meter(f"_len({cands})")
             p = f"v{part.pslot}"
             src.line(depth, f"for {p} in {cands}:")
@@ -493,7 +499,10 @@ def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool
                 cands = f"c{i}"
                 if part.key_fn is not None:
                     key_into(f"k{i}", sorted(op.keys, key=lambda k: k.at), part.key_fn)
-                    src.line(depth, f"{cands} = {rel}.lookup({src.const(part.positions)}, k{i})")
+                    positions = src.const(part.positions)  # Relation.lookup, its built index read here
+                    src.line(depth, f"x{i} = {rel}.indexes.get({positions})")
+                    src.line(depth, f"{cands} = x{i}.get(k{i}, {empty_list}) if x{i} is not None else "
+                                    f"{rel}.lookup({positions}, k{i})")
                 else:
                     src.line(depth, f"{cands} = _list({rel}.facts)")
                 meter(f"_len({cands})")

@@ -79,7 +79,7 @@ def sources_of(program, percepts) -> list[str]:
 HOSTILE = ['__import__("os").system("echo pwned")', "a\"b'c", "line\nbreak\\", "); exit(1); (", "{0}%s",
            "K0", "v1", "__builtins__"]
 ALLOWED_NAME = re.compile(r"^(?:[A-Za-z]\d+|_[A-Za-z0-9]+|env|entry|meter|candidates|next_check|check|percepts|"
-                          r"by_type|get|lookup|attrs|raw|name|relations|delta|facts|append|add|def|for|in|if|not|or|and|is|"
+                          r"by_type|by_attr|indexes|get|lookup|attrs|raw|name|relations|delta|facts|append|add|def|for|in|if|not|or|and|is|"
                           r"try|except|continue|return|else|None)$")
 
 
