@@ -21,7 +21,7 @@ parameter of its factory (``K0``, ``K1``, ...: closure cells), never as source t
 names become ``v`` plus a slot number, so a program's own names never reach the source either.
 Function names are looked up in a fixed table of templates; an unknown one takes the closure.
 The only literals in the source are slot and argument positions (integers this module counts),
-``1`` in ``1+`` / ``1-``, and ``None``. The source is compiled with no builtins; the names it calls
+``1`` in ``1+`` / ``1-``, ``0`` and ``1`` starting a sum or a product, and ``None``. The source is compiled with no builtins; the names it calls
 are the fixed table in :data:`_GLOBALS`.
 
 Why inline tests are exact: every node of a test is evaluated by the generic path (no function
@@ -94,6 +94,12 @@ class Source:
         self.lines: list[str] = []
         self.values: list = []
         self._ids: dict[int, str] = {}
+        self._locals = 0
+
+    def local(self) -> str:
+        """A fresh local name for the generated function (``w`` and a number)."""
+        self._locals += 1
+        return f"w{self._locals}"
 
     def const(self, value) -> str:
         """The parameter name that carries ``value`` (one per distinct object)."""
@@ -194,7 +200,16 @@ class Expression:
             parts = [self.value(a, True, depth + 1) for a in args]
             if None in parts:
                 return None
-            return f"{self.src.const(IMPLEMENTATIONS[fn])}({', '.join(parts)})"
+            # the library's own folds (functions.IMPLEMENTATIONS), written out: a sum starts
+            # from 0 and a product from 1 as sum() and _product do, n-ary minus subtracts the sum
+            # of the rest, division folds from the left (1 / x for one argument)
+            if fn == "+":
+                return "(0 + " + " + ".join(parts) + ")"
+            if fn == "*":
+                return "(1 * " + " * ".join(parts) + ")"
+            if fn == "-":
+                return f"({parts[0]} - (0 + " + " + ".join(parts[1:]) + "))"
+            return f"(1 / {parts[0]})" if n == 1 else "(" + " / ".join(parts) + ")"
         if fn in _UNARY:
             if n != 1:
                 return None
@@ -212,11 +227,17 @@ class Expression:
             if None in parts or n not in (1, 2):
                 return None
             return f"(_atan({parts[0]}) * _R2D)" if n == 1 else f"(_atan2({parts[0]}, {parts[1]}) * _R2D)"
-        cond = self.boolean(e, depth)
+        cond = self.boolean(e, depth, nested=True)
         return None if cond is None else f"(_T if {cond} else None)"
 
-    def boolean(self, e, depth: int = 0) -> str | None:
-        """A Python condition true when ``e``'s value is not nil (a test passes), or None."""
+    def boolean(self, e, depth: int = 0, nested: bool = False) -> str | None:
+        """A Python condition true when ``e``'s value is not nil (a test passes), or None.
+
+        ``nested``: ``e`` is not a whole test but a value inside something (an argument, an
+        ``or``), where a failure must not be skipped: Python's chained comparison stops at the
+        first false pair, while the closures evaluate every argument first (a failing one fails
+        the whole expression), so there every argument is evaluated into a tuple first. A whole
+        test fails either way, and keeps the short cut."""
         if not isinstance(e, Call):
             inner = self.value(e, False, depth)
             return None if inner is None else f"({inner} is not None)"
@@ -226,6 +247,9 @@ class Expression:
             parts = [self.value(a, True, depth + 1) for a in args]
             if None in parts:
                 return None
+            if nested and n > 2:
+                row = self.src.local()
+                parts = [f"({row} := ({', '.join(parts)}))[0]"] + [f"{row}[{k}]" for k in range(1, n)]
             return "(" + f" {_COMPARE[fn]} ".join(parts) + ")"
         if fn == "/=" and n == 2:
             parts = [self.value(a, True, depth + 1) for a in args]
@@ -242,7 +266,7 @@ class Expression:
             inner = self.value(args[0], False, depth + 1)
             return None if inner is None else f"({inner} is None)"
         if fn in ("and", "or") and n >= 1:
-            parts = [self.boolean(a, depth + 1) for a in args]
+            parts = [self.boolean(a, depth + 1, nested=True) for a in args]
             if None in parts:
                 return None
             return "(" + (" & " if fn == "and" else " | ").join(parts) + ")"

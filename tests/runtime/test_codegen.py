@@ -340,3 +340,25 @@ def test_skill_actions_of_one_shape_share_their_code_and_constants_keep_their_ty
         assert [repr(args) for _name, args in env.executed(cycle)] == [f"({cycle + 1},)", "(1,)", f"({cycle + 1},)",
                                                                       "(1.0,)"]
     assert len(agent.skills._actions) == 4 and len(agent.skills._shapes) == 3
+
+
+def test_a_chained_comparison_inside_an_expression_still_fails_on_its_last_argument():
+    """Found by running the random agreement tests over many more seeds: Python's ``a < b < c``
+    stops at a false first pair, the closures evaluate every argument first. (round nan) fails, so
+    (< 1 0 (round ?a)) fails -- and so does an ``or`` over it, and an action argument holding it --
+    although its first pair alone (1 < 0) is false."""
+    from icarus.runtime.functions import EvalFailure, compile_expr
+
+    nan = float("nan")
+    program = icarus.loads("(create-concepts ((c ?x) :percepts ((p ?x a ?a)) :tests ((or (< 1 0 (round ?a)) (> 1 0)))))")
+    for a, wanted in ((nan, []), (2, [(("c", "p1"), 1.0)])):
+        generated, closures = run_both(program, [("p", "p1", {"a": a})])
+        assert generated == closures == wanted
+    [action] = icarus.loads("(create-concepts ((g ?a) :percepts ((p ?a a ?b))))"
+                            "(create-skills ((g ?a) :actions ((*do (< 1 0 (round ?a))))))").skills[0].actions
+    [expr] = action.args
+    fast = codegen.generate_values([expr], {"?a": 0})
+    with pytest.raises(EvalFailure):
+        compile_expr(expr, {"?a": 0})([nan])
+    assert fast([nan]) is None  # a failure: the caller asks the closure, which says why
+    assert fast([2]) == (None,) == (compile_expr(expr, {"?a": 0})([2]),)  # 1 < 0: nil
