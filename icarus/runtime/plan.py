@@ -83,7 +83,7 @@ class Plan:
 
     def __init__(self, body: Body, inputs: tuple[str, ...], ctx: Context, finish: Callable,
                  continuous: Callable[[str], bool], delta_at: int | None, probe: bool,
-                 extra_vars: tuple[str, ...], sequence: list[int] | None) -> None:
+                 extra_vars: tuple[str, ...], sequence: list[int] | None, warmup: int = 1) -> None:
         self.body = body
         self.inputs = tuple(inputs)
         self.ctx = ctx
@@ -91,6 +91,7 @@ class Plan:
         self.delta_at = delta_at
         self.probe = probe
         self.sequence = sequence
+        self.warmup = warmup  # a new build runs its closure chain codegen.HOT x warmup times first
         self.generate = codegen.GENERATE  # one generated function per build (codegen.py), else a closure chain
         self.gens = _generators(body, delta_at)
         self._sources = [(0, node.type) if kind == "percept" else (1 if kind == "relation" else 2, node.pred)
@@ -334,10 +335,11 @@ class Plan:
         return build
 
     def _warming(self, build: list, chain, ops, parts, bound_before, axis_of):
-        """The entry of a new build: its closure chain for the first :data:`codegen.HOT` runs, then
+        """The entry of a new build: its closure chain for the first :data:`codegen.HOT` runs (times
+        the plan's ``warmup``), then
         its generated function (which enumerates the same solutions the same way), so that a build
         used for a few cycles only is never compiled."""
-        left = codegen.HOT
+        left = codegen.HOT * self.warmup
 
         def warming(env) -> None:
             nonlocal left
@@ -355,15 +357,18 @@ class Plan:
 
 def compile_plan(body: Body, inputs: tuple[str, ...], ctx: Context, finish: Callable,
                  continuous: Callable[[str], bool] = lambda pred: False, delta_at: int | None = None,
-                 probe: bool = False, extra_vars: tuple[str, ...] = (), sequence: list[int] | None = None) -> Plan:
+                 probe: bool = False, extra_vars: tuple[str, ...] = (), sequence: list[int] | None = None,
+                 warmup: int = 1) -> Plan:
     """Compile ``body`` into a :class:`Plan`; ``finish(plan)`` returns the final step ``f(env)``.
 
     ``continuous(pred)`` says whether beliefs of ``pred`` carry graded degrees (an axis).
     ``extra_vars`` get slots even if the body never binds them (for heads and actions).
     ``probe`` counts how many candidates pass each step (for why-not explanations).
     ``sequence`` fixes the generator order (indexes into :func:`sources`) instead of planning.
+    ``warmup`` multiplies the runs a build takes on its closure chain before its function is
+    generated (for plans whose generated function saves little a run).
     """
-    return Plan(body, inputs, ctx, finish, continuous, delta_at, probe, extra_vars, sequence)
+    return Plan(body, inputs, ctx, finish, continuous, delta_at, probe, extra_vars, sequence, warmup)
 
 
 def _nothing(env) -> None:

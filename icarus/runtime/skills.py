@@ -30,6 +30,11 @@ from .goals import is_satisfied, is_var
 from .inference import reads_of
 from . import codegen
 from .plan import Body, Context, compile_plan
+
+# A skill clause's plan matches a handful of bindings and emits each through a Python call (the
+# generated function saves 1-2 us a run against ~0.4 ms to generate it): its builds run their
+# closure chains this many times longer than a concept clause's before they are generated.
+SKILL_WARMUP = 16
 from .values import ANY, bind_terms, const_value, format_literal, sort_bindings
 
 
@@ -183,7 +188,8 @@ class SkillRunner:
                 def emit(env):
                     sink.append({n: env[s] for n, s in slots if env[s] is not UNBOUND})
                 return emit
-            plan = self._plans[key] = compile_plan(body, inputs, self.ctx, finish, self.is_continuous, extra_vars=names)
+            plan = self._plans[key] = compile_plan(body, inputs, self.ctx, finish, self.is_continuous, extra_vars=names,
+                                                   warmup=SKILL_WARMUP)
         return plan
 
     def _unify_head(self, clause: SkillClause, goal: tuple) -> dict[str, Any] | None:
