@@ -262,6 +262,22 @@ def test_a_build_runs_its_closure_chain_first_then_its_generated_function():
     assert beliefs == [[(("big", "a", 2), 1.0)], [(("big", "a", 3), 1.0)], [], [(("big", "a", 5), 1.0)]]
 
 
+def test_a_plans_warmup_multiplies_the_runs_before_its_function_is_generated():
+    """``warmup=2`` with ``codegen.HOT = 2``: four runs on the closure chain, then generated (skill
+    clauses' plans use skills.SKILL_WARMUP); the beliefs are the same throughout."""
+    program = icarus.loads("(create-concepts ((big ?x ?v) :percepts ((obj ?x v ?v)) :tests ((> ?v 1))))")
+    with mode(hot=2):
+        engine = Inference(program)
+        plan = engine.plan_of(program.concepts[0])
+        plan.warmup = 2  # before its first build
+        kinds, beliefs = [], []
+        for v in (2, 3, 4, 5, 6, 7):
+            beliefs.append(len(beliefs_of(engine.run(observe([("obj", "a", {"v": v})])))))
+            kinds.append(plan.entry.__code__.co_filename == "<icarus plan>")
+    assert kinds == [False, False, False, False, True, True]
+    assert beliefs == [1] * 6
+
+
 @pytest.mark.parametrize("seed", range(4))
 def test_generated_values_agree_with_the_closures(seed):
     """codegen.generate_values (skill action arguments) against compile_expr on random
