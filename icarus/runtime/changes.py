@@ -18,6 +18,8 @@ of those changed, running it again would derive exactly what it derived last cyc
 from __future__ import annotations
 
 import marshal
+from itertools import repeat
+from operator import attrgetter, itemgetter
 
 from .store import NAME
 
@@ -40,46 +42,56 @@ class PerceptColumns:
     def __init__(self, columns: dict[str, set[str]], raw: dict[str, set[str]]) -> None:
         self.columns = {t: sorted(a) for t, a in sorted(columns.items())}
         self.raw = {t: sorted(a) for t, a in sorted(raw.items())}
+        # (type, raw?, attributes, their keys, a getter of their values from a dict in that order)
+        self._tables = [(type_, raw, attrs, [(type_, a, "raw") if raw else (type_, a) for a in attrs],
+                         itemgetter(*attrs) if attrs else None)
+                        for raw, table in ((False, self.columns), (True, self.raw)) for type_, attrs in table.items()]
         self._last: dict[tuple, tuple] = {}
 
     def changed(self, index) -> set[tuple]:
         """The keys (see the module docstring) whose column is not exactly last cycle's.
 
-        Values are compared as ``marshal`` writes them (type and every bit of a float, so ``1``
-        is not ``1.0`` nor ``0.0`` ``-0.0``). A type's names come first: when they changed, every
-        clause that reads the type reads its names, so its attributes need no comparing. Else all
-        its columns at once, and only when they differ one by one."""
+        Each column (a type's names, or one attribute's values in the percepts' order) is
+        compared as ``marshal`` writes it (type and every bit of a float, so ``1`` is not ``1.0``
+        nor ``0.0`` ``-0.0``) with last cycle's writing of it. When a type's names changed, every
+        clause that reads the type reads its names, so all its columns count as changed."""
         out: set[tuple] = set()
         last = self._last
         now: dict[tuple, tuple] = {}
         by_type = index.by_type
         dumps = marshal.dumps
-        for raw, table in ((False, self.columns), (True, self.raw)):
-            for type_, attrs in table.items():
-                percepts = by_type.get(type_, ())
-                if raw:
-                    values = [p.raw.get(a, ...) for p in percepts for a in attrs]
+        for type_, raw, attrs, keys, get in self._tables:
+            percepts = by_type.get(type_, ())
+            try:
+                names = dumps(list(map(_NAME, percepts)), 2)
+                if get is None:
+                    blobs = []
                 else:
-                    values = [p.attrs.get(a, ...) for p in percepts for a in attrs]
-                try:
-                    names = dumps([p.name for p in percepts], 2)
-                    blob = dumps(values, 2)
-                except ValueError:  # a raw value marshal cannot write (an environment's own number type)
-                    names = blob = None
-                now[(type_, raw)] = names, blob, values
-                old = last.get((type_, raw))
-                if old is None or names is None or names != old[0]:
-                    if not raw:
-                        out.add((type_, NAME))
-                    out.update((type_, a, "raw") if raw else (type_, a) for a in attrs)
-                    continue
-                if blob == old[1]:
-                    continue
-                k = len(attrs)
-                before = old[2]
-                for j, a in enumerate(attrs):
-                    column, was = values[j::k], before[j::k]
-                    if column != was or dumps(column, 2) != dumps(was, 2):
-                        out.add((type_, a, "raw") if raw else (type_, a))
+                    try:
+                        rows = list(map(get, map(_RAW if raw else _ATTRS, percepts)))
+                    except KeyError:  # an attribute missing from some percept: a value of its own
+                        rows = [tuple([d.get(a, ...) for a in attrs]) for d in map(_RAW if raw else _ATTRS, percepts)]
+                        if len(attrs) == 1:
+                            rows = [row[0] for row in rows]
+                    # no percepts: no columns, and the names tell whether there were some last cycle
+                    blobs = [dumps(rows, 2)] if len(attrs) == 1 else list(map(dumps, zip(*rows), _TWOS))
+            except ValueError:  # a raw value marshal cannot write (an environment's own number type)
+                names = blobs = None
+            now[(type_, raw)] = names, blobs
+            old = last.get((type_, raw))
+            if old is None or names is None or names != old[0]:
+                if not raw:
+                    out.add((type_, NAME))
+                out.update(keys)
+            elif blobs != old[1]:
+                for key, blob, was in zip(keys, blobs, old[1]):
+                    if blob != was:
+                        out.add(key)
         self._last = now
         return out
+
+
+_ATTRS = attrgetter("attrs")
+_RAW = attrgetter("raw")
+_NAME = attrgetter("name")
+_TWOS = repeat(2)  # marshal's version 2 for every column (no references: equal values, equal bytes)

@@ -103,6 +103,29 @@ class _LastRun:
         self.valid = False
 
 
+class _Component:
+    """One component of the strata as ``Inference.run`` visits it: its clauses' plans and memos
+    (``fulls``), the keys its clauses read, and, for a non-recursive one, whether every memo is
+    valid and the join candidates they count together (so that reusing its relation whole asks
+    nothing of the memos)."""
+
+    __slots__ = ("recursive", "plans", "fulls", "preds", "keys", "pred", "key", "reads", "label", "valid",
+                 "candidates")
+
+    def __init__(self, recursive: bool, plans: list, fulls: list, preds: tuple, reads: frozenset | None) -> None:
+        self.recursive = recursive
+        self.plans = plans
+        self.fulls = fulls
+        self.preds = preds
+        self.keys = tuple((1, pred) for pred in preds)  # the relations' keys of dirty and size classes
+        self.pred = preds[0]
+        self.key = self.keys[0]
+        self.reads = reads
+        self.label = fulls[-1][0] if fulls else None  # its last clause's (the meter's label after it)
+        self.valid = False  # every memo valid (none of its runs raised since it last ran whole)
+        self.candidates = 0
+
+
 class Inference:
     """The compiled concept memory of one program (see the module docstring)."""
 
@@ -125,7 +148,8 @@ class Inference:
         self._by_clause: dict[int, _ClausePlans] = {}
         self._component_preds: list[tuple[str, ...]] = []
         self._fulls: list[list] = []
-        self._last_classes: dict = {}  # size classes of percept types and relations, last cycle
+        self._type_classes: dict = {}  # (0, type) -> size class of its percepts, last cycle
+        self._relation_classes: dict = {}  # (1, pred) -> size class of its relation, as it last ran
         by_name: dict[str, list[ConceptClause]] = {}
         for clause in program.concepts:
             by_name.setdefault(clause.name, []).append(clause)
@@ -163,10 +187,7 @@ class Inference:
                                  for key in (last.reads if last is not None else ()) if key[0] != 1)
         self._component_reads = [frozenset().union(*(memo.reads for *_, memo in fulls)) if not recursive else None
                                  for (recursive, _plans), fulls in zip(self.components, self._fulls)]
-        # One entry per component, in order: (recursive, plans, fulls, preds, reads, memos, label of
-        # its last clause, (1, pred) of a non-recursive component's concept)
-        self._steps = [(recursive, plans, fulls, preds, reads, tuple(memo for *_, memo in fulls),
-                        fulls[-1][0] if fulls else None, (1, preds[0]))
+        self._steps = [_Component(recursive, plans, fulls, preds, reads)
                        for (recursive, plans), fulls, preds, reads in zip(self.components, self._fulls,
                                                                           self._component_preds, self._component_reads)]
         self._previous: dict[str, Relation] = {}  # last cycle's relations (reused whole when unchanged)
@@ -258,18 +279,19 @@ class Inference:
         ctx.delta = {}
         self._record = None  # (a run that raised last cycle may have left its own)
         # A plan whose sources (percept types, relations) are all in the size class they were in
-        # last cycle keeps its build without computing its sizes (see plan.Plan.prepare).
-        last = self._last_classes
+        # last cycle keeps its build without computing its sizes (see plan.Plan.prepare). ``changed``
+        # holds the sources whose class changed (None: every plan plans, on the first cycle).
         seen = {(0, t): (len(ps).bit_length() + 2) // 3 for t, ps in index.by_type.items()}
-        changed = {k for k, c in seen.items() if last.get(k) != c}
-        gone = [k for k in last if k[0] == 0 and k not in seen]
-        changed.update(gone)
-        classes = dict(last)  # a relation reused whole keeps last cycle's class; the others are set below
-        for k in gone:
-            del classes[k]
-        classes.update(seen)
-        if not last:
+        last = self._type_classes
+        classes = dict(self._relation_classes)  # a relation reused whole keeps last cycle's class
+        if seen == last:
+            changed = set()
+        else:
+            changed = {k for k, c in seen.items() if last.get(k) != c}
+            changed.update(k for k in last if k not in seen)
+        if not last and not classes:
             changed.add(None)  # the first cycle: every plan plans
+        everything = None in changed
         meter = ctx.meter
         meter.start()  # a cycle's budgets start with its inference (runtime/budget.py)
         meter.relations = relations
@@ -279,60 +301,66 @@ class Inference:
         reuse = self.reuse
         dirty = self._columns.changed(index) if reuse else set()
         previous = self._previous
-        for recursive, plans, fulls, preds, reads, memos, last_label, key in self._steps:
-            if not recursive:
-                if reuse and reads.isdisjoint(dirty):  # every clause unchanged: last cycle's relation itself
-                    total = 0
-                    for memo in memos:
-                        if not memo.valid:
-                            break
-                        total += memo.candidates
-                    else:
-                        if meter.candidates + total <= meter.next_check:
-                            meter.candidates += total
-                            meter.label = last_label
-                            relation = previous.get(preds[0])
-                            if relation is not None:
-                                relations[preds[0]] = relation
-                            continue  # the same relation (or none): its class is last cycle's, in classes
-                for label, run, sources, memo in fulls:
-                    meter.label = label
-                    if reuse and memo.valid and memo.reads.isdisjoint(dirty) and \
-                            meter.candidates + memo.candidates <= meter.next_check:  # no budget check falls inside
-                        meter.candidates += memo.candidates
-                        if memo.args:
-                            relation = relations.get(memo.pred)
-                            if relation is None:
-                                relation = relations[memo.pred] = Relation()
-                            add = relation.add
-                            for args, degree in zip(memo.args, memo.degrees):
-                                add(args, degree)
-                        continue
-                    self._record = record = ([], [])
-                    before = meter.candidates
-                    was_valid, memo.valid = memo.valid, False  # stays False if the run raises
-                    run((), bool(changed) and (None in changed or not sources.isdisjoint(changed)))
-                    blob = fingerprint(record)
-                    if blob is None or not was_valid or blob != memo.blob:
-                        dirty.add(key)
-                    memo.args, memo.degrees = record
-                    memo.blob = blob
-                    memo.candidates = meter.candidates - before
-                    memo.valid = True
-                self._record = None
-            else:
-                self._fixpoint(plans)
-                dirty.update((1, pred) for pred in preds)
-            for pred in preds:
-                r = relations.get(pred)
-                k = (1, pred)
-                c = classes[k] = (len(r.facts).bit_length() + 2) // 3 if r is not None else 0
-                if last.get(k) != c:
-                    changed.add(k)
-        self._last_classes = classes
+        for component in self._steps:
+            if component.recursive:
+                self._fixpoint(component.plans)
+                dirty.update(component.keys)
+                for pred, key in zip(component.preds, component.keys):
+                    r = relations.get(pred)
+                    c = (len(r.facts).bit_length() + 2) // 3 if r is not None else 0
+                    if classes.get(key) != c:
+                        classes[key] = c
+                        changed.add(key)
+                continue
+            if reuse and component.valid and component.reads.isdisjoint(dirty) and \
+                    meter.candidates + component.candidates <= meter.next_check:
+                # every clause unchanged: last cycle's relation itself (or none), in its class
+                meter.candidates += component.candidates
+                meter.label = component.label
+                relation = previous.get(component.pred)
+                if relation is not None:
+                    relations[component.pred] = relation
+                continue
+            component.valid = False  # stays False if a run raises
+            total = 0
+            for label, run, sources, memo in component.fulls:
+                meter.label = label
+                if reuse and memo.valid and memo.reads.isdisjoint(dirty) and \
+                        meter.candidates + memo.candidates <= meter.next_check:  # no budget check falls inside
+                    meter.candidates += memo.candidates
+                    total += memo.candidates
+                    if memo.args:
+                        relation = relations.get(memo.pred)
+                        if relation is None:
+                            relation = relations[memo.pred] = Relation()
+                        add = relation.add
+                        for args, degree in zip(memo.args, memo.degrees):
+                            add(args, degree)
+                    continue
+                self._record = record = ([], [])
+                before = meter.candidates
+                was_valid, memo.valid = memo.valid, False  # stays False if the run raises
+                run((), everything or not sources.isdisjoint(changed))
+                blob = fingerprint(record)
+                if blob is None or not was_valid or blob != memo.blob:
+                    dirty.add(component.key)
+                memo.args, memo.degrees = record
+                memo.blob = blob
+                memo.candidates = meter.candidates - before
+                total += memo.candidates
+                memo.valid = True
+            self._record = None
+            component.candidates = total
+            component.valid = True
+            r = relations.get(component.pred)
+            c = (len(r.facts).bit_length() + 2) // 3 if r is not None else 0
+            if classes.get(component.key) != c:
+                classes[component.key] = c
+                changed.add(component.key)
+        self._type_classes, self._relation_classes = seen, classes
         self._previous = relations if reuse else {}
         ctx.settled = (settled or 0) + 1
-        ctx.moved = None if None in changed else frozenset(changed)
+        ctx.moved = None if everything else frozenset(changed)
         self.dirty = dirty
         meter.check()  # the figures of small cycles too, which may end before a periodic check
         return relations
