@@ -48,6 +48,10 @@ class PerceptColumns:
                         for raw, table in ((False, self.columns), (True, self.raw)) for type_, attrs in table.items()]
         self._last: dict[tuple, tuple] = {}
 
+    def forget(self) -> None:
+        """Compare the next cycle with nothing, as the first one: every column counts as changed."""
+        self._last = {}
+
     def changed(self, index) -> set[tuple]:
         """The keys (see the module docstring) whose column is not exactly last cycle's.
 

@@ -195,6 +195,7 @@ class Inference:
         # relations: every relation not in it holds last cycle's beliefs, degrees and order); None
         # before the first run and while a run is under way (so also after one that raised).
         self.dirty: set | None = None
+        self._finished = True  # the last run returned (False while one runs, and after one raised)
         self.runs = 0  # calls of run(), those that raised too: ``dirty`` compares run ``runs`` with the one before
         self._record: tuple[list, list] | None = None  # where emit notes what a running clause derives
 
@@ -272,6 +273,9 @@ class Inference:
         ctx = self.ctx
         self.runs += 1
         self.dirty = None
+        if not self._finished:
+            self._forget()
+        self._finished = False
         settled = ctx.settled
         ctx.settled = None
         ctx.percepts = index = PerceptIndex(observed)
@@ -363,7 +367,22 @@ class Inference:
         ctx.moved = None if everything else frozenset(changed)
         self.dirty = dirty
         meter.check()  # the figures of small cycles too, which may end before a periodic check
+        self._finished = True
         return relations
+
+    def _forget(self) -> None:
+        """After a run that raised or was interrupted part-way: the percept columns were compared
+        with (and replaced by) that run's, but its relations were never kept, so last cycle's
+        (``_previous``) are older than what the columns now say; and the clauses it ran changed
+        their memos. Reuse would then add back beliefs that no longer hold. So the next run
+        compares with nothing and every clause runs, as on a first cycle."""
+        self._columns.forget()
+        self._previous = {}
+        for component in self._steps:
+            component.valid = False
+            for *_, memo in component.fulls:
+                if memo is not None:
+                    memo.valid = False
 
     def _fixpoint(self, plans: list[_ClausePlans]) -> None:
         ctx = self.ctx

@@ -245,3 +245,26 @@ def test_a_reused_skill_match_sees_every_change_of_what_it_reads():
         agent.step()
     assert [repr(a) for a in env.done] == ["(1,)", "(1,)", "(1.0,)", "('red', 0)", "('red', 0.0)", "('green', 0.0)",
                                            "('green', -0.0)"]
+
+
+def test_a_run_that_raised_part_way_leaves_nothing_stale_for_the_next():
+    """Found by skill10: a run compares the percept columns with (and replaces them by) its own
+    before its clauses run, but keeps its relations only when it returns. After a run that raised
+    (here a clause the analyzer would reject: a head variable no pattern binds, in a program loaded
+    unchecked, as a REPL session can go on after an error), the next run must not add back last
+    cycle's p(a) and q(a): v and w are 0 (by hand: no belief holds)."""
+    from icarus.lang import Source, parse_source
+
+    program, _ = parse_source(Source("r.icr", """(create-concepts
+      ((p ?x) :percepts ((obj ?x v ?v)) :tests ((> ?v 0)))
+      ((boom ?x ?y) :percepts ((trigger ?x)))
+      ((q ?x) :percepts ((obj ?x w ?w)) :tests ((> ?w 0))))"""))
+    engine = Inference(program)
+    assert [c.preds for c in engine._steps] == [("p",), ("boom",), ("q",)]  # p runs before the raise, q after
+    run = lambda percepts: [tuple(b) for b in beliefs_of(engine.run(observe(percepts)))]  # noqa: E731
+    assert run([("obj", "a", {"v": 1, "w": 1})]) == [(("p", "a"), 1.0), (("q", "a"), 1.0)]
+    with pytest.raises(icarus.RuntimeProblem, match="head variable"):
+        run([("obj", "a", {"v": 0, "w": 0}), ("trigger", "t", {})])
+    assert run([("obj", "a", {"v": 0, "w": 0})]) == []
+    assert run([("obj", "a", {"v": 0, "w": 2})]) == [(("q", "a"), 1.0)]  # and reuse goes on from there
+    assert run([("obj", "a", {"v": 0, "w": 2})]) == [(("q", "a"), 1.0)]
