@@ -30,6 +30,7 @@ from .store import NAME, PerceptIndex, Relation
 from .values import const_value, sort_key
 
 MAX_ROUNDS = 100_000  # a safety net for fixpoints; real programs stop long before
+_NOTHING = fingerprint(([], []))  # what a clause that derives nothing derives (most runs, in the city)
 
 
 class Belief(NamedTuple):
@@ -345,7 +346,7 @@ class Inference:
                 before = meter.candidates
                 was_valid, memo.valid = memo.valid, False  # stays False if the run raises
                 run((), everything or not sources.isdisjoint(changed))
-                blob = fingerprint(record)
+                blob = fingerprint(record) if record[0] else _NOTHING
                 if blob is None or not was_valid or blob != memo.blob:
                     dirty.add(component.key)
                 memo.args, memo.degrees = record

@@ -71,7 +71,7 @@ class Observed:
         return f"Observed({self.type!r}, {self.name!r}, {self.attrs!r})"
 
 
-_PLAIN_KEYS: dict[tuple, bool] = {}  # attribute-name tuples already known to be lower-case strings
+_PLAIN_NAMES: set[str] = set()  # attribute names already seen to be lower-case strings
 
 
 _SIMPLE = frozenset((str, int, float, bool, type(None)))  # values canonical() accepts without a second look
@@ -113,13 +113,16 @@ def observe(percepts, wanted: frozenset | None = None, deferred: list | None = N
             deferred.append((i, p))
             continue
         attrs = attrs or {}
-        keys = tuple(attrs)
-        plain = _PLAIN_KEYS.get(keys)
-        if plain is None:
-            plain = all(type(k) is str and k == k.lower() for k in keys)
-            if len(_PLAIN_KEYS) < 4096:
-                _PLAIN_KEYS[keys] = plain
-        raw = attrs if plain else {str(k).lower(): v for k, v in attrs.items()}
+        if type(attrs) is dict and attrs.keys() <= _PLAIN_NAMES:  # one set lookup a name
+            raw = attrs
+        else:
+            keys = tuple(attrs)
+            if all(type(k) is str and k == k.lower() for k in keys):
+                raw = attrs
+                if len(_PLAIN_NAMES) < 4096:
+                    _PLAIN_NAMES.update(keys)
+            else:
+                raw = {str(k).lower(): v for k, v in attrs.items()}
         values = dict(raw)  # numbers stay as they are; everything else is canonicalised below
         for k, v in raw.items():
             kind = type(v)
