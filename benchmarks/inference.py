@@ -15,7 +15,9 @@ Run: ``python benchmarks/inference.py`` (``--quick`` for fewer repetitions; ``pi
    ``icarus run`` counts it at 400 and at 1000 cycles, alternately with another checkout's
    (``--baseline DIR``, each checkout on its own programs/driving.icr): medians, the ratio and
    the rounds' own ratios, and the same split of both; also at 3000 cycles (1000 is the length of
-   ``icarus run``'s default run). ``--agent-only`` prints only that.
+   ``icarus run``'s default run). The agent's time comes from runs without the split's timing
+   wrappers (their clock reads would count as the agent's), the split from a second run of each
+   checkout with them. ``--agent-only`` prints only that.
 
 Times are CPU time of the process (``time.process_time``), so that other work on a shared
 machine does not count; CLIPS runs in the same process.
@@ -318,11 +320,12 @@ def timed(phase, fn):  # the same wrapper around the same calls in either checko
         finally:
             spent[phase] += time.process_time() - t0
     return call
-agent_module.observe = timed("observe", agent_module.observe)
-agent.inference.run = timed("inference", agent.inference.run)
-agent.nominator.nominate = timed("goals", agent.nominator.nominate)
-agent.memory.update = timed("goals", agent.memory.update)
-agent.skills.path_for = timed("skill search", agent.skills.path_for)
+if sys.argv[3] == "split":  # else no wrapper: the agent's time without this script's own timing
+    agent_module.observe = timed("observe", agent_module.observe)
+    agent.inference.run = timed("inference", agent.inference.run)
+    agent.nominator.nominate = timed("goals", agent.nominator.nominate)
+    agent.memory.update = timed("goals", agent.memory.update)
+    agent.skills.path_for = timed("skill search", agent.skills.path_for)
 cycles = int(sys.argv[2])
 for _ in range(cycles):
     drive.cycle()
@@ -339,11 +342,18 @@ AGENT_WINDOWS = (400, 1000, 3000)
 def agent_us(root: Path, cycles: int) -> list[float]:
     """[agent, simulator, then the agent's split (SPLIT)] CPU microseconds per cycle of driving.icr
     in the default city, run by the icarus and sim found in ``root`` (another checkout too), as
-    `icarus run` counts the agent's time; the split times the same calls in either checkout."""
+    `icarus run` counts the agent's time; the split times the same calls in either checkout.
+    The agent's and the simulator's figures come from a run without the split's wrappers (their
+    clock reads would count as the agent's time), the split from a second run with them."""
     import subprocess
-    out = subprocess.run([sys.executable, "-c", AGENT_SCRIPT, str(root), str(cycles)], capture_output=True,
-                         text=True, check=True).stdout.split()
-    return [float(x) for x in out]
+
+    def run(mode: str) -> list[float]:
+        out = subprocess.run([sys.executable, "-c", AGENT_SCRIPT, str(root), str(cycles), mode],
+                             capture_output=True, text=True, check=True).stdout.split()
+        return [float(x) for x in out]
+    plain, split = run("plain"), run("split")
+    parts = split[2:-1]
+    return [plain[0], plain[1], *parts, plain[0] - sum(parts)]
 
 
 def driving_phases(cycles: int) -> dict[str, float]:
