@@ -305,10 +305,13 @@ def classic_rows(runs: int) -> list:
 AGENT_SCRIPT = """
 import sys, time
 sys.path.insert(0, sys.argv[1])
-time.perf_counter = time.process_time  # the agent's and the CLI's clocks count CPU time
 import icarus, sim
 import icarus.runtime.agent as agent_module
 from icarus.drive import Drive
+# Drive's clocks (read as time.perf_counter() at each call, in either checkout) count CPU time;
+# patched after the imports, so that code holding perf_counter itself (the agent's phase timers)
+# keeps the cheap clock `icarus run` gives it, not a CPU-time system call
+time.perf_counter = time.process_time
 drive = Drive(icarus.load(sys.argv[1] + "/programs/driving.icr"), sim.load_scenario("default"))
 agent = drive.agent
 spent = dict.fromkeys(("observe", "inference", "goals", "skill search"), 0.0)
