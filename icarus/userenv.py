@@ -126,6 +126,27 @@ def takes_seed(spec: str) -> bool:
     return any(p.name == "seed" or p.kind is inspect.Parameter.VAR_KEYWORD for p in params)
 
 
+def format_spec(module: str, factory: str, args: dict[str, Any]) -> str:
+    """``module:factory[:key=value,...]`` again (strings quoted as JSON, as ``parse_spec`` reads them)."""
+    import json
+
+    text = ",".join(f"{k}={json.dumps(v) if isinstance(v, str) else v}" for k, v in args.items())
+    return f"{module}:{factory}" + (f":{text}" if text else "")
+
+
+def seeded_spec(spec: str, seed: int | None) -> str:
+    """``spec`` with ``seed=SEED`` among its arguments when a seed is given, the factory takes a
+    ``seed`` argument and the spec gives none -- what ``--seed`` does for a generated world, and
+    what a sweep passes each run -- else ``spec`` itself."""
+    if seed is None:
+        return spec
+    module, factory, args = parse_spec(spec)
+    if "seed" in args or not takes_seed(spec):
+        return spec
+    args["seed"] = seed
+    return format_spec(module, factory, args)
+
+
 def _call_args(args: dict) -> str:
     return ", ".join(f"{k}={v!r}" for k, v in args.items())
 

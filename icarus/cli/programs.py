@@ -103,11 +103,13 @@ def load_or_exit(command: str, path: str, vocabulary: Vocabulary | None = None,
     return result.program
 
 
-def user_world_or_exit(command: str, spec: str):
-    """``(UserWorld, vocabulary)`` for an ``--env`` spec, or print why not and exit 2."""
-    from ..userenv import EnvSpecError, UserWorld, load_env, vocabulary_of
+def user_world_or_exit(command: str, spec: str, seed: int | None = None):
+    """``(UserWorld, vocabulary)`` for an ``--env`` spec, or print why not and exit 2. With a
+    ``seed``, a factory that takes one and is given none gets it (``userenv.seeded_spec``)."""
+    from ..userenv import EnvSpecError, UserWorld, load_env, seeded_spec, vocabulary_of
 
     try:
+        spec = seeded_spec(spec, seed)
         env = load_env(spec)
         return UserWorld(env, spec), vocabulary_of(env, spec)
     except EnvSpecError as error:

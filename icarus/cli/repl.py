@@ -113,7 +113,9 @@ def repl(program: str, with_files: tuple[str, ...], scenario: str | None, world:
             click.echo("icarus repl: --env replaces the city and the worlds: it excludes --world, --state and --scenario",
                        err=True)
             sys.exit(2)
-        user_world_or_exit("repl", env_spec)       # a bad spec is reported before the session opens
+        user_world_or_exit("repl", env_spec, seed)  # a bad spec is reported before the session opens
+        from ..userenv import seeded_spec
+        env_spec = seeded_spec(env_spec, seed)      # the environment of `icarus run ... --seed N`
         scenario = "none"
     elif world is not None or state_path is not None:
         from .worlds import open_or_exit

@@ -96,7 +96,7 @@ def run(program: str, with_files: tuple[str, ...], scenario: str, world_spec: st
             click.echo("icarus run: --env replaces the city and the worlds: it excludes --world, --state, "
                        "--scenario and --set", err=True)
             sys.exit(2)
-        world, vocabulary = user_world_or_exit("run", env_spec)
+        world, vocabulary = user_world_or_exit("run", env_spec, seed)
         loaded = load_or_exit("run", program, vocabulary, with_files)
         classic = True
     else:

@@ -131,7 +131,7 @@ class Grid:
 
     def env_spec(self, combo, seed: int) -> str:
         """The ``module:factory:ARGS`` of one run: the --env ARGS, the settings, and ``seed`` if taken."""
-        from ..userenv import parse_spec, takes_seed
+        from ..userenv import format_spec, parse_spec, takes_seed
 
         module, factory, args = parse_spec(self.env)
         for key, value in combo:
@@ -142,8 +142,7 @@ class Grid:
             args["seed"] = seed
         elif len(self.seeds) > 1:
             raise GridError(f"--env {self.env}: the factory takes no `seed` argument, so only one seed can run")
-        text = ",".join(f"{k}={json.dumps(v) if isinstance(v, str) else v}" for k, v in args.items())
-        return f"{module}:{factory}" + (f":{text}" if text else "")
+        return format_spec(module, factory, args)
 
     def combinations(self) -> list[tuple[tuple[str, Any], ...]]:
         keys = [k for k, _ in self.settings]

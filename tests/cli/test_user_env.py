@@ -139,3 +139,27 @@ def test_sweep_over_a_user_environment_takes_the_solver_options_of_run(tmp_path)
     # a malformed problem is a usage error, as for `icarus run`
     r = CliRunner().invoke(cli, ["sweep", program, "--env", env, "--problem", "((done c)", "--out", str(tmp_path / "m")])
     assert r.exit_code == 2 and "--problem '((done c)'" in r.output
+
+
+def test_run_seed_reaches_a_factory_that_takes_one_unless_the_spec_gives_it(tmp_path):
+    """`icarus run --env ... --seed N` is the run a sweep makes for seed N: the factory gets
+    ``seed=N`` when it takes one and the spec gives none (as --seed does for a generated world).
+    The `seeded` counter starts at seed % 2, so limit 3 takes 3 cycles from seed 0 and 2 from
+    seed 1 (worked out by hand from counter_world.py)."""
+    def cycles(spec, *more):
+        trace = tmp_path / f"t{len(list(tmp_path.iterdir()))}.jsonl"
+        r = CliRunner().invoke(cli, ["run", PROGRAM, "--env", spec, "--cycles", "10", "--trace-json", str(trace), *more])
+        assert r.exit_code == 0, r.output
+        lines = [json.loads(x) for x in trace.read_text().splitlines()]
+        return sum(x["type"] == "cycle" for x in lines), lines[0]["args"]
+
+    spec = f"{WORLD}:seeded:limit=3"
+    assert cycles(spec) == (3, {"limit": 3})                          # no --seed: the factory's default, 0
+    assert cycles(spec, "--seed", "1") == (2, {"limit": 3, "seed": 1})
+    assert cycles(spec, "--seed", "2") == (3, {"limit": 3, "seed": 2})
+    assert cycles(f"{spec},seed=1", "--seed", "0") == (2, {"limit": 3, "seed": 1})   # the spec's own seed wins
+    assert cycles(f"{WORLD}:make:limit=3", "--seed", "1") == (3, {"limit": 3})       # no seed argument: nothing passed
+    # and a sweep's row for seed 1 is that run
+    from icarus.experiments import Grid, sweep
+    grid = Grid(PROGRAM, "default", [], (1,), 10, env=spec)
+    assert [r["cycles-run"] for r in sweep(grid, tmp_path / "sw", jobs=1).rows] == [2]
