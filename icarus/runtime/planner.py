@@ -100,16 +100,27 @@ def _pattern_terms(p: PerceptPattern) -> list:
     return ([p.name] if p.name is not None else []) + [v for _, v in p.attrs]
 
 
-def _names(expr: Expr) -> frozenset[str]:
-    """The names of the variables in ``expr`` (remembered per expression object: plans ask often)."""
-    known = _NAMES.get(id(expr))
-    if known is not None and known[0] is expr:
+def _remembered(cache: dict[int, tuple], node, compute):
+    """``compute(node)``, remembered per IR node object in ``cache`` (planning asks the same
+    questions of the same conditions many times). The node is kept beside its answer, so its id
+    is not reused for another node meanwhile; a full cache starts again."""
+    known = cache.get(id(node))
+    if known is not None and known[0] is node:
         return known[1]
-    names = frozenset(v.name for v in expr_vars(expr))
-    if len(_NAMES) >= 65536:
-        _NAMES.clear()
-    _NAMES[id(expr)] = (expr, names)  # the expression is kept, so its id is not reused meanwhile
-    return names
+    value = compute(node)
+    if len(cache) >= 65536:
+        cache.clear()
+    cache[id(node)] = (node, value)
+    return value
+
+
+def _names(expr: Expr) -> frozenset[str]:
+    """The names of the variables in ``expr``."""
+    return _remembered(_NAMES, expr, _variable_names)
+
+
+def _variable_names(expr: Expr) -> frozenset[str]:
+    return frozenset(v.name for v in expr_vars(expr))
 
 
 _NAMES: dict[int, tuple] = {}
@@ -220,18 +231,14 @@ def _class_size(c: int) -> float:
 
 
 def canonical_key(node) -> tuple:
-    """How conditions are sorted before planning: by kind, then printed form (remembered per
-    condition object, as :func:`_names` is)."""
-    known = _KEYS.get(id(node))
-    if known is not None and known[0] is node:
-        return known[1]
+    """How conditions are sorted before planning: by kind, then printed form."""
+    return _remembered(_KEYS, node, _kind_and_text)
+
+
+def _kind_and_text(node) -> tuple:
     rank = 0 if isinstance(node, PerceptPattern) else 1 if isinstance(node, Literal) else \
         2 if isinstance(node, Negation) else 3
-    key = (rank, str(node))
-    if len(_KEYS) >= 65536:
-        _KEYS.clear()
-    _KEYS[id(node)] = (node, key)
-    return key
+    return rank, str(node)
 
 
 _KEYS: dict[int, tuple] = {}
