@@ -39,10 +39,10 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from ..lang.ir import Call, Const, Var, expr_vars
-from .degrees import MIRROR, curve
+from ..lang.ir import Call, Const, Var
+from .degrees import curve
 from .functions import FAILED, IMPLEMENTATIONS, UNBOUND, EvalFailure
-from .planner import _gen_vars
+from .planner import _gen_vars, pivot_sides
 from .values import T, const_value
 
 GENERATE = True  # plans generate one function per build (False: closure chains only; for tests)
@@ -305,14 +305,9 @@ def generate_values(exprs, slots: dict[str, int]):
 
 
 def _graded_sides(test: Call, pivot: frozenset[str]):
-    """``(op, x, c)`` of a two-sided graded test with the pivot in ``x`` (``plan._graded_pair``'s
-    choice), or None for a chain of more comparisons (their closure grades each pair)."""
-    if len(test.args) != 2:
-        return None
-    a, b = test.args
-    if {v.name for v in expr_vars(a)} & pivot:
-        return test.fn, a, b
-    return MIRROR[test.fn], b, a
+    """``(op, x, c)`` of a two-sided graded test with the pivot in ``x`` (as ``plan._graded_pair``
+    grades it), or None for a chain of more comparisons (their closure grades each pair)."""
+    return pivot_sides(test.fn, *test.args, pivot) if len(test.args) == 2 else None
 
 
 def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool = False):

@@ -31,10 +31,10 @@ from ..lang.ir import Call, Const, Expr, Literal, Negation, PerceptPattern, Var,
 from .budget import Meter
 from . import codegen
 from .codegen import generate_entry
-from .degrees import MIRROR, axis_merger, curve
+from .degrees import axis_merger, curve
 from .functions import FAILED, UNBOUND, EvalFailure, compile_expr
 from .planner import (Body, KeyPart, Op, _class_size, _gen_vars, _generators, _is_graded, _lit, _names, _pattern_terms,
-                      canonical_key, choose_order, order_ops, shared_subexpressions, size_class, sources)
+                      canonical_key, choose_order, order_ops, pivot_sides, shared_subexpressions, size_class, sources)
 from .store import NAME, Relation
 from .values import const_value
 
@@ -837,10 +837,8 @@ def _graded_step(test: Call, pivot: frozenset[str], tolerance: float, slots, axi
 
 def _graded_pair(op: str, a: Expr, b: Expr, pivot, tolerance, slots, cache=None):
     """``f(env) -> degree`` for ``(op a b)`` with the pivot on the side that mentions it."""
-    if _names(a) & pivot:
-        fx, fc, use = compile_expr(a, slots, cache), compile_expr(b, slots, cache), op
-    else:
-        fx, fc, use = compile_expr(b, slots, cache), compile_expr(a, slots, cache), MIRROR[op]
+    use, x, c = pivot_sides(op, a, b, pivot)
+    fx, fc = compile_expr(x, slots, cache), compile_expr(c, slots, cache)
 
     def degree(env):
         x, c = fx(env), fc(env)

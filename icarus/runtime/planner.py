@@ -353,6 +353,14 @@ def _size(expr: Expr, computed: frozenset[str] = frozenset()) -> int:
     return _CALL_COST.get(expr.fn, 1) + sum(_size(a, computed) for a in expr.args)
 
 
+def pivot_sides(op: str, a: Expr, b: Expr, pivot: frozenset[str]) -> tuple[str, Expr, Expr]:
+    """``(op, x, c)`` for the graded comparison ``(op a b)``: ``x`` the side that mentions a pivot
+    variable (``a`` when it does, else ``b`` with the comparison mirrored), ``c`` the other."""
+    if _names(a) & pivot:
+        return op, a, b
+    return MIRROR[op], b, a
+
+
 def _is_graded(test: Expr, pivot: frozenset[str]) -> bool:
     return isinstance(test, Call) and test.fn in GRADABLE and bool(_names(test) & pivot)
 
