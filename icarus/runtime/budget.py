@@ -17,10 +17,12 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, fields
+from operator import attrgetter
 
 from .errors import RuntimeProblem
 
 CHECK_EVERY = 4096  # join candidates between two checks of time and beliefs
+_FACTS = attrgetter("facts")
 
 
 @dataclass(frozen=True)
@@ -75,7 +77,7 @@ class Meter:
         if b.join_candidates is not None and self.candidates > b.join_candidates:
             self._trip("join_candidates", f"{self.candidates:,} join candidates", f"{b.join_candidates:,}")
         if b.beliefs is not None:
-            held = sum(len(r.facts) for r in self.relations.values())
+            held = sum(map(len, map(_FACTS, self.relations.values())))
             if held > b.beliefs:
                 self._trip("beliefs", f"{held:,} beliefs", f"{b.beliefs:,}")
         if b.cycle_seconds is not None:

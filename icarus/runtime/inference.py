@@ -25,12 +25,13 @@ from .codegen import ConceptTail
 from .degrees import COMBINERS
 from .errors import RuntimeProblem, location
 from .functions import UNBOUND
-from .plan import Body, Context, Plan, compile_plan
+from .plan import Body, Context, Plan, _nothing, compile_plan
 from .store import NAME, PerceptIndex, Relation
 from .values import const_value, sort_key
 
 MAX_ROUNDS = 100_000  # a safety net for fixpoints; real programs stop long before
 _NOTHING = fingerprint(([], []))  # what a clause that derives nothing derives (most runs, in the city)
+_NONE = ((), ())  # its record
 
 
 class Belief(NamedTuple):
@@ -88,30 +89,36 @@ def reads_of(patterns, conditions) -> frozenset[tuple]:
 
 
 class _LastRun:
-    """What a clause of a non-recursive component read and derived when it last ran: the keys of
-    :mod:`icarus.runtime.changes` it reads, the arguments and degrees it derived in order (and
-    their :func:`~icarus.runtime.changes.fingerprint`), and the join candidates it counted."""
+    """A clause of a non-recursive component as ``Inference.run`` visits it, and what it read and
+    derived when it last ran: its full plan, the plan's sources (``Plan.source_keys``) and the
+    meter's label; the keys of :mod:`icarus.runtime.changes` it reads, the arguments and degrees
+    it derived in order (and their :func:`~icarus.runtime.changes.fingerprint`), and the join
+    candidates it counted."""
 
-    __slots__ = ("pred", "reads", "args", "degrees", "blob", "candidates", "valid")
+    __slots__ = ("label", "plan", "sources", "width", "pred", "reads", "record", "blob", "candidates", "valid")
 
-    def __init__(self, clause: ConceptClause) -> None:
+    def __init__(self, plans: _ClausePlans) -> None:
+        clause = plans.clause
+        self.label = plans.label
+        self.plan = plans.full
+        self.sources = plans.full.source_keys
+        self.width = plans.full._width  # of its env (fixed for the plan's life)
         self.pred = clause.name
         self.reads = reads_of(clause.percepts, clause.relations)
-        self.args: list = []
-        self.degrees: list = []
+        self.record: tuple = _NONE  # (arguments, degrees)
         self.blob: bytes | None = None
         self.candidates = 0
         self.valid = False
 
 
 class _Component:
-    """One component of the strata as ``Inference.run`` visits it: its clauses' plans and memos
-    (``fulls``), the keys its clauses read, and, for a non-recursive one, whether every memo is
+    """One component of the strata as ``Inference.run`` visits it: its clauses' plans and, for a
+    non-recursive one, their memos (``fulls``, :class:`_LastRun`), the keys its clauses read, whether every memo is
     valid and the join candidates they count together (so that reusing its relation whole asks
     nothing of the memos)."""
 
     __slots__ = ("recursive", "plans", "fulls", "preds", "keys", "pred", "key", "reads", "label", "valid",
-                 "candidates")
+                 "candidates", "readers")
 
     def __init__(self, recursive: bool, plans: list, fulls: list, preds: tuple, reads: frozenset | None) -> None:
         self.recursive = recursive
@@ -122,9 +129,10 @@ class _Component:
         self.pred = preds[0]
         self.key = self.keys[0]
         self.reads = reads
-        self.label = fulls[-1][0] if fulls else None  # its last clause's (the meter's label after it)
+        self.label = fulls[-1].label if fulls else None  # its last clause's (the meter's label after it)
         self.valid = False  # every memo valid (none of its runs raised since it last ran whole)
         self.candidates = 0
+        self.readers: tuple = ()  # the components and memos that read its relation (Inference._readers)
 
 
 class Inference:
@@ -169,14 +177,13 @@ class Inference:
                     plans[-1].label = (clause.head, location(program.path, clause.head.span))
                     self._by_clause[id(clause)] = plans[-1]
             self.components.append((recursive, plans))
-            self._fulls.append([(p.label, p.full.run, p.full.source_keys, None if recursive else _LastRun(p.clause))
-                                for p in plans])
+            self._fulls.append([] if recursive else [_LastRun(p) for p in plans])
             self._component_preds.append(tuple(names))
         columns: dict[str, set[str]] = {}
         raw: dict[str, set[str]] = {}
         for fulls in self._fulls:
-            for *_, last in fulls:
-                for key in last.reads if last is not None else ():
+            for last in fulls:
+                for key in last.reads:
                     if key[0] != 1:
                         columns.setdefault(key[0], set())
                         if key[1] != NAME:
@@ -184,13 +191,27 @@ class Inference:
         self._columns = PerceptColumns(columns, raw)
         # The percept keys ``dirty`` reports on (relations, ``(1, pred)``, are all reported): the
         # columns of clauses that may be reused (runtime/skills.py reuses skill matches by them).
-        self.watched = frozenset(key for fulls in self._fulls for *_, last in fulls
-                                 for key in (last.reads if last is not None else ()) if key[0] != 1)
-        self._component_reads = [frozenset().union(*(memo.reads for *_, memo in fulls)) if not recursive else None
+        self.watched = frozenset(key for fulls in self._fulls for last in fulls for key in last.reads if key[0] != 1)
+        self._component_reads = [frozenset().union(*(memo.reads for memo in fulls)) if not recursive else None
                                  for (recursive, _plans), fulls in zip(self.components, self._fulls)]
         self._steps = [_Component(recursive, plans, fulls, preds, reads)
                        for (recursive, plans), fulls, preds, reads in zip(self.components, self._fulls,
                                                                           self._component_preds, self._component_reads)]
+        # A key of ``dirty`` -> the non-recursive components and memos that read it
+        readers: dict[tuple, list] = {}
+        for component in self._steps:
+            for memo in component.fulls:
+                for key in memo.reads:
+                    reached = readers.setdefault(key, [])
+                    for reader in (component, memo):
+                        if reader not in reached:
+                            reached.append(reader)
+        self._readers = {key: tuple(reached) for key, reached in readers.items()}
+        for component in self._steps:
+            component.readers = self._readers.get(component.key, ())
+        self._touched: dict[frozenset, frozenset] = {}  # changed percept columns -> _touched_by them
+        # the label of the last clause, which the meter holds after the last component (reused or run)
+        self._last_label = self._steps[-1].plans[-1].label if self._steps else None
         self._previous: dict[str, Relation] = {}  # last cycle's relations (reused whole when unchanged)
         # After a run: the keys of what is not exactly last cycle's (percept columns, (1, pred) for
         # relations: every relation not in it holds last cycle's beliefs, degrees and order); None
@@ -302,14 +323,32 @@ class Inference:
         meter.relations = relations
         # A clause none of whose inputs changed since last cycle derives what it derived then
         # (runtime/changes.py): that is added again instead of running it. ``dirty`` holds the
-        # percept columns and the relations ((1, pred)) that are not exactly last cycle's.
+        # percept columns and the relations ((1, pred)) that are not exactly last cycle's;
+        # ``touched`` the components and memos that read one of them (``_readers``, kept as keys
+        # join ``dirty``: a component only reads relations of components before it).
         reuse = self.reuse
-        dirty = self._columns.changed(index) if reuse else set()
+        readers = self._readers
+        if reuse:
+            dirty = self._columns.changed(index)
+            touched = set(self._touched_by(dirty))
+        else:
+            dirty, touched = set(), None
         previous = self._previous
+        # The meter's count is kept in a local between runs (plans add to ``meter.candidates``,
+        # and ``meter.check`` moves ``next_check``, only while one runs); its label is set before
+        # each run and, for the final check, to the last clause's (what a reused one would set).
+        candidates = meter.candidates
+        next_check = meter.next_check
         for component in self._steps:
             if component.recursive:
+                meter.candidates = candidates
                 self._fixpoint(component.plans)
-                dirty.update(component.keys)
+                candidates, next_check = meter.candidates, meter.next_check
+                for key in component.keys:
+                    if key not in dirty:
+                        dirty.add(key)
+                        if reuse:
+                            touched.update(readers.get(key, ()))
                 for pred, key in zip(component.preds, component.keys):
                     r = relations.get(pred)
                     c = (len(r.facts).bit_length() + 2) // 3 if r is not None else 0
@@ -317,51 +356,74 @@ class Inference:
                         classes[key] = c
                         changed.add(key)
                 continue
-            if reuse and component.valid and component.reads.isdisjoint(dirty) and \
-                    meter.candidates + component.candidates <= meter.next_check:
+            if reuse and component.valid and component not in touched and \
+                    candidates + component.candidates <= next_check:
                 # every clause unchanged: last cycle's relation itself (or none), in its class
-                meter.candidates += component.candidates
-                meter.label = component.label
+                candidates += component.candidates
                 relation = previous.get(component.pred)
                 if relation is not None:
                     relations[component.pred] = relation
                 continue
-            component.valid = False  # stays False if a run raises
+            # (a run that raises leaves memos and components as they were: the next run forgets them all)
             total = 0
-            for label, run, sources, memo in component.fulls:
-                meter.label = label
-                if reuse and memo.valid and memo.reads.isdisjoint(dirty) and \
-                        meter.candidates + memo.candidates <= meter.next_check:  # no budget check falls inside
-                    meter.candidates += memo.candidates
+            derived = False  # whether the component's relation differs from last cycle's
+            for memo in component.fulls:
+                if reuse and memo.valid and memo not in touched and \
+                        candidates + memo.candidates <= next_check:  # no budget check falls inside
+                    candidates += memo.candidates
                     total += memo.candidates
-                    if memo.args:
+                    args, degrees = memo.record
+                    if args:
                         relation = relations.get(memo.pred)
                         if relation is None:
                             relation = relations[memo.pred] = Relation()
                         add = relation.add
-                        for args, degree in zip(memo.args, memo.degrees):
-                            add(args, degree)
+                        for a, degree in zip(args, degrees):
+                            add(a, degree)
                     continue
-                self._record = record = ([], [])
-                before = meter.candidates
-                was_valid, memo.valid = memo.valid, False  # stays False if the run raises
-                run((), everything or not sources.isdisjoint(changed))
-                blob = fingerprint(record) if record[0] else _NOTHING
-                if blob is None or not was_valid or blob != memo.blob:
-                    dirty.add(component.key)
-                memo.args, memo.degrees = record
-                memo.blob = blob
-                memo.candidates = meter.candidates - before
-                total += memo.candidates
+                # Plan.run without its frame: prepare when a source's size class moved, then the entry
+                meter.label = memo.label
+                plan = memo.plan
+                entry = plan.entry
+                if entry is None or changed and (everything or not memo.sources.isdisjoint(changed)):
+                    plan.prepare()
+                    entry = plan.entry
+                if entry is _nothing:  # a source is empty: it derives nothing
+                    if not memo.valid or memo.blob != _NOTHING:
+                        derived = True
+                    memo.record = _NONE
+                    memo.blob = _NOTHING
+                    memo.candidates = 0
+                else:
+                    meter.candidates = candidates
+                    self._record = record = ([], [])
+                    entry([UNBOUND] * memo.width)
+                    blob = fingerprint(record) if record[0] else _NOTHING
+                    if blob is None or not memo.valid or blob != memo.blob:
+                        derived = True
+                    memo.record = record
+                    memo.blob = blob
+                    memo.candidates = count = meter.candidates - candidates
+                    total += count
+                    candidates, next_check = meter.candidates, meter.next_check
                 memo.valid = True
             self._record = None
             component.candidates = total
             component.valid = True
-            r = relations.get(component.pred)
-            c = (len(r.facts).bit_length() + 2) // 3 if r is not None else 0
-            if classes.get(component.key) != c:
-                classes[component.key] = c
-                changed.add(component.key)
+            if derived:  # (else its relation is last cycle's again, so in its class)
+                key = component.key
+                if key not in dirty:
+                    dirty.add(key)
+                    if reuse:
+                        touched.update(component.readers)
+                r = relations.get(component.pred)
+                c = (len(r.facts).bit_length() + 2) // 3 if r is not None else 0
+                if classes.get(key) != c:
+                    classes[key] = c
+                    changed.add(key)
+        meter.candidates = candidates
+        if self._last_label is not None:
+            meter.label = self._last_label
         self._type_classes, self._relation_classes = seen, classes
         self._previous = relations if reuse else {}
         ctx.settled = (settled or 0) + 1
@@ -370,6 +432,19 @@ class Inference:
         meter.check()  # the figures of small cycles too, which may end before a periodic check
         self._finished = True
         return relations
+
+    def _touched_by(self, keys: set) -> frozenset:
+        """The components and memos that read one of ``keys`` (a cycle's changed percept columns:
+        the same few sets recur from one cycle to the next, so each is worked out once)."""
+        keys = frozenset(keys)
+        cache = self._touched
+        touched = cache.get(keys)
+        if touched is None:
+            if len(cache) >= 1024:
+                cache.clear()
+            readers = self._readers
+            touched = cache[keys] = frozenset(reader for key in keys for reader in readers.get(key, ()))
+        return touched
 
     def _forget(self) -> None:
         """After a run that raised or was interrupted part-way: the percept columns were compared
@@ -381,9 +456,8 @@ class Inference:
         self._previous = {}
         for component in self._steps:
             component.valid = False
-            for *_, memo in component.fulls:
-                if memo is not None:
-                    memo.valid = False
+            for memo in component.fulls:
+                memo.valid = False
 
     def _fixpoint(self, plans: list[_ClausePlans]) -> None:
         ctx = self.ctx

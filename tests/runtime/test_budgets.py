@@ -131,3 +131,60 @@ def test_check_warns_w0407_on_the_reproducers_and_on_no_shipped_program():
     shipped = sorted((root / "programs").rglob("*.icr")) + sorted((root / "benchmarks").rglob("*.icr"))
     assert shipped
     assert [str(p) for p in shipped if any(d.code == "W0407" for d in check_file(p).diagnostics)] == []
+
+
+# A clause over the lamps (1 + 40 k of them in cycle k: as many candidates), then eleven over
+# 6 objects that never change (6 candidates each, every cycle): from the second cycle on these are
+# reused, but never across a budget check.
+STEADY = "(create-concepts\n  ((lit ?x) :percepts ((lamp ?x w ?w)) :tests ((> ?w 0)))\n" + \
+    "".join(f"  ((p{i} ?x) :percepts ((obj ?x v ?v)) :tests ((> ?v {i})))\n" for i in range(11)) + ")\n"
+
+
+class Lamps:
+    """Six objects whose values never change, and more lamps every cycle."""
+
+    def __init__(self) -> None:
+        self.cycle = 0
+
+    def percepts(self):
+        return [("obj", f"o{i}", {"v": i}) for i in range(6)] + \
+            [("lamp", f"l{i}", {"w": 1}) for i in range(1 + 40 * self.cycle)]
+
+    def actions(self):
+        return {}
+
+    def execute(self, name, args):
+        pass
+
+    def advance(self):
+        self.cycle += 1
+
+
+def _tripped(budget: int, reuse: bool, cycles: int = 5):
+    """The cycle and message of the budget a run of STEADY trips (None and the last cycle's
+    candidates if none), checks every 10 candidates."""
+    agent = icarus.Agent(icarus.loads(STEADY, "steady.icr"), Lamps(), budgets=Budgets(join_candidates=budget))
+    agent.inference.reuse = reuse
+    assert [c.preds for c in agent.inference._steps][:2] == [("lit",), ("p0",)]
+    for cycle in range(cycles):
+        try:
+            agent.step()
+        except BudgetExceeded as e:
+            return cycle, str(e)
+    return None, agent.inference.ctx.meter.candidates
+
+
+def test_reused_clauses_never_move_a_budget_check(monkeypatch):
+    """With reuse, a clause whose candidates would cross the next check runs instead, so the checks
+    fall where they fall without reuse: every budget trips in the same cycle at the same clause with
+    the same figure (a reused clause skipping a check would move the trip to a later clause)."""
+    import icarus.runtime.budget as budget
+    monkeypatch.setattr(budget, "CHECK_EVERY", 10)
+    # 1 + 40 * 4 + 11 * 6 candidates in the last cycle
+    assert _tripped(10 ** 6, True) == _tripped(10 ** 6, False) == (None, 227)
+    for b in range(60, 230):
+        assert _tripped(b, True) == _tripped(b, False), b
+    # By hand, cycle 1 (41 lamps): checks when the count passes 10 (at 41, in lit), 51 (53, in p1),
+    # 63 (65, p3), 75 (77, p5): the budget of 70 trips there; cycle 0 (67 candidates) stays under it.
+    cycle, message = _tripped(70, True)
+    assert cycle == 1 and "while matching `(p5 ?x)`: 77 join candidates (the budget is 70)" in message

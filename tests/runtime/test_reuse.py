@@ -120,6 +120,21 @@ def test_driving_traces_and_join_candidates_are_the_same_with_reuse(name, scenar
     assert with_reuse == without
 
 
+def _count_runs(plan, runs: list) -> None:
+    """Count every call of ``plan``'s entry into ``runs``, also of the entries ``prepare`` sets."""
+    def wrap():
+        entry = plan.entry
+        if entry is not None and not getattr(entry, "counting", False):
+            def counted(env, entry=entry):
+                runs.append(plan)
+                entry(env)
+            counted.counting = True
+            plan.entry = counted
+    prepare = plan.prepare
+    plan.prepare = lambda: (prepare(), wrap())
+    wrap()
+
+
 def test_reuse_happens():
     """The driving agent reuses most of its clauses (else the equalities above prove little)."""
     import sim
@@ -129,16 +144,12 @@ def test_reuse_happens():
     engine = drive.agent.inference
     for _ in range(60):
         drive.cycle()
-    runs = []
+    runs: list = []
     clauses = 0
-    for fulls in engine._fulls:
-        for i, (label, run, sources, memo) in enumerate(fulls):
+    for component in engine._steps:
+        for memo in component.fulls:
             clauses += 1
-
-            def counting(*args, run=run, label=label):
-                runs.append(label)
-                return run(*args)
-            fulls[i] = (label, counting, sources, memo)
+            _count_runs(memo.plan, runs)
     for _ in range(20):
         drive.cycle()
     assert clauses > 100 and 0 < len(runs) < 0.6 * 20 * clauses
