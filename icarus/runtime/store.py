@@ -22,8 +22,14 @@ class PerceptIndex:
     def __init__(self, observed: list) -> None:
         self.percepts = observed
         by_type: dict[str, list] = {}
-        for p in observed:
-            by_type.setdefault(p.type, []).append(p)
+        type_ = group = None
+        for p in observed:  # an environment lists a type's percepts together, mostly
+            if p.type != type_:
+                type_ = p.type
+                group = by_type.get(type_)
+                if group is None:
+                    group = by_type[type_] = []
+            group.append(p)
         self.by_type = by_type
         self.by_attr: dict[tuple, dict] = {}
         self._integral: dict[tuple, bool] = {}
@@ -55,26 +61,53 @@ class PerceptIndex:
         return known
 
     def _build(self, type_: str, attrs: tuple[str, ...]) -> dict:
+        # Most indexes are on one attribute, the name or two attributes, over a few percepts:
+        # each of those has a loop of its own (a key put together part by part costs more).
         index: dict = {}
-        single = len(attrs) == 1
-        for p in self.by_type.get(type_, ()):
-            values = p.attrs
-            parts = []
-            for attr in attrs:
-                if attr == NAME:
-                    parts.append(p.name)
-                else:
-                    v = values.get(attr, _MISSING)
-                    if v is _MISSING:
-                        break
-                    parts.append(v)
+        percepts = self.by_type.get(type_, ())
+        n = len(attrs)
+        if n == 1 or (n == 2 and NAME not in attrs):
+            if n == 2:
+                first, second = attrs
             else:
-                key = parts[0] if single else tuple(parts)
+                first, second, name = attrs[0], None, attrs[0] == NAME
+            for p in percepts:
+                if second is not None:
+                    values = p.attrs
+                    try:
+                        key = (values[first], values[second])
+                    except KeyError:  # a percept without one of the attributes is in no bucket
+                        continue
+                elif name:
+                    key = p.name
+                else:
+                    key = p.attrs.get(first, _MISSING)
+                    if key is _MISSING:
+                        continue
                 bucket = index.get(key)
                 if bucket is None:
                     index[key] = [p]
                 else:
                     bucket.append(p)
+        else:
+            for p in percepts:
+                values = p.attrs
+                parts = []
+                for attr in attrs:
+                    if attr == NAME:
+                        parts.append(p.name)
+                    else:
+                        v = values.get(attr, _MISSING)
+                        if v is _MISSING:
+                            break
+                        parts.append(v)
+                else:
+                    key = tuple(parts)
+                    bucket = index.get(key)
+                    if bucket is None:
+                        index[key] = [p]
+                    else:
+                        bucket.append(p)
         self.by_attr[(type_, attrs)] = index
         return index
 
