@@ -11,6 +11,7 @@ case and are compared with the raw environment value where one is at hand (see `
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from itertools import chain
 from numbers import Integral, Real
 from typing import Any, Mapping
 
@@ -82,9 +83,41 @@ def observe(percepts, wanted: frozenset | None = None, deferred: list | None = N
 
     With ``wanted`` (lower-case percept types), a percept of another type is only checked (it
     raises the same errors) and appended to ``deferred`` as ``(position, percept)``: what no
-    clause reads is canonicalised only when asked for (:func:`observe_deferred`)."""
+    clause reads is canonicalised only when asked for (:func:`observe_deferred`). The values of
+    such percepts are checked together after the loop (the types of all of them as one set);
+    when one is bad, the first bad value in the environment's order raises, as it would at its turn."""
+    later: list = []  # the values of the deferred percepts, their types checked at the end in one pass
+    failed = None
+    try:
+        out = _canonicalised(percepts, wanted, deferred, later)
+    except Exception as error:
+        failed = error
+    if failed is None and (not later or _SIMPLE.issuperset(map(type, chain.from_iterable(later)))):
+        return out
+    problem = _problem(later)  # a value of an earlier percept fails first, as it did at its turn
+    if problem is not None:
+        raise problem
+    if failed is not None:
+        raise failed
+    return out  # values of other types that canonical() takes (numpy's numbers)
+
+
+def _problem(values_lists: list) -> Exception | None:
+    """What canonicalising the first value that cannot be canonicalised raises, or None."""
+    try:
+        for values in values_lists:
+            for v in values:
+                canonical(v)
+    except Exception as error:
+        return error
+    return None
+
+
+def _canonicalised(percepts, wanted, deferred, later: list) -> list[Observed]:
+    """:func:`observe`'s loop; the values of the deferred percepts go to ``later``, unchecked."""
     out = []
     append = out.append
+    new = object.__new__
     types: dict = {}  # a type as given -> (lower-case, wanted?), worked out once a call
     for i, p in enumerate(percepts):
         if type(p) is tuple and len(p) == 3:  # the common form, unpacked without a try
@@ -106,10 +139,7 @@ def observe(percepts, wanted: frozenset | None = None, deferred: list | None = N
             if type(name) not in _SIMPLE:
                 canonical(name)  # raises what canonicalising it would
             if attrs:
-                values = attrs.values()
-                if not _SIMPLE.issuperset(map(type, values)):
-                    for v in values:
-                        canonical(v)
+                later.append(attrs.values())
             deferred.append((i, p))
             continue
         attrs = attrs or {}
@@ -123,12 +153,19 @@ def observe(percepts, wanted: frozenset | None = None, deferred: list | None = N
                     _PLAIN_NAMES.update(keys)
             else:
                 raw = {str(k).lower(): v for k, v in attrs.items()}
-        values = dict(raw)  # numbers stay as they are; everything else is canonicalised below
+        values = dict(raw)  # numbers and None stay as they are; the rest is canonicalised below
         for k, v in raw.items():
             kind = type(v)
-            if kind is not float and kind is not int:
-                values[k] = v.lower() if kind is str else canonical(v)
-        append(Observed(known[0], name.lower() if type(name) is str else canonical(name), values, raw, i))
+            if kind is not float and kind is not int and v is not None:
+                if kind is str:
+                    values[k] = v.lower()
+                elif kind is bool:
+                    values[k] = T if v else None
+                else:
+                    values[k] = canonical(v)
+        o = new(Observed)  # as Observed(...) makes it, without the call of __init__
+        o.type, o.name, o.attrs, o.raw, o.order = known[0], name.lower() if type(name) is str else canonical(name), values, raw, i
+        append(o)
     return out
 
 

@@ -55,6 +55,18 @@ def test_percept_columns_name_exactly_the_columns_that_changed():
                                                                                   ("car", "y"), ("car", "c", "raw")}
 
 
+
+def test_percept_columns_of_several_percepts_name_the_column_that_changed():
+    """Two cars (a column of two values each); one percept's value changes in type only, then in
+    sign only: just that column is named. Keys by hand."""
+    columns = PerceptColumns({"car": {"x", "y"}}, {})
+    cycle = lambda ya, yb: PerceptIndex(observe([("car", "a", {"x": 1, "y": ya}), ("car", "b", {"x": 2, "y": yb})]))  # noqa: E731
+    assert columns.changed(cycle(0.0, 2)) == {("car", NAME), ("car", "x"), ("car", "y")}
+    assert columns.changed(cycle(0.0, 2)) == set()
+    assert columns.changed(cycle(0.0, 2.0)) == {("car", "y")}
+    assert columns.changed(cycle(-0.0, 2.0)) == {("car", "y")}
+    assert columns.changed(cycle(-0.0, 2.0)) == set()
+
 PROGRAM = """
 (create-concepts
   ((value ?x ?v) :percepts ((obj ?x v ?v)))
@@ -279,3 +291,27 @@ def test_a_run_that_raised_part_way_leaves_nothing_stale_for_the_next():
     assert run([("obj", "a", {"v": 0, "w": 0})]) == []
     assert run([("obj", "a", {"v": 0, "w": 2})]) == [(("q", "a"), 1.0)]  # and reuse goes on from there
     assert run([("obj", "a", {"v": 0, "w": 2})]) == [(("q", "a"), 1.0)]
+
+
+def test_a_bad_value_in_a_percept_no_clause_reads_fails_as_at_its_turn():
+    """The values of percepts no clause reads are checked after the others, in one pass: a bad
+    one still raises its own error when an earlier percept's value is the first bad one, the
+    error of a later percept that is read otherwise; numpy's numbers pass as canonical() takes them."""
+    import numpy as np
+
+    program = icarus.loads("(create-concepts ((seen ?x) :percepts ((obj ?x v ?v))))")
+
+    def run(percepts):
+        return icarus.Agent(program, ScriptedEnv(lambda cycle: percepts, {})).step()
+
+    with pytest.raises(TypeError, match="not list"):  # the unread wall comes first
+        run([("wall", "w", {"h": [1]}), ("obj", "a", {"v": {1: 2}})])
+    with pytest.raises(TypeError, match="not dict"):  # the read obj comes first
+        run([("obj", "a", {"v": {1: 2}}), ("wall", "w", {"h": [1]})])
+    with pytest.raises(TypeError, match="not list"):  # no read percept fails: the wall's value does
+        run([("wall", "v", {"h": 1.5}), ("obj", "a", {"v": 1}), ("wall", "w", {"h": [1]})])
+    agent = icarus.Agent(program, ScriptedEnv(lambda cycle: [("wall", "w", {"h": np.float64(2.5), "n": np.int64(3)}),
+                                                            ("obj", "a", {"v": 1})], {}))
+    agent.step()
+    assert agent.percepts == [("wall", "w", {"h": 2.5, "n": 3}), ("obj", "a", {"v": 1})]
+    assert type(agent.percepts[0][2]["n"]) is int
