@@ -49,8 +49,20 @@ class Call:
     span: Span = field(default=UNKNOWN_SPAN, compare=False)
 
     def __str__(self) -> str:
-        return "(" + " ".join([self.fn, *map(str, self.args)]) + ")"
+        # Printed forms key the runtime's caches of subexpressions, so the same call is printed
+        # many times while plans are built: its text is remembered (the node beside it, so that
+        # its id is not reused meanwhile; a full memo starts again).
+        known = _CALL_TEXTS.get(id(self))
+        if known is not None and known[0] is self:
+            return known[1]
+        text = "(" + " ".join([self.fn, *map(str, self.args)]) + ")"
+        if len(_CALL_TEXTS) >= 65536:
+            _CALL_TEXTS.clear()
+        _CALL_TEXTS[id(self)] = (self, text)
+        return text
 
+
+_CALL_TEXTS: dict[int, tuple] = {}  # id(call) -> (call, its printed form)
 
 Expr = Union[Var, Const, Call]
 
