@@ -122,7 +122,8 @@ class Relation:
 
     def __init__(self, index_positions: Iterable[tuple[int, ...]] = ()) -> None:
         self.facts: dict[tuple, float] = {}
-        self.indexes: dict[tuple[int, ...], dict] = {pos: {} for pos in index_positions}
+        # (most relations are made with none: a clause's first belief makes its relation)
+        self.indexes: dict[tuple[int, ...], dict] = {pos: {} for pos in index_positions} if index_positions else {}
 
     def add(self, args: tuple, degree: float) -> bool:
         """Add a belief, keeping the highest degree; True when it is new or its degree rose."""
