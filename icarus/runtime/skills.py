@@ -77,6 +77,15 @@ def _lit(cond: Condition) -> Literal:
     return cond.literal if isinstance(cond, Negation) else cond
 
 
+def _shape_of(bindings: dict[str, Any]) -> tuple[tuple, tuple, bool]:
+    """``(names, values, symbols)`` of input bindings: the names sorted, their values in that
+    order, and whether every value is a symbol (then equal values are equal as keys: a match
+    under them may be reused, see :class:`SkillRunner`)."""
+    names = tuple(sorted(bindings))
+    values = tuple([bindings[n] for n in names])
+    return names, values, _SYMBOLS.issuperset(map(type, values))
+
+
 class _LastMatch:
     """A clause's solutions under one set of input bindings, the join candidates counting them
     took, the inference run (``Inference.runs``) they were last known to hold in, and the keys
@@ -133,6 +142,7 @@ class SkillRunner:
         self._head_names: dict[int, list] = {}  # clause index -> its head's variable names (None: a constant)
         self._described: dict[tuple, tuple] = {}  # (clause, head symbols) per step -> (heads, clauses, lines)
         self._subgoals: dict[int, tuple] = {}  # id(clause) -> (clause, its subgoals as templates)
+        self._kept_shapes: dict[tuple, tuple] = {}  # (id(clause), id(bindings)) -> (clause, bindings, kept shape)
 
     # ---------------------------------------------------------------- skill memory
 
@@ -196,20 +206,31 @@ class SkillRunner:
         """Bindings the goal gives the clause head; the goal's own variables (``"?x"``) bind nothing.
         Remembered per (clause, goal) for goals of symbols (numbers equal as keys that the runtime
         tells apart, such as 1 and 1.0): callers read the dict, never change it."""
+        known = self._head_shape(clause, goal)
+        return None if known is None else known[0]
+
+    def _head_shape(self, clause: SkillClause, goal: tuple) -> tuple | None:
+        """``(bindings, *their shape)`` of :meth:`_unify_head` (the shape as :meth:`_shape_of` gives
+        it, worked out once with the bindings), or None when the head does not unify."""
         key = (id(clause), goal)
         known = self._heads.get(key)
         if known is not None and known[0] is clause:
             return known[1]
         bindings = bind_terms(_lit(clause.head).args, tuple(ANY if is_var(v) else v for v in goal[1][1:]))
+        shaped = None if bindings is None else (bindings, *_shape_of(bindings))
         if not all(type(v) is str for v in goal[1]):
-            return bindings
+            return shaped
         if len(self._heads) >= 4096:
             self._heads.clear()
-        self._heads[key] = (clause, bindings)  # the clause is kept, so its id is not reused meanwhile
-        return bindings
+        self._heads[key] = (clause, shaped)  # the clause is kept, so its id is not reused meanwhile
+        return shaped
 
     def _match(self, index: int, bindings: dict[str, Any], entering: bool) -> list[dict[str, Any]]:
-        names = tuple(sorted(bindings))
+        return self._match_shaped(index, entering, bindings, *_shape_of(bindings))
+
+    def _match_shaped(self, index: int, entering: bool, bindings: dict[str, Any], names: tuple, values: tuple,
+                      symbols: bool) -> list[dict[str, Any]]:
+        """:meth:`_match` with the bindings' shape (:func:`_shape_of`) already worked out."""
         meter = self.ctx.meter
         label = self._labels.get(index)
         if label is None:
@@ -217,12 +238,10 @@ class SkillRunner:
             label = self._labels[index] = (clause.head, location(self.program.path, clause.span))
         meter.label = label
         meter.node()  # one search node: a clause tried with the goal's bindings (runtime/budget.py)
-        values = [bindings[n] for n in names]
         changes = self.changes
         key = None
-        if changes is not None and self.reuse and changes.dirty is not None and \
-                _SYMBOLS.issuperset(map(type, values)):  # symbols: equal keys are equal values
-            key = (index, entering, names, tuple(values))
+        if symbols and changes is not None and self.reuse and changes.dirty is not None:
+            key = (index, entering, names, values)  # symbols: equal keys are equal values
             memo = self._memos.get(key)
             if memo is not None and memo.holds(changes) and meter.candidates + memo.candidates <= meter.next_check:
                 meter.candidates += memo.candidates  # (no budget check falls inside)
@@ -353,16 +372,16 @@ class SkillRunner:
         if level is not None:
             step = previous[level]
             clause = self.program.skills[step.clause]
-            if self._unify_head(clause, goal) is not None:
-                for bindings in self._match(step.clause, self._kept(clause, step.bindings), entering=not keep):
+            if self._head_shape(clause, goal) is not None:
+                for bindings in self._match_shaped(step.clause, not keep, *self._kept_shape(clause, step.bindings)):
                     yield step.clause, bindings, level + 1
         negated, literal = goal
+        skills = self.program.skills
         for index in self.by_head.get((negated, literal[0]), ()):
-            clause = self.program.skills[index]
-            head = self._unify_head(clause, goal)
+            head = self._head_shape(skills[index], goal)
             if head is None:
                 continue
-            for bindings in self._match(index, head, entering=True):
+            for bindings in self._match_shaped(index, True, *head):
                 yield index, bindings, None
 
     def _kept(self, clause: SkillClause, bindings: dict[str, Any]) -> dict[str, Any]:
@@ -375,6 +394,21 @@ class SkillRunner:
                 names |= {v.name for v in condition_vars(cond)}
             self._kept_names[id(clause)] = names = (clause, frozenset(names))  # the clause keeps its id unique
         return {n: v for n, v in bindings.items() if n in names[1]}
+
+    def _kept_shape(self, clause: SkillClause, bindings: dict[str, Any]) -> tuple:
+        """``(kept bindings, *their shape)`` of :meth:`_kept`, remembered per (clause, bindings
+        dict): a kept path's step holds the same solution dict cycle after cycle while its match
+        is reused (callers read such dicts, never change them)."""
+        key = (id(clause), id(bindings))
+        known = self._kept_shapes.get(key)
+        if known is not None and known[0] is clause and known[1] is bindings:
+            return known[2]
+        kept = self._kept(clause, bindings)
+        shaped = (kept, *_shape_of(kept))
+        if len(self._kept_shapes) >= 4096:
+            self._kept_shapes.clear()
+        self._kept_shapes[key] = (clause, bindings, shaped)  # both kept, so their ids are not reused meanwhile
+        return shaped
 
     def _action(self, clause: SkillClause, action, bindings: dict[str, Any]) -> tuple[str, tuple]:
         names = tuple(sorted(bindings))

@@ -208,8 +208,8 @@ def test_skill_matches_are_reused_when_what_they_read_did_not_change():
     drive = Drive(icarus.load(ROOT / "programs" / "driving.icr"), sim.load_scenario("default"))
     skills = drive.agent.skills
     matches, runs = [], []
-    match = skills._match
-    skills._match = lambda *args, **kw: matches.append(1) or match(*args, **kw)
+    match = skills._match_shaped  # every match of the path search comes through here
+    skills._match_shaped = lambda *args, **kw: matches.append(1) or match(*args, **kw)
     plan_of = skills._plan
 
     def counted(*args):
