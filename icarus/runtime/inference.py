@@ -32,6 +32,7 @@ from .values import const_value, sort_key
 MAX_ROUNDS = 100_000  # a safety net for fixpoints; real programs stop long before
 _NOTHING = fingerprint(([], []))  # what a clause that derives nothing derives (most runs, in the city)
 _NONE = ((), ())  # its record
+_CLASSES = [(n.bit_length() + 2) // 3 for n in range(4096)]  # planner.size_class of a number of percepts
 
 
 class Belief(NamedTuple):
@@ -158,6 +159,7 @@ class Inference:
         self._component_preds: list[tuple[str, ...]] = []
         self._fulls: list[list] = []
         self._type_classes: dict = {}  # (0, type) -> size class of its percepts, last cycle
+        self._type_shape: tuple | None = None  # the types last cycle in order, and their classes
         self._relation_classes: dict = {}  # (1, pred) -> size class of its relation, as it last ran
         by_name: dict[str, list[ConceptClause]] = {}
         for clause in program.concepts:
@@ -307,12 +309,18 @@ class Inference:
         # A plan whose sources (percept types, relations) are all in the size class they were in
         # last cycle keeps its build without computing its sizes (see plan.Plan.prepare). ``changed``
         # holds the sources whose class changed (None: every plan plans, on the first cycle).
-        seen = {(0, t): (len(ps).bit_length() + 2) // 3 for t, ps in index.by_type.items()}
+        by_type = index.by_type
         last = self._type_classes
         classes = dict(self._relation_classes)  # a relation reused whole keeps last cycle's class
-        if seen == last:
+        try:  # the types in order and their classes: mostly last cycle's (then so is every class)
+            shape = (tuple(by_type), list(map(_CLASSES.__getitem__, map(len, by_type.values()))))
+        except IndexError:  # a type with more percepts than the table
+            shape = None
+        if shape is not None and shape == self._type_shape:
+            seen = last
             changed = set()
         else:
+            seen = {(0, t): (len(ps).bit_length() + 2) // 3 for t, ps in by_type.items()}
             changed = {k for k, c in seen.items() if last.get(k) != c}
             changed.update(k for k in last if k not in seen)
         if not last and not classes:
@@ -424,7 +432,7 @@ class Inference:
         meter.candidates = candidates
         if self._last_label is not None:
             meter.label = self._last_label
-        self._type_classes, self._relation_classes = seen, classes
+        self._type_classes, self._relation_classes, self._type_shape = seen, classes, shape
         self._previous = relations if reuse else {}
         ctx.settled = (settled or 0) + 1
         ctx.moved = None if everything else frozenset(changed)

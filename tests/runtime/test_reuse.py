@@ -315,3 +315,32 @@ def test_a_bad_value_in_a_percept_no_clause_reads_fails_as_at_its_turn():
     agent.step()
     assert agent.percepts == [("wall", "w", {"h": 2.5, "n": 3}), ("obj", "a", {"v": 1})]
     assert type(agent.percepts[0][2]["n"]) is int
+
+
+def test_a_plan_is_rebuilt_when_a_percept_type_changes_size_class_between_cycles():
+    """Inference.run tells plans which sources changed size class since last cycle (a shortcut
+    when the types and their classes are last cycle's): the build each cycle is the one a fresh
+    engine chooses for the same percepts. 1 a and 60 b's, then 60 a's and 1 b: the join starts
+    from the other side (two different orders); the same sizes listed in another order, and the
+    same classes with other counts, keep the order."""
+    program = icarus.loads("(create-concepts ((pair ?x ?y) :percepts ((a ?x k ?k) (b ?y k ?j)) :tests ((= ?k ?j))))")
+    clause = program.concepts[0]
+
+    def cycle(n_a, n_b, b_first=False):
+        a = [("a", f"a{i}", {"k": i}) for i in range(n_a)]
+        b = [("b", f"b{i}", {"k": i}) for i in range(n_b)]
+        return observe(b + a if b_first else a + b)
+
+    cycles = [cycle(1, 60), cycle(1, 60), cycle(60, 1), cycle(60, 1, b_first=True), cycle(70, 1), cycle(1, 60)]
+    engine = Inference(program)
+    used = []
+    for percepts in cycles:
+        engine.run(percepts)
+        used.append(list(engine.plan_of(clause).sequence_used))
+    fresh = []
+    for percepts in cycles:
+        alone = Inference(program)
+        alone.run(percepts)
+        fresh.append(list(alone.plan_of(clause).sequence_used))
+    assert used == fresh
+    assert used[0] == used[1] == used[5] != used[2] == used[3] == used[4]
