@@ -120,19 +120,17 @@ def _canonicalised(percepts, wanted, deferred, later: list) -> list[Observed]:
     new = object.__new__
     types: dict = {}  # a type as given -> (lower-case, wanted?), worked out once a call
     for i, p in enumerate(percepts):
-        if type(p) is tuple and len(p) == 3:  # the common form, unpacked without a try
+        try:  # (type, name, attrs), mostly a tuple
             type_, name, attrs = p
-        elif isinstance(p, Percept):
-            type_, name, attrs = p.type, p.name, p.attrs
-        else:
-            try:
-                type_, name, attrs = p
-            except (TypeError, ValueError):
+        except (TypeError, ValueError):
+            if not isinstance(p, Percept):
                 raise TypeError(f"a percept is (type, name, {{attribute: value}}), got {p!r}") from None
-        known = types.get(type_) if type(type_) is str else None
-        if known is None:
+            type_, name, attrs = p.type, p.name, p.attrs
+        try:
+            known = types[type_]
+        except (KeyError, TypeError):  # a type not seen yet this call, or not a string (unhashable)
             if not isinstance(type_, str):
-                raise TypeError(f"a percept's type must be a string, got {type_!r}")
+                raise TypeError(f"a percept's type must be a string, got {type_!r}") from None
             lowered = type_.lower()
             known = types[type_] = (lowered, wanted is None or lowered in wanted)
         if not known[1]:
