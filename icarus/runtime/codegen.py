@@ -47,10 +47,6 @@ from .values import T, const_value
 
 GENERATE = True  # plans generate one function per build (False: closure chains only; for tests)
 HOT = 8  # a new build runs its closure chain this many times before its function is generated (0: at once)
-# ... within this many times as many cycles: a build that runs rarely never pays back its
-# compilation (~0.45 ms, against a few us a run); in the default city over 3000 cycles 112 builds
-# were compiled under HOT alone, 44 of which ran fewer than 150 times after; 67 with this window
-HOT_WINDOW = 4
 MAX_DEPTH = 40  # deeper expressions take the closure (the source stays small and compiles fast)
 
 _GLOBALS: dict[str, Any] = {

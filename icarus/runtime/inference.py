@@ -296,7 +296,6 @@ class Inference:
         """All beliefs for one cycle's percepts: ``{pred: Relation}``."""
         ctx = self.ctx
         self.runs += 1
-        ctx.ticks += 1  # the plans' clock (a new build's warm-up counts its runs per tick)
         self.dirty = None
         if not self._finished:
             self._forget()

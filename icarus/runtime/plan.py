@@ -52,10 +52,9 @@ class Context:
     skills, explanations) reuse their size classes while it stays the same. ``moved`` holds the
     sources (``(0, type)``, ``(1, pred)``) whose size class the last inference changed (None:
     unknown), so a plan that last prepared at the previous ``settled`` and reads none of them
-    keeps its classes too. ``ticks`` counts the inference runs made with this context (one a
-    cycle): the clock of a new build's warm-up (:meth:`Plan._warming`)."""
+    keeps its classes too."""
 
-    __slots__ = ("percepts", "relations", "delta", "settled", "meter", "moved", "ticks")
+    __slots__ = ("percepts", "relations", "delta", "settled", "meter", "moved")
 
     def __init__(self) -> None:
         self.percepts = None
@@ -63,7 +62,6 @@ class Context:
         self.delta: dict[str, Relation] = {}
         self.settled: int | None = None
         self.moved: frozenset | None = None
-        self.ticks = 0
         self.meter = Meter()  # join candidates against the cycle's budgets (runtime/budget.py)
 
     def relation(self, pred: str) -> Relation:
@@ -338,22 +336,14 @@ class Plan:
 
     def _warming(self, build: list, chain, ops, parts, bound_before, axis_of):
         """The entry of a new build: its closure chain for the first :data:`codegen.HOT` runs (times
-        the plan's ``warmup``), then its generated function (which enumerates the same solutions
-        the same way), so that a build used for a few cycles only is never compiled. Those runs
-        must come within :data:`codegen.HOT_WINDOW` times as many ticks of the context (cycles):
-        when they come slower, the count starts again, so that a build that runs now and then
-        (a few times at each of the drive's rare situations) keeps its chain too."""
-        need = codegen.HOT * self.warmup
-        window = codegen.HOT_WINDOW * need
-        ctx = self.ctx
-        left, start = need, None
+        the plan's ``warmup``), then
+        its generated function (which enumerates the same solutions the same way), so that a build
+        used for a few cycles only is never compiled."""
+        left = codegen.HOT * self.warmup
 
         def warming(env) -> None:
-            nonlocal left, start
+            nonlocal left
             if left > 0:
-                now = ctx.ticks
-                if start is None or now - start > window:
-                    left, start = need, now  # too slow so far: count again from this run
                 left -= 1
                 chain(env)
                 return

@@ -278,30 +278,6 @@ def test_a_plans_warmup_multiplies_the_runs_before_its_function_is_generated():
     assert beliefs == [1] * 6
 
 
-def test_a_build_that_runs_now_and_then_keeps_its_closure_chain():
-    """``codegen.HOT = 2`` runs must come within ``HOT_WINDOW * 2`` = 8 cycles (ticks) of each
-    other, else the count starts again. The clause runs only in the cycles where ``v`` changes
-    (else it is reused). Runs at cycles 1, 12, 13, 14: cycle 12 is 11 ticks after 1, so the count
-    starts again there; 12 and 13 are the two runs, 14 generates (without the window, 13 would
-    have). Runs at 1, 5, 9: within 8 ticks, so 9 generates. Worked out by hand from
-    plan.Plan._warming; the beliefs are the same throughout."""
-    program = icarus.loads("(create-concepts ((big ?x ?v) :percepts ((obj ?x v ?v)) :tests ((> ?v 1))))")
-
-    def generated_after(values):
-        engine = Inference(program)
-        plan = engine.plan_of(program.concepts[0])
-        kinds, beliefs = [], []
-        for v in values:
-            beliefs.append([tuple(b) for b in beliefs_of(engine.run(observe([("obj", "a", {"v": v})])))])
-            kinds.append(plan.entry.__code__.co_filename == "<icarus plan>")
-        assert beliefs == [[(("big", "a", v), 1.0)] for v in values]
-        return [cycle for cycle, kind in enumerate(kinds, 1) if kind][:1]
-    with mode(hot=2):
-        assert codegen.HOT_WINDOW == 4
-        assert generated_after([2] * 11 + [3, 4, 5]) == [14]
-        assert generated_after([2, 2, 2, 2, 3, 3, 3, 3, 4]) == [9]
-
-
 @pytest.mark.parametrize("seed", range(4))
 def test_generated_values_agree_with_the_closures(seed):
     """codegen.generate_values (skill action arguments) against compile_expr on random
