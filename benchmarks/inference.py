@@ -15,9 +15,11 @@ Run: ``python benchmarks/inference.py`` (``--quick`` for fewer repetitions; ``pi
    ``icarus run`` counts it at 400 and at 1000 cycles, alternately with another checkout's
    (``--baseline DIR``, each checkout on its own programs/driving.icr): medians, the ratio and
    the rounds' own ratios, and the same split of both; also at 3000 cycles (1000 is the length of
-   ``icarus run``'s default run). The agent's time comes from runs without the split's timing
-   wrappers (their clock reads would count as the agent's), the split from a second run of each
-   checkout with them. ``--agent-only`` prints only that.
+   ``icarus run``'s default run). The agent's time is measured the same way in both checkouts:
+   ``Agent.step`` less the simulator's ``percepts()``, ``advance()`` and ``snapshot()`` inside it
+   (an older checkout's own ``Drive`` may count some of those as the agent's). It comes from runs
+   without the split's timing wrappers (their clock reads would count as the agent's), the split
+   from a second run of each checkout with them. ``--agent-only`` prints only that.
 
 Times are CPU time of the process (``time.process_time``), so that other work on a shared
 machine does not count; CLIPS runs in the same process.
@@ -314,6 +316,29 @@ from icarus.drive import Drive
 time.perf_counter = time.process_time
 drive = Drive(icarus.load(sys.argv[1] + "/programs/driving.icr"), sim.load_scenario("default"))
 agent = drive.agent
+# The agent's own time is measured here, the same way in either checkout, not read off its Drive:
+# 22a2b5c's Drive counted the simulator's percepts() and snapshot() as the agent's time (about 110
+# us a cycle of the default city). The time of the step, less the simulator's percepts(),
+# advance() and snapshot() inside it.
+world_spent, step_spent = [0.0], [0.0]
+def world_timed(fn):
+    def call(*args):
+        t0 = time.process_time()
+        try:
+            return fn(*args)
+        finally:
+            world_spent[0] += time.process_time() - t0
+    return call
+for name in ("percepts", "advance", "snapshot"):
+    setattr(drive.world, name, world_timed(getattr(drive.world, name)))
+step = agent.step
+def timed_step():
+    t0 = time.process_time()
+    try:
+        return step()
+    finally:
+        step_spent[0] += time.process_time() - t0
+agent.step = timed_step
 spent = dict.fromkeys(("observe", "inference", "goals", "skill search"), 0.0)
 def timed(phase, fn):  # the same wrapper around the same calls in either checkout
     def call(*args):
@@ -333,8 +358,8 @@ cycles = int(sys.argv[2])
 for _ in range(cycles):
     drive.cycle()
 split = [1e6 * v / cycles for v in spent.values()]
-agent_us = 1e6 * drive.agent_seconds / cycles
-print(agent_us, 1e6 * drive.sim_seconds / cycles, *split, agent_us - sum(split))
+agent_us = 1e6 * (step_spent[0] - world_spent[0]) / cycles
+print(agent_us, 1e6 * world_spent[0] / cycles, *split, agent_us - sum(split))
 """
 SPLIT = ("observe", "inference", "goals", "skill search", "the rest")
 # Run lengths the agent's time is measured over: a short drive, where building plans and the first
@@ -345,7 +370,8 @@ AGENT_WINDOWS = (400, 1000, 3000)
 def agent_us(root: Path, cycles: int) -> list[float]:
     """[agent, simulator, then the agent's split (SPLIT)] CPU microseconds per cycle of driving.icr
     in the default city, run by the icarus and sim found in ``root`` (another checkout too), as
-    `icarus run` counts the agent's time; the split times the same calls in either checkout.
+    `icarus run` counts the agent's time now (measured alike in either checkout, see
+    AGENT_SCRIPT); the split times the same calls in either checkout.
     The agent's and the simulator's figures come from a run without the split's wrappers (their
     clock reads would count as the agent's time), the split from a second run with them."""
     import subprocess
