@@ -225,12 +225,10 @@ class SkillRunner:
         self._heads[key] = (clause, shaped)  # the clause is kept, so its id is not reused meanwhile
         return shaped
 
-    def _match(self, index: int, bindings: dict[str, Any], entering: bool) -> list[dict[str, Any]]:
-        return self._match_shaped(index, entering, bindings, *_shape_of(bindings))
-
     def _match_shaped(self, index: int, entering: bool, bindings: dict[str, Any], names: tuple, values: tuple,
                       symbols: bool) -> list[dict[str, Any]]:
-        """:meth:`_match` with the bindings' shape (:func:`_shape_of`) already worked out."""
+        """:meth:`match` with the bindings' shape (:func:`_shape_of`) already worked out (the path
+        search works it out once with the bindings it belongs to)."""
         meter = self.ctx.meter
         label = self._labels.get(index)
         if label is None:
@@ -275,7 +273,7 @@ class SkillRunner:
         """Solutions (sorted) of clause ``index``'s percepts, tests and (``entering``: start) conditions
         under ``bindings``; also how operators (:mod:`icarus.runtime.intentions`) match theirs.
         The solutions' dicts may be the ones given before (callers read them, never change them)."""
-        return self._match(index, bindings, entering)
+        return self._match_shaped(index, entering, bindings, *_shape_of(bindings))
 
     def evaluate_action(self, clause: SkillClause, action, bindings: dict[str, Any]) -> tuple[str, tuple]:
         """``(name, values)`` of one action of ``clause`` under fully binding ``bindings``."""
