@@ -26,13 +26,14 @@ from .degrees import COMBINERS
 from .errors import RuntimeProblem, location
 from .functions import UNBOUND
 from .plan import Body, Context, Plan, _nothing, compile_plan
+from .planner import size_class
 from .store import NAME, PerceptIndex, Relation
 from .values import const_value, sort_key
 
 MAX_ROUNDS = 100_000  # a safety net for fixpoints; real programs stop long before
 _NOTHING = fingerprint(([], []))  # what a clause that derives nothing derives (most runs, in the city)
 _NONE = ((), ())  # its record
-_CLASSES = [(n.bit_length() + 2) // 3 for n in range(4096)]  # planner.size_class of a number of percepts
+_CLASSES = [size_class(n) for n in range(4096)]  # the size class of a number of percepts, looked up
 
 
 class Belief(NamedTuple):
@@ -320,7 +321,7 @@ class Inference:
             seen = last
             changed = set()
         else:
-            seen = {(0, t): (len(ps).bit_length() + 2) // 3 for t, ps in by_type.items()}
+            seen = {(0, t): size_class(len(ps)) for t, ps in by_type.items()}
             changed = {k for k, c in seen.items() if last.get(k) != c}
             changed.update(k for k in last if k not in seen)
         if not last and not classes:
@@ -358,11 +359,7 @@ class Inference:
                         if reuse:
                             touched.update(readers.get(key, ()))
                 for pred, key in zip(component.preds, component.keys):
-                    r = relations.get(pred)
-                    c = (len(r.facts).bit_length() + 2) // 3 if r is not None else 0
-                    if classes.get(key) != c:
-                        classes[key] = c
-                        changed.add(key)
+                    _reclass(relations.get(pred), key, classes, changed)
                 continue
             if reuse and component.valid and component not in touched and \
                     candidates + component.candidates <= next_check:
@@ -424,11 +421,7 @@ class Inference:
                     dirty.add(key)
                     if reuse:
                         touched.update(component.readers)
-                r = relations.get(component.pred)
-                c = (len(r.facts).bit_length() + 2) // 3 if r is not None else 0
-                if classes.get(key) != c:
-                    classes[key] = c
-                    changed.add(key)
+                _reclass(relations.get(component.pred), key, classes, changed)
         meter.candidates = candidates
         if self._last_label is not None:
             meter.label = self._last_label
@@ -513,6 +506,15 @@ class Inference:
                 relation.facts[args] = degree  # a second derivation in the same round
                 d.facts[args] = degree
         return delta
+
+
+def _reclass(relation: Relation | None, key: tuple, classes: dict, changed: set) -> None:
+    """Note the size class of a relation that was derived again (``key`` is its ``(1, pred)``):
+    into ``classes``, and into ``changed`` when it is not the class it had."""
+    c = size_class(len(relation.facts)) if relation is not None else 0
+    if classes.get(key) != c:
+        classes[key] = c
+        changed.add(key)
 
 
 def sorted_args(facts) -> list[tuple]:

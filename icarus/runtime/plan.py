@@ -166,7 +166,7 @@ class Plan:
             else:
                 r = (relations if kind == 1 else delta).get(name)
                 items = r.facts if r is not None else None
-            out.append((len(items).bit_length() + 2) // 3 if items else 0)
+            out.append(size_class(len(items)) if items else 0)
         return tuple(out)
 
     def prepare(self) -> None:
