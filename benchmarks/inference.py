@@ -320,46 +320,31 @@ agent = drive.agent
 # 22a2b5c's Drive counted the simulator's percepts() and snapshot() as the agent's time (about 110
 # us a cycle of the default city). The time of the step, less the simulator's percepts(),
 # advance() and snapshot() inside it.
-world_spent, step_spent = [0.0], [0.0]
-def world_timed(fn):
+def timed(totals, key, fn):  # the same wrapper around the same calls in either checkout
     def call(*args):
         t0 = time.process_time()
         try:
             return fn(*args)
         finally:
-            world_spent[0] += time.process_time() - t0
+            totals[key] += time.process_time() - t0
     return call
+outside = {"world": 0.0, "step": 0.0}
 for name in ("percepts", "advance", "snapshot"):
-    setattr(drive.world, name, world_timed(getattr(drive.world, name)))
-step = agent.step
-def timed_step():
-    t0 = time.process_time()
-    try:
-        return step()
-    finally:
-        step_spent[0] += time.process_time() - t0
-agent.step = timed_step
+    setattr(drive.world, name, timed(outside, "world", getattr(drive.world, name)))
+agent.step = timed(outside, "step", agent.step)
 spent = dict.fromkeys(("observe", "inference", "goals", "skill search"), 0.0)
-def timed(phase, fn):  # the same wrapper around the same calls in either checkout
-    def call(*args):
-        t0 = time.process_time()
-        try:
-            return fn(*args)
-        finally:
-            spent[phase] += time.process_time() - t0
-    return call
 if sys.argv[3] == "split":  # else no wrapper: the agent's time without this script's own timing
-    agent_module.observe = timed("observe", agent_module.observe)
-    agent.inference.run = timed("inference", agent.inference.run)
-    agent.nominator.nominate = timed("goals", agent.nominator.nominate)
-    agent.memory.update = timed("goals", agent.memory.update)
-    agent.skills.path_for = timed("skill search", agent.skills.path_for)
+    agent_module.observe = timed(spent, "observe", agent_module.observe)
+    agent.inference.run = timed(spent, "inference", agent.inference.run)
+    agent.nominator.nominate = timed(spent, "goals", agent.nominator.nominate)
+    agent.memory.update = timed(spent, "goals", agent.memory.update)
+    agent.skills.path_for = timed(spent, "skill search", agent.skills.path_for)
 cycles = int(sys.argv[2])
 for _ in range(cycles):
     drive.cycle()
 split = [1e6 * v / cycles for v in spent.values()]
-agent_us = 1e6 * (step_spent[0] - world_spent[0]) / cycles
-print(agent_us, 1e6 * world_spent[0] / cycles, *split, agent_us - sum(split))
+agent_us = 1e6 * (outside["step"] - outside["world"]) / cycles
+print(agent_us, 1e6 * outside["world"] / cycles, *split, agent_us - sum(split))
 """
 SPLIT = ("observe", "inference", "goals", "skill search", "the rest")
 # Run lengths the agent's time is measured over: a short drive, where building plans and the first
