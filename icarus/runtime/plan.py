@@ -33,8 +33,9 @@ from . import codegen
 from .codegen import generate_entry
 from .degrees import axis_merger, curve
 from .functions import FAILED, UNBOUND, EvalFailure, compile_expr
-from .planner import (Body, KeyPart, Op, _class_size, _gen_vars, _generators, _is_graded, _lit, _names, _pattern_terms,
-                      canonical_key, choose_order, order_ops, pivot_sides, shared_subexpressions, size_class, sources)
+from .planner import (Body, KeyPart, Op, Shape, _class_size, _gen_vars, _generators, _is_graded, _lit, _names,
+                      _pattern_terms, canonical_key, choose_order, order_ops, pivot_sides, shared_subexpressions,
+                      size_class, sources)
 from .store import NAME, Relation
 from .values import const_value
 
@@ -152,7 +153,14 @@ class Plan:
         self._settled: int | None = None
         self._build_now: list = [[], [], None, [], None]  # sequence, ops, entry, percept slots, counts
         self._pending: tuple | None = None  # sizes of a build with an empty source, not worked out yet
+        self._shape: Shape | None = None  # what planning asks of the body, made at the first build
         self.entry: Callable | None = None
+
+    def _planning(self) -> Shape:
+        shape = self._shape
+        if shape is None:
+            shape = self._shape = Shape(self.body, self.inputs, self.delta_at, self.shared, self.gens)
+        return shape
 
     def _signature(self) -> tuple:
         """The size class of every generator's source, in canonical generator order."""
@@ -204,7 +212,8 @@ class Plan:
             if self.sequence is not None:
                 sequence = self.sequence
             else:
-                sequence = choose_order(self.body, self.inputs, [_class_size(c) for c in sig], self.delta_at)
+                sequence = choose_order(self.body, self.inputs, [_class_size(c) for c in sig], self.delta_at,
+                                        self._planning())
             generate = 0 not in sig
             key = (tuple(sequence), generate)
             build = self._by_sequence.get(key)
@@ -262,7 +271,7 @@ class Plan:
         """One build for ``sequence``: ``generate`` False for a build one of whose sources is empty
         (it runs nothing; a probe still gets its closure chain, to count what passes)."""
         body, slots, ctx, continuous = self.body, self.slots, self.ctx, self.continuous
-        ops = order_ops(body, self.inputs, self.delta_at, sequence, self.shared)
+        ops = order_ops(body, self.inputs, self.delta_at, sequence, self.shared, self._planning())
         cache = self.cache
         bound_before: list[set[str]] = []
         bound = set(self.inputs)

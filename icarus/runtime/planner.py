@@ -131,8 +131,20 @@ def _is_index_const(term) -> bool:
     return isinstance(term, Const) and not term.is_string
 
 
-def _gen_vars(kind: str, node) -> set[str]:
-    return _term_vars(_pattern_terms(node)) if kind == "percept" else _term_vars(node.args)
+def _gen_vars(kind: str, node) -> frozenset[str]:
+    """The variables a generator binds (remembered per node: planning asks it of every step)."""
+    return _remembered(_GEN_VARS, node, _pattern_vars if kind == "percept" else _literal_vars)
+
+
+def _pattern_vars(node) -> frozenset[str]:
+    return frozenset(_term_vars(_pattern_terms(node)))
+
+
+def _literal_vars(node) -> frozenset[str]:
+    return frozenset(_term_vars(node.args))
+
+
+_GEN_VARS: dict[int, tuple] = {}
 
 
 # ----------------------------------------------------------------------------- keys
@@ -167,9 +179,14 @@ def _solve(expr: Expr, target: Expr, var: str) -> Expr | None:
     return None
 
 
-def _equality_key(test: Expr, var: str, bound: set[str], pivot: frozenset[str]) -> KeyPart | None:
-    """A key part giving ``var`` from a crisp equality test whose other variables are bound."""
-    if not (isinstance(test, Call) and test.fn in EQUALITIES and len(test.args) == 2):
+def _is_equality(test: Expr) -> bool:
+    """An equality test of two sides: the only tests :func:`_equality_key` can take a key from."""
+    return isinstance(test, Call) and test.fn in EQUALITIES and len(test.args) == 2
+
+
+def _equality_key(test: Expr, var: str, bound: set[str], pivot: frozenset[str], at: Any = None) -> KeyPart | None:
+    """A key part at ``at`` giving ``var`` from a crisp equality test whose other variables are bound."""
+    if not _is_equality(test):
         return None
     names = _names(test)
     if var not in names or not (names - {var}) <= bound:
@@ -181,11 +198,11 @@ def _equality_key(test: Expr, var: str, bound: set[str], pivot: frozenset[str]) 
         if var in _names(other):
             continue
         if isinstance(side, Var) and side.name == var:
-            return KeyPart(None, other, test, numeric, True)
+            return KeyPart(at, other, test, numeric, True)
         if numeric:
             solved = _solve(side, other, var)
             if solved is not None:
-                return KeyPart(None, solved, test, True, False)
+                return KeyPart(at, solved, test, True, False)
     return None
 
 
@@ -210,9 +227,9 @@ def lookup_keys(kind: str, node, bound: set[str], tests, pivot: frozenset[str]) 
             continue
         seen.add(term.name)
         for test in tests:
-            part = _equality_key(test, term.name, bound, pivot)
+            part = _equality_key(test, term.name, bound, pivot, at)
             if part is not None and (part.exact or kind == "percept"):
-                parts.append(KeyPart(at, part.expr, part.test, part.numeric, part.exact))
+                parts.append(part)
                 break
     return tuple(parts)
 
@@ -256,7 +273,63 @@ def sources(body: Body, delta_at: int | None = None) -> list[tuple[str, Any]]:
     return _generators(body, delta_at)
 
 
-def choose_order(body: Body, inputs: tuple[str, ...], sizes: list[float], delta_at: int | None = None) -> list[int]:
+class Shape:
+    """What planning a body asks again and again, worked out once per plan: its generators in
+    canonical order and what each binds, its tests (by printed form and by cost), those that can
+    give keys, its negations, the filters the cost model counts, and the size-independent part of
+    every cost-model step weighed so far (:meth:`step`), so that :func:`choose_order` and
+    :func:`order_ops` of one body, for every size class it meets, share them."""
+
+    __slots__ = ("body", "inputs", "delta_at", "shared", "gens", "gvars", "bindable", "by_text", "key_tests",
+                 "filters", "inputs_set", "start_rows", "negations", "by_cost", "key_ids", "_steps")
+
+    def __init__(self, body: Body, inputs: tuple[str, ...], delta_at: int | None = None,
+                 shared: list[Call] = (), gens: list[tuple[str, Any]] | None = None) -> None:
+        self.body, self.inputs, self.delta_at, self.shared = body, tuple(inputs), delta_at, shared
+        self.gens = gens = _generators(body, delta_at) if gens is None else gens  # gens: :func:`sources`
+        self.gvars = gvars = [_gen_vars(k, g) for k, g in gens]
+        self.bindable = bindable = frozenset(inputs).union(*gvars)
+        self.by_text = tests = sorted(body.tests, key=str)
+        pivot = body.pivot
+        # Only crisp equality tests give keys (:func:`_equality_key`): lookup_keys is given those
+        # alone, in the order it would have met them among all the tests.
+        keyable = [t for t in tests if _is_equality(t) and not _is_graded(t, pivot)]
+        self.key_tests = keyable
+        self.key_ids = frozenset(map(id, keyable))
+        self.negations = negations = sorted((r for r in body.relations if isinstance(r, Negation)), key=str)
+        filters = [frozenset(_names(t)) for t in tests]
+        filters += [frozenset(_term_vars(r.literal.args)) for r in body.relations if isinstance(r, Negation)]
+        self.filters = [f & bindable for f in filters]
+        self.inputs_set = frozenset(inputs)
+        self.start_rows = FILTER_SELECTIVITY ** sum(1 for f in self.filters if f <= self.inputs_set)
+        computed = frozenset(str(e) for e in shared)
+        self.by_cost = sorted(body.tests, key=lambda t: (_size(t, computed), str(t)))  # cheapest first
+        self._steps: dict[tuple, tuple] = {}
+
+    def step(self, i: int, bound: frozenset) -> tuple:
+        """Generator ``i`` after ``bound``: how its candidates are estimated (0: at most one, by
+        name; 1: a fully bound relation; 2: by the number of key parts, the third field), the
+        variables bound after it and how many filters become runnable there."""
+        key = (i, bound)
+        known = self._steps.get(key)
+        if known is not None:
+            return known
+        kind, node = self.gens[i]
+        parts = lookup_keys(kind, node, set(bound), self.key_tests, self.body.pivot)
+        if kind == "percept" and any(p.at == NAME for p in parts):
+            mode = 0
+        elif kind != "percept" and len({p.at for p in parts}) == len(node.args):
+            mode = 1
+        else:
+            mode = 2
+        after = bound | self.gvars[i]
+        kept = sum(1 for f in self.filters if f <= after and not f <= bound)
+        known = self._steps[key] = (mode, len(parts), after, kept)
+        return known
+
+
+def choose_order(body: Body, inputs: tuple[str, ...], sizes: list[float], delta_at: int | None = None,
+                 shape: Shape | None = None) -> list[int]:
     """The cheapest sequence (indexes into :func:`sources`) under the cost model.
 
     ``sizes[i]`` is the estimated size of generator ``i``. A step looked up by ``k`` key parts
@@ -265,47 +338,30 @@ def choose_order(body: Body, inputs: tuple[str, ...], sizes: list[float], delta_
     ``FILTER_SELECTIVITY`` of the rows. The cost of an order is the sum over its steps of
     rows-before x (1 + candidates). Up to ``EXHAUSTIVE_LIMIT`` generators every order is weighed
     (dynamic programming over subsets), beyond that a greedy choice; ties go to the earlier
-    generator in canonical order. A semi-naive delta always goes first.
+    generator in canonical order. A semi-naive delta always goes first. ``shape`` is the body's
+    :class:`Shape` for these ``inputs`` and ``delta_at`` (made here when not given).
     """
-    gens = _generators(body, delta_at)
+    if shape is None:
+        shape = Shape(body, inputs, delta_at)
+    gens = shape.gens
     n = len(gens)
     if n <= 1:
         return list(range(n))  # one generator (or none) has one order
-    tests = sorted(body.tests, key=lambda t: str(t))
-    crisp = [t for t in tests if not _is_graded(t, body.pivot)]
-    filters = [frozenset(_names(t)) for t in tests]
-    filters += [frozenset(_term_vars(r.literal.args)) for r in body.relations if isinstance(r, Negation)]
-    gvars = [frozenset(_gen_vars(k, g)) for k, g in gens]
-    bindable = set(inputs).union(*gvars)
-    filters = [f & bindable for f in filters]
-    inputs_set = frozenset(inputs)
-    memo: dict[tuple, float] = {}
-
-    def candidates(i: int, bound: frozenset) -> float:
-        key = (i, bound)
-        hit = memo.get(key)
-        if hit is not None:
-            return hit
-        kind, node = gens[i]
-        size = sizes[i]
-        parts = lookup_keys(kind, node, set(bound), crisp, body.pivot)
-        if kind == "percept" and any(p.at == NAME for p in parts):
-            est = min(size, 1.0)
-        elif kind != "percept" and len({p.at for p in parts}) == len(node.args):
-            est = min(size, 1.0) * FILTER_SELECTIVITY
-        else:
-            est = size * KEY_SELECTIVITY ** len(parts)
-        memo[key] = est
-        return est
+    shape_step = shape.step
 
     def step(i: int, bound: frozenset, rows: float) -> tuple[float, float, frozenset]:
-        cand = candidates(i, bound)
-        after = bound | gvars[i]
-        kept = sum(1 for f in filters if f <= after and not f <= bound)
+        mode, nparts, after, kept = shape_step(i, bound)
+        size = sizes[i]
+        if mode == 0:
+            cand = min(size, 1.0)
+        elif mode == 1:
+            cand = min(size, 1.0) * FILTER_SELECTIVITY
+        else:
+            cand = size * KEY_SELECTIVITY ** nparts
         return rows * (1.0 + cand), rows * cand * FILTER_SELECTIVITY ** kept, after
 
     first = [i for i, g in enumerate(gens) if g[0] == "delta"]
-    start_rows = FILTER_SELECTIVITY ** sum(1 for f in filters if f <= inputs_set)
+    inputs_set, start_rows = shape.inputs_set, shape.start_rows
     if n > EXHAUSTIVE_LIMIT:
         order, bound, rows = [], inputs_set, start_rows
         left = list(range(n))
@@ -400,25 +456,25 @@ def shared_subexpressions(tests) -> list[Call]:
 
 
 def order_ops(body: Body, inputs: tuple[str, ...], delta_at: int | None = None,
-              sequence: list[int] | None = None, shared: list[Call] = ()) -> list[Op]:
+              sequence: list[int] | None = None, shared: list[Call] = (), shape: Shape | None = None) -> list[Op]:
     """The steps of a body for one generator sequence (default: canonical order), with keys.
 
     Tests and negations run as soon as their variables are bound (cheaper tests first: :func:`_size`), each
     ``shared`` subexpression in a ``let`` step just before them; each generator takes every key
     part :func:`lookup_keys` finds; an exact key taken from a test makes that test redundant
-    (``joined_tests``); a solved (inexact) one leaves it as a filter.
+    (``joined_tests``); a solved (inexact) one leaves it as a filter. ``shape`` is the body's
+    :class:`Shape` for these ``inputs``, ``delta_at`` and ``shared`` (made here when not given).
     """
-    gens = _generators(body, delta_at)
+    if shape is None:
+        shape = Shape(body, inputs, delta_at, shared)
+    gens = shape.gens
     if sequence is None:
         sequence = list(range(len(gens)))
     bound = set(inputs)
-    negations = sorted((r for r in body.relations if isinstance(r, Negation)), key=str)
-    bindable = set(bound)
-    for kind, node in gens:
-        bindable |= _gen_vars(kind, node)
-    computed = frozenset(str(e) for e in shared)
-    tests = sorted(body.tests, key=lambda t: (_size(t, computed), str(t)))  # cheapest first
-    negs = list(negations)
+    bindable = shape.bindable
+    tests = list(shape.by_cost)
+    key_ids = shape.key_ids
+    negs = list(shape.negations)
     lets = list(shared)
     ops: list[Op] = []
 
@@ -439,8 +495,7 @@ def order_ops(body: Body, inputs: tuple[str, ...], delta_at: int | None = None,
     flush()
     for i in sequence:
         kind, node = gens[i]
-        crisp = [t for t in tests if not _is_graded(t, body.pivot)]
-        keys = lookup_keys(kind, node, bound, crisp, body.pivot)
+        keys = lookup_keys(kind, node, bound, [t for t in tests if id(t) in key_ids], body.pivot)
         joined = tuple(dict.fromkeys(p.test for p in keys if p.test is not None and p.exact))
         for t in joined:
             tests.remove(t)
