@@ -325,8 +325,22 @@ def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool
     empty = src.const(_EMPTY_RELATION)
     empty_list = src.const(_EMPTY_LIST)
     width = plan._width
-    if width:
-        src.line(2, ", ".join(f"v{i}" for i in range(width)) + ("," if width == 1 else "") + " = env")
+    # Only the slots the function reads before it binds them come from ``env`` (inputs, variables
+    # no generator binds): every other local is bound by its step before any later step reads it.
+    written = set()
+    for i, op in enumerate(ops):
+        if op.kind in ("percept", "relation", "delta"):
+            written.update(slots[name] for name in _gen_vars(op.kind, op.node) - bound_before[i])
+            if op.kind == "percept":
+                written.add(parts[i].pslot)
+        elif op.kind == "let":
+            written.add(cache[str(op.node)])
+    read = [s for s in range(width) if s not in written]
+    if len(read) == width and width:
+        src.line(2, ", ".join(f"v{s}" for s in read) + ("," if width == 1 else "") + " = env")
+    else:
+        for s in read:
+            src.line(2, f"v{s} = env[{s}]")
     src.line(2, f"meter = {ctx}.meter")
     depth = 2
     loops = 0
