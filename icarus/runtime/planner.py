@@ -281,7 +281,8 @@ class Shape:
     :func:`order_ops` of one body, for every size class it meets, share them."""
 
     __slots__ = ("body", "inputs", "delta_at", "shared", "gens", "gvars", "bindable", "by_text", "key_tests",
-                 "filters", "inputs_set", "start_rows", "negations", "by_cost", "key_ids", "_steps")
+                 "filters", "inputs_set", "start_rows", "negations", "by_cost", "key_ids", "_relevant", "_estimates",
+                 "_steps")
 
     def __init__(self, body: Body, inputs: tuple[str, ...], delta_at: int | None = None,
                  shared: list[Call] = (), gens: list[tuple[str, Any]] | None = None) -> None:
@@ -296,6 +297,10 @@ class Shape:
         keyable = [t for t in tests if _is_equality(t) and not _is_graded(t, pivot)]
         self.key_tests = keyable
         self.key_ids = frozenset(map(id, keyable))
+        # lookup_keys reads of ``bound`` only the generator's own variables and the key tests'
+        key_names = frozenset().union(*map(_names, keyable))
+        self._relevant = [g | key_names for g in gvars]
+        self._estimates: dict[tuple, tuple[int, int]] = {}
         self.negations = negations = sorted((r for r in body.relations if isinstance(r, Negation)), key=str)
         filters = [frozenset(_names(t)) for t in tests]
         filters += [frozenset(_term_vars(r.literal.args)) for r in body.relations if isinstance(r, Negation)]
@@ -314,17 +319,21 @@ class Shape:
         known = self._steps.get(key)
         if known is not None:
             return known
-        kind, node = self.gens[i]
-        parts = lookup_keys(kind, node, set(bound), self.key_tests, self.body.pivot)
-        if kind == "percept" and any(p.at == NAME for p in parts):
-            mode = 0
-        elif kind != "percept" and len({p.at for p in parts}) == len(node.args):
-            mode = 1
-        else:
-            mode = 2
+        seen = (i, bound & self._relevant[i])  # the same keys for every bound that agrees on these
+        estimate = self._estimates.get(seen)
+        if estimate is None:
+            kind, node = self.gens[i]
+            parts = lookup_keys(kind, node, set(seen[1]), self.key_tests, self.body.pivot)
+            if kind == "percept" and any(p.at == NAME for p in parts):
+                mode = 0
+            elif kind != "percept" and len({p.at for p in parts}) == len(node.args):
+                mode = 1
+            else:
+                mode = 2
+            estimate = self._estimates[seen] = (mode, len(parts))
         after = bound | self.gvars[i]
         kept = sum(1 for f in self.filters if f <= after and not f <= bound)
-        known = self._steps[key] = (mode, len(parts), after, kept)
+        known = self._steps[key] = (*estimate, after, kept)
         return known
 
 
