@@ -112,9 +112,12 @@ class Source:
     def line(self, depth: int, text: str) -> None:
         self.lines.append("    " * depth + text)
 
-    def text(self) -> str:
+    def text(self, compact: bool = True) -> str:
+        """The source; ``compact`` writes a block of one simple statement on its header's line
+        (``if x: continue``): the same code, fewer tokens for ``compile`` to parse."""
         params = ", ".join(f"K{i}" for i in range(len(self.values)))
-        return "\n".join([f"def _factory({params}):", "    def entry(env):", *self.lines, "    return entry", ""])
+        lines = _compact(self.lines) if compact else self.lines
+        return "\n".join([f"def _factory({params}):", "    def entry(env):", *lines, "    return entry", ""])
 
     def function(self):
         """The generated function, its values bound; code is compiled once per distinct text
@@ -131,6 +134,28 @@ class Source:
 
 
 _COMPILED: dict[str, Any] = {}  # generated text -> code object
+
+
+def _indent(line: str) -> int:
+    return len(line) - len(line.lstrip(" "))
+
+
+def _compact(lines: list[str]) -> list[str]:
+    """``lines`` with every compound header (a line ending in ``:``) whose block is one simple
+    statement joined with it."""
+    out: list[str] = []
+    i, n = 0, len(lines)
+    while i < n:
+        line = lines[i]
+        if line.endswith(":") and i + 1 < n:
+            body, depth = lines[i + 1], _indent(line)
+            if _indent(body) > depth and not body.endswith(":") and (i + 2 == n or _indent(lines[i + 2]) <= depth):
+                out.append(line + " " + body.lstrip(" "))
+                i += 2
+                continue
+        out.append(line)
+        i += 1
+    return out
 
 
 class Expression:

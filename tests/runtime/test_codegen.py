@@ -173,7 +173,7 @@ def test_a_run_of_tests_sharing_one_try_agrees_with_the_closures(seed):
     percepts = [("p", f"p{i}", {"a": rng.choice(VALUES), "b": rng.choice(VALUES)}) for i in range(8)]
     percepts += [("q", f"q{i}", {"c": rng.choice(VALUES)}) for i in range(4)]
     shared = [t for t in sources_of(program, percepts)
-              if re.search(r"try:\n( +)if .*\n +continue\n\1if ", t)]
+              if re.search(r"try:\n( +)if .*: continue\n\1if ", t)]
     assert shared, "no clause had a run of inline tests in one try"
     generated, closures = run_both(program, percepts)
     assert generated == closures
@@ -378,3 +378,52 @@ def test_a_chained_comparison_inside_an_expression_still_fails_on_its_last_argum
         compile_expr(expr, {"?a": 0})([nan])
     assert fast([nan]) is None  # a failure: the caller asks the closure, which says why
     assert fast([2]) == (None,) == (compile_expr(expr, {"?a": 0})([2]),)  # 1 < 0: nil
+
+
+def test_a_one_statement_block_is_written_on_its_header_line():
+    # by hand: the `if` and `except` blocks hold one simple statement each, the `for` block two
+    lines = ["        for v1 in c0:", "            if v1 is None:", "                continue",
+             "            try:", "                v2 = a0[K1]", "                v3 = a0[K2]",
+             "            except _KeyError:", "                continue", "            K3(env)"]
+    assert codegen._compact(lines) == [
+        "        for v1 in c0:", "            if v1 is None: continue", "            try:",
+        "                v2 = a0[K1]", "                v3 = a0[K2]", "            except _KeyError: continue",
+        "            K3(env)"]
+
+
+def test_compact_sources_compile_to_the_same_instructions_as_plain_ones():
+    """Joining one-statement blocks to their headers changes only line numbers: over a driving
+    agent's generated functions the instructions are the same but for NOPs (which only mark lines)
+    and the jump offsets those shift."""
+    import dis
+    import sim
+    from icarus.drive import Drive
+
+    sources = []
+    original = codegen.Source.function
+
+    def record(source):
+        sources.append(source)
+        return original(source)
+    codegen.Source.function = record
+    try:
+        with mode():
+            drive = Drive(icarus.load(ROOT / "programs" / "driving.icr"), sim.load_scenario("default"))
+            for _ in range(30):
+                drive.cycle()
+    finally:
+        codegen.Source.function = original
+
+    def instructions(text):
+        factory = next(c for c in compile(text, "<t>", "exec").co_consts if hasattr(c, "co_code"))
+        entry = next(c for c in factory.co_consts if hasattr(c, "co_code"))
+        jumps = set(dis.hasjrel) | set(dis.hasjabs)
+        return [(i.opname, None if i.opcode in jumps else i.argrepr) for i in dis.get_instructions(entry)
+                if i.opname != "NOP"]
+    assert len(sources) > 20
+    joined = 0
+    for source in sources:
+        compact, plain = source.text(), source.text(compact=False)
+        joined += plain.count("\n") - compact.count("\n")
+        assert instructions(compact) == instructions(plain)
+    assert joined > 5 * len(sources)  # most blocks here are one `continue` or one check (8.6 a source today)
