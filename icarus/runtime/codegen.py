@@ -91,7 +91,7 @@ class Source:
     """The text of one generated function and the values its factory receives."""
 
     def __init__(self) -> None:
-        self.lines: list[str] = []
+        self.lines: list[tuple[int, str]] = []  # (depth, statement)
         self.values: list = []
         self._ids: dict[int, str] = {}
         self._locals = 0
@@ -110,13 +110,13 @@ class Source:
         return name
 
     def line(self, depth: int, text: str) -> None:
-        self.lines.append("    " * depth + text)
+        self.lines.append((depth, text))
 
     def text(self, compact: bool = True) -> str:
         """The source; ``compact`` writes a block of one simple statement on its header's line
         (``if x: continue``): the same code, fewer tokens for ``compile`` to parse."""
         params = ", ".join(f"K{i}" for i in range(len(self.values)))
-        lines = _compact(self.lines) if compact else self.lines
+        lines = _compact(self.lines) if compact else ["    " * depth + text for depth, text in self.lines]
         return "\n".join([f"def _factory({params}):", "    def entry(env):", *lines, "    return entry", ""])
 
     def function(self):
@@ -136,24 +136,20 @@ class Source:
 _COMPILED: dict[str, Any] = {}  # generated text -> code object
 
 
-def _indent(line: str) -> int:
-    return len(line) - len(line.lstrip(" "))
-
-
-def _compact(lines: list[str]) -> list[str]:
-    """``lines`` with every compound header (a line ending in ``:``) whose block is one simple
-    statement joined with it."""
+def _compact(lines: list[tuple[int, str]]) -> list[str]:
+    """The ``(depth, statement)`` lines indented, every compound header (a statement ending in
+    ``:``) whose block is one simple statement joined with it."""
     out: list[str] = []
     i, n = 0, len(lines)
     while i < n:
-        line = lines[i]
-        if line.endswith(":") and i + 1 < n:
-            body, depth = lines[i + 1], _indent(line)
-            if _indent(body) > depth and not body.endswith(":") and (i + 2 == n or _indent(lines[i + 2]) <= depth):
-                out.append(line + " " + body.lstrip(" "))
+        depth, text = lines[i]
+        if text[-1] == ":" and i + 1 < n:
+            inner, body = lines[i + 1]
+            if inner > depth and body[-1] != ":" and (i + 2 == n or lines[i + 2][0] <= depth):
+                out.append("    " * depth + text + " " + body)
                 i += 2
                 continue
-        out.append(line)
+        out.append("    " * depth + text)
         i += 1
     return out
 

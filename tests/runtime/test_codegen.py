@@ -382,9 +382,8 @@ def test_a_chained_comparison_inside_an_expression_still_fails_on_its_last_argum
 
 def test_a_one_statement_block_is_written_on_its_header_line():
     # by hand: the `if` and `except` blocks hold one simple statement each, the `for` block two
-    lines = ["        for v1 in c0:", "            if v1 is None:", "                continue",
-             "            try:", "                v2 = a0[K1]", "                v3 = a0[K2]",
-             "            except _KeyError:", "                continue", "            K3(env)"]
+    lines = [(2, "for v1 in c0:"), (3, "if v1 is None:"), (4, "continue"), (3, "try:"), (4, "v2 = a0[K1]"),
+             (4, "v3 = a0[K2]"), (3, "except _KeyError:"), (4, "continue"), (3, "K3(env)")]
     assert codegen._compact(lines) == [
         "        for v1 in c0:", "            if v1 is None: continue", "            try:",
         "                v2 = a0[K1]", "                v3 = a0[K2]", "            except _KeyError: continue",
