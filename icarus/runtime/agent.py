@@ -207,8 +207,9 @@ class Agent:
                                          self._action_location(path, name))
                 needed |= resources[name]
             executed = not (needed & used)
-            description = {"goal": goal.text, **self.skills.describe(path), "executed": executed,
-                           "waiting": not path.actions}
+            description = self.skills.describe(path, {"goal": goal.text})
+            description["executed"] = executed
+            description["waiting"] = not path.actions
             paths.append(description)
             if not executed:
                 continue  # a blocked path was never entered: it is not kept for next cycle

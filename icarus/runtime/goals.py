@@ -98,19 +98,32 @@ def matches_literal(relation: Relation | None, args: tuple) -> list[tuple]:
 
 
 def is_satisfied(relations: dict[str, Relation], pred: str, args: tuple, negated: bool) -> bool:
-    """A goal holds when a belief matches it with degree 1; a negated goal when none matches."""
+    """A goal holds when a belief matches it with degree 1; a negated goal when none matches
+    (matching as :func:`matches_literal`: ``"?x"`` matches anything, repeated ones alike)."""
     relation = relations.get(pred)
-    if relation is not None:
-        for a in args:
-            if isinstance(a, str) and a.startswith("?"):
+    if relation is None:
+        return negated
+    facts = relation.facts
+    for a in args:
+        if isinstance(a, str) and a.startswith("?"):
+            break
+    else:  # no variable: one lookup
+        degree = facts.get(args)
+        return degree is None if negated else degree is not None and degree >= SATISFIED_DEGREE
+    for fact, degree in facts.items():  # (matches_literal's test, without its list)
+        seen: dict[str, Any] = {}
+        for a, v in zip(args, fact):
+            if is_var(a):
+                if seen.setdefault(a, v) != v:
+                    break
+            elif a != v:
                 break
-        else:  # no variable: one lookup (what matches_literal does then)
-            degree = relation.facts.get(args)
-            return degree is None if negated else degree is not None and degree >= SATISFIED_DEGREE
-    found = matches_literal(relation, args)
-    if negated:
-        return not found
-    return any(relation.facts[f] >= SATISFIED_DEGREE for f in found)
+        else:
+            if negated:
+                return False
+            if degree >= SATISFIED_DEGREE:
+                return True
+    return negated
 
 
 class _LastNomination:
@@ -135,7 +148,9 @@ class Nominator:
         self.ctx = ctx
         self.plans = []
         self._found: list = []
-        self._texts: dict[tuple, str] = {}  # goal key -> the goal as printed (goals of symbols only)
+        self._texts: dict[tuple, tuple] = {}  # goal key -> (the goal as printed, its arguments' sort key): symbols only
+        # per long-term goal: (negated, predicate, priority) of its head
+        self._heads = [(isinstance(g.head, Negation), g.name, g.priority) for g in program.goals]
         for index, goal in enumerate(program.goals):
             literal = goal.head.literal if isinstance(goal.head, Negation) else goal.head
             names = tuple(t.name for t in literal.args if isinstance(t, Var))
@@ -189,26 +204,27 @@ class Nominator:
             memo.candidates = meter.candidates - before
             memo.valid = True
         best: dict[tuple, Goal] = {}
+        orders: dict[tuple, tuple] = {}  # goal key -> its arguments' sort_key
         texts = self._texts
+        heads = self._heads
         for index, args, degree in found:
-            goal_def = self.defs[index]
-            negated = isinstance(goal_def.head, Negation)
-            pred = goal_def.name
-            priority = goal_def.priority * degree
+            negated, pred, base = heads[index]
+            priority = base * degree
             key = (negated, (pred, *args))
             old = best.get(key)
             if old is None or priority > old.priority:
-                text = texts.get(key)
-                if text is None:
-                    text = format_literal(key[1], negated)
-                    if all(type(a) is str for a in args):  # symbols: equal keys print alike
+                known = texts.get(key)
+                if known is None:
+                    known = (format_literal(key[1], negated), sort_key(args))
+                    if all(type(a) is str for a in args):  # symbols: equal keys print and sort alike
                         if len(texts) >= 4096:
                             texts.clear()
-                        texts[key] = text
-                best[key] = Goal(key[1], negated, priority, degree, source=index, text=text)
+                        texts[key] = known
+                best[key] = Goal(key[1], negated, priority, degree, source=index, text=known[0])
+                orders[key] = known[1]
         goals = list(best.values())
-        if len(goals) > 1:
-            goals.sort(key=lambda g: (-g.priority, g.source, sort_key(g.literal[1:])))
+        if len(goals) > 1:  # priority descending, then the long-term goal's program order, then the bindings
+            goals.sort(key=lambda g: (-g.priority, g.source, orders[g.key]))
         for g in goals:
             g.satisfied = is_satisfied(relations, g.literal[0], g.literal[1:], g.negated)
         return goals
@@ -224,31 +240,37 @@ class GoalMemory:
     def update(self, goals: list[Goal], cycle: int) -> list[Goal]:
         """Set statuses and records; return this cycle's goals followed by the ones retracted now."""
         previous = self.current
+        history = self.history
         now: dict[tuple, Goal] = {}
+        kept = 0
         for g in goals:
-            record = self.history.get(g.key)
-            if g.key in previous:
+            key = g.key
+            record = history.get(key)
+            if key in previous:
+                kept += 1
                 g.status = "kept"
                 record.last = cycle
                 record.cycles += 1
             else:
                 g.status = "nominated"
                 if record is None:
-                    record = self.history[g.key] = GoalRecord(first=cycle, last=cycle, cycles=1, since=cycle)
+                    record = history[key] = GoalRecord(first=cycle, last=cycle, cycles=1, since=cycle)
                 else:
                     record.nominations += 1
                     record.last = cycle
                     record.cycles += 1
                     record.since = cycle
             g.since = record.since
-            now[g.key] = g
+            now[key] = g
+        self.current = now
+        if kept == len(previous) and len(now) == len(goals):  # (distinct keys) every goal of last cycle is kept
+            return list(goals)
         retracted = []
         for key, old in previous.items():
             if key not in now:
                 gone = Goal(old.literal, old.negated, old.priority, old.degree, old.satisfied, "retracted",
                             old.since, old.source, old.text)
                 retracted.append(gone)
-        self.current = now
         return list(goals) + retracted
 
     def retracted(self) -> dict[tuple, GoalRecord]:

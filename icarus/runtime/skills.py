@@ -21,6 +21,7 @@ since it was last matched under the same bindings gives the same solutions witho
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from operator import itemgetter
 from typing import Any
 
 from ..lang.ir import Condition, Const, Literal, Negation, Program, SkillClause, Var, condition_vars, expr_vars, pattern_vars
@@ -38,7 +39,7 @@ SKILL_WARMUP = 16
 from .values import ANY, bind_terms, const_value, format_literal, sort_bindings
 
 
-@dataclass
+@dataclass(slots=True)
 class PathStep:
     """One level of a path: the goal it serves, the clause chosen and its bindings."""
 
@@ -51,7 +52,7 @@ class PathStep:
         return format_literal(self.goal[1], self.goal[0])
 
 
-@dataclass
+@dataclass(slots=True)
 class Path:
     """A chosen path and the actions its primitive clause produced this cycle."""
 
@@ -135,14 +136,15 @@ class SkillRunner:
         self._plans: dict[tuple, Any] = {}
         self._labels: dict[int, tuple] = {}  # clause index -> (head, location), for budget messages
         self._solutions: list = []
-        self._actions: dict[tuple, list] = {}  # compiled action arguments by (action, bound names)
+        self._actions: dict[tuple, list] = {}  # compiled action arguments by (id(action), bound names in order)
         self._shapes: dict[tuple, list] = {}  # the same by (arguments' shapes, names they read): shared
-        self._kept_names: dict[int, tuple] = {}  # id(clause) -> (clause, names a kept path holds on to)
+        self._kept_names: dict[int, tuple] = {}  # id(clause) -> (clause, names a kept path holds on to, sorted)
         self._heads: dict[tuple, tuple] = {}  # (id(clause), goal) -> (clause, head bindings or None)
-        self._head_names: dict[int, list] = {}  # clause index -> its head's variable names (None: a constant)
+        self._goal_heads: dict[tuple, tuple] = {}  # goal -> (_version, the clauses it unifies with: _heads_for)
+        self._version = 0  # moved by every add and drop (by_head changes)
+        self._head_names: dict[int, list] = {}  # clause index -> its head's variable names
         self._described: dict[tuple, tuple] = {}  # (clause, head symbols) per step -> (heads, clauses, lines)
         self._subgoals: dict[int, tuple] = {}  # id(clause) -> (clause, its subgoals as templates)
-        self._kept_shapes: dict[tuple, tuple] = {}  # (id(clause), id(bindings)) -> (clause, bindings, kept shape)
 
     # ---------------------------------------------------------------- skill memory
 
@@ -153,6 +155,7 @@ class SkillRunner:
         index = len(self.program.skills)
         self.program = replace(self.program, skills=(*self.program.skills, clause))
         self._described.clear()  # (a path's lines are the program's: worked out again for the new one)
+        self._version += 1
         self.by_head.setdefault((isinstance(clause.head, Negation), clause.name), []).append(index)
         return index
 
@@ -162,6 +165,7 @@ class SkillRunner:
         heads = self.by_head.get((isinstance(clause.head, Negation), clause.name), [])
         if index in heads:
             heads.remove(index)
+            self._version += 1
 
     # ---------------------------------------------------------------- matching one clause
 
@@ -194,9 +198,18 @@ class SkillRunner:
 
             def finish(plan):
                 slots = [(n, plan.slots[n]) for n in names]
+                if len(slots) < 2:
+                    def emit(env):
+                        sink.append({n: env[s] for n, s in slots if env[s] is not UNBOUND})
+                    return emit
+                pick = itemgetter(*[s for _, s in slots])
 
-                def emit(env):
-                    sink.append({n: env[s] for n, s in slots if env[s] is not UNBOUND})
+                def emit(env):  # a solution: the clause's variables bound, in the clause's order
+                    values = pick(env)
+                    if UNBOUND in values:  # (identity first: no value of a program equals UNBOUND)
+                        sink.append({n: v for n, v in zip(names, values) if v is not UNBOUND})
+                    else:
+                        sink.append(dict(zip(names, values)))
                 return emit
             plan = self._plans[key] = compile_plan(body, inputs, self.ctx, finish, self.is_continuous, extra_vars=names,
                                                    warmup=SKILL_WARMUP)
@@ -228,7 +241,8 @@ class SkillRunner:
     def _match_shaped(self, index: int, entering: bool, bindings: dict[str, Any], names: tuple, values: tuple,
                       symbols: bool) -> list[dict[str, Any]]:
         """:meth:`match` with the bindings' shape (:func:`_shape_of`) already worked out (the path
-        search works it out once with the bindings it belongs to)."""
+        search works it out once with the bindings it belongs to). The list returned may be the
+        one a memo holds (the path search only reads it; :meth:`match` gives a copy)."""
         meter = self.ctx.meter
         label = self._labels.get(index)
         if label is None:
@@ -236,28 +250,36 @@ class SkillRunner:
             label = self._labels[index] = (clause.head, location(self.program.path, clause.span))
         meter.label = label
         meter.node()  # one search node: a clause tried with the goal's bindings (runtime/budget.py)
+        if entering and not self.program.skills[index].start:
+            entering = False  # no start conditions: entering it matches what keeping it does (one plan, one memo)
         changes = self.changes
         key = None
         if symbols and changes is not None and self.reuse and changes.dirty is not None:
             key = (index, entering, names, values)  # symbols: equal keys are equal values
             memo = self._memos.get(key)
-            if memo is not None and memo.holds(changes) and meter.candidates + memo.candidates <= meter.next_check:
-                meter.candidates += memo.candidates  # (no budget check falls inside)
-                memo.run = changes.runs
-                return list(memo.found)
-        plan = self._plan(index, entering, names)
+            # (as _LastMatch.holds, written out: the common case of a search node)
+            if memo is not None and meter.candidates + memo.candidates <= meter.next_check:  # no budget check inside
+                runs = changes.runs
+                ran = memo.run
+                if ran == runs or (ran == runs - 1 and memo.reads is not None and changes.reuse
+                                   and memo.reads.isdisjoint(changes.dirty)):
+                    meter.candidates += memo.candidates
+                    memo.run = runs
+                    return memo.found
+        plan = self._plans.get((index, entering, names)) or self._plan(index, entering, names)
         before = meter.candidates
-        self._solutions.clear()
+        solutions = self._solutions
+        solutions.clear()
         plan.run(values)
-        found = list(self._solutions)
-        sort_bindings(found)
+        found = solutions[:]
+        if len(found) > 1:
+            sort_bindings(found)
         if key is not None:
             if memo is None:
                 if len(self._memos) >= 4096:
                     self._memos.clear()
                 memo = self._memos[key] = _LastMatch(found, 0, 0, self._reads_of(index, entering, changes))
             memo.found, memo.candidates, memo.run = found, meter.candidates - before, changes.runs
-            return list(found)
         return found
 
     def _reads_of(self, index: int, entering: bool, changes) -> frozenset | None:
@@ -273,7 +295,7 @@ class SkillRunner:
         """Solutions (sorted) of clause ``index``'s percepts, tests and (``entering``: start) conditions
         under ``bindings``; also how operators (:mod:`icarus.runtime.intentions`) match theirs.
         The solutions' dicts may be the ones given before (callers read them, never change them)."""
-        return self._match_shaped(index, entering, bindings, *_shape_of(bindings))
+        return list(self._match_shaped(index, entering, bindings, *_shape_of(bindings)))
 
     def evaluate_action(self, clause: SkillClause, action, bindings: dict[str, Any]) -> tuple[str, tuple]:
         """``(name, values)`` of one action of ``clause`` under fully binding ``bindings``."""
@@ -327,10 +349,13 @@ class SkillRunner:
             index, bindings, below = taken
             clause = skills[index]
             steps.append(PathStep(here, index, bindings))
-            if clause.is_primitive:
+            if clause.primitive or clause.actions:  # (clause.is_primitive)
                 if avoid is not None and avoid(clause, bindings, steps):
                     continue
-                return Path(steps, [self._action(clause, a, bindings) for a in clause.actions])
+                actions = []
+                for action in clause.actions:
+                    actions.append(self._action(clause, action, bindings))
+                return Path(steps, actions)
             subgoal = self.first_unsatisfied(clause, bindings, relations)
             if subgoal is None or subgoal in on_path:
                 continue  # nothing left to do here, or the goal is already on the path: not executable
@@ -373,44 +398,51 @@ class SkillRunner:
             if self._head_shape(clause, goal) is not None:
                 for bindings in self._match_shaped(step.clause, not keep, *self._kept_shape(clause, step.bindings)):
                     yield step.clause, bindings, level + 1
-        negated, literal = goal
-        skills = self.program.skills
-        for index in self.by_head.get((negated, literal[0]), ()):
-            head = self._head_shape(skills[index], goal)
-            if head is None:
-                continue
-            for bindings in self._match_shaped(index, True, *head):
+        for index, given, names, values, symbols in self._heads_for(goal):
+            for bindings in self._match_shaped(index, True, given, names, values, symbols):
                 yield index, bindings, None
 
-    def _kept(self, clause: SkillClause, bindings: dict[str, Any]) -> dict[str, Any]:
-        """The object bindings a kept path holds on to: head, percept names and start conditions."""
-        names = self._kept_names.get(id(clause))
-        if names is None:
+    def _heads_for(self, goal: tuple) -> tuple:
+        """``(index, *head shape)`` (see :meth:`_head_shape`) of each clause of ``goal``'s head, in
+        program order, that the goal unifies with; remembered per goal of symbols while skill
+        memory is unchanged (``add``/``drop`` move ``_version``)."""
+        known = self._goal_heads.get(goal)
+        if known is not None and known[0] == self._version:
+            return known[1]
+        skills = self.program.skills
+        found = []
+        for index in self.by_head.get((goal[0], goal[1][0]), ()):
+            head = self._head_shape(skills[index], goal)
+            if head is not None:
+                found.append((index, *head))
+        found = tuple(found)
+        if all(type(v) is str for v in goal[1]):
+            if len(self._goal_heads) >= 4096:
+                self._goal_heads.clear()
+            self._goal_heads[goal] = (self._version, found)
+        return found
+
+    def _kept_shape(self, clause: SkillClause, bindings: dict[str, Any]) -> tuple:
+        """``(bindings, names, values, symbols)``: the object bindings a kept path holds on to (its
+        head's, percept names' and start conditions' variables, those ``bindings`` binds) in the
+        shape :func:`_shape_of` gives them; the match reads only their names and values."""
+        known = self._kept_names.get(id(clause))
+        if known is None or known[0] is not clause:
             names = {v.name for v in condition_vars(clause.head)}
             names |= {p.name.name for p in clause.percepts if isinstance(p.name, Var)}
             for cond in clause.start:
                 names |= {v.name for v in condition_vars(cond)}
-            self._kept_names[id(clause)] = names = (clause, frozenset(names))  # the clause keeps its id unique
-        return {n: v for n, v in bindings.items() if n in names[1]}
-
-    def _kept_shape(self, clause: SkillClause, bindings: dict[str, Any]) -> tuple:
-        """``(kept bindings, *their shape)`` of :meth:`_kept`, remembered per (clause, bindings
-        dict): a kept path's step holds the same solution dict cycle after cycle while its match
-        is reused (callers read such dicts, never change them)."""
-        key = (id(clause), id(bindings))
-        known = self._kept_shapes.get(key)
-        if known is not None and known[0] is clause and known[1] is bindings:
-            return known[2]
-        kept = self._kept(clause, bindings)
-        shaped = (kept, *_shape_of(kept))
-        if len(self._kept_shapes) >= 4096:
-            self._kept_shapes.clear()
-        self._kept_shapes[key] = (clause, bindings, shaped)  # both kept, so their ids are not reused meanwhile
-        return shaped
+            known = self._kept_names[id(clause)] = (clause, tuple(sorted(names)))  # the clause keeps its id unique
+        names = known[1]
+        try:
+            values = tuple([bindings[n] for n in names])
+        except KeyError:  # (a head variable the goal left unbound and the clause does not bind)
+            names = tuple([n for n in names if n in bindings])
+            values = tuple([bindings[n] for n in names])
+        return bindings, names, values, _SYMBOLS.issuperset(map(type, values))
 
     def _action(self, clause: SkillClause, action, bindings: dict[str, Any]) -> tuple[str, tuple]:
-        names = tuple(sorted(bindings))
-        key = (id(action), names)
+        key = (id(action), tuple(bindings))  # the names bound (a solution's, in its plan's order)
         compiled = self._actions.get(key)
         if compiled is None:
             used: dict[str, None] = {}
@@ -447,18 +479,21 @@ class SkillRunner:
                                      location(self.program.path, action.span)) from None
         return action.name, tuple(values)
 
-    def describe(self, path: Path) -> dict:
-        """The path as the trace records it: printed skill heads top to bottom and their clauses.
-        A path of the same clauses with the same symbols in their heads as one described before
-        is described as that was (worked out once; the lists returned are new each time)."""
+    def describe(self, path: Path, into: dict | None = None) -> dict:
+        """The path as the trace records it: printed skill heads top to bottom and their clauses
+        (``skills``, ``clauses``, ``lines``, perhaps ``files``), added to ``into`` when given (and
+        it returned), else to a new dict. A path of the same clauses with the same symbols in
+        their heads as one described before is described as that was (worked out once; the lists
+        given are new each time)."""
         key = []
+        head_names = self._head_names
         for step in path.steps:
-            names = self._head_names.get(step.clause)
+            names = head_names.get(step.clause)
             if names is None:
                 literal = _lit(self.program.skills[step.clause].head)
-                names = self._head_names[step.clause] = [t.name if isinstance(t, Var) else None for t in literal.args]
+                names = head_names[step.clause] = [t.name for t in literal.args if isinstance(t, Var)]
             bindings = step.bindings
-            key.append((step.clause, *[bindings.get(n, n) for n in names if n is not None]))
+            key.append((step.clause, *[bindings.get(n, n) for n in names]))
         key = tuple(key)
         known = self._described.get(key)
         if known is None:
@@ -470,10 +505,12 @@ class SkillRunner:
                              for t in literal.args)
                 heads.append(format_literal((literal.pred, *args), isinstance(clause.head, Negation)))
                 clauses.append(step.clause)
-            known = (heads, clauses, clause_lines(self.program, clauses))
+            known = (("skills", heads), ("clauses", clauses), *clause_lines(self.program, clauses).items())
             if all(type(v) is str for k in key for v in k[1:]):  # symbols: equal keys print alike
                 if len(self._described) >= 4096:
                     self._described.clear()
                 self._described[key] = known
-        heads, clauses, lines = known
-        return {"skills": list(heads), "clauses": list(clauses), **{k: list(v) for k, v in lines.items()}}
+        out = {} if into is None else into
+        for name, values in known:
+            out[name] = values[:]
+        return out
