@@ -20,6 +20,7 @@ from typing import NamedTuple
 from ..lang.deps import strata
 from ..lang.ir import ConceptClause, Const, Literal, Negation, Program, Var
 from .budget import Budgets, Meter
+from .certify import CELL, cells, certified
 from .changes import PerceptColumns, fingerprint
 from .codegen import ConceptTail
 from .degrees import COMBINERS
@@ -95,9 +96,11 @@ class _LastRun:
     derived when it last ran: its full plan, the plan's sources (``Plan.source_keys``) and the
     meter's label; the keys of :mod:`icarus.runtime.changes` it reads, the arguments and degrees
     it derived in order (and their :func:`~icarus.runtime.changes.fingerprint`), and the join
-    candidates it counted."""
+    candidates it counted. Its certified columns (``cells``: ``{(type, attr): points}``) it reads
+    as their cells, ``(type, attr, CELL)`` (runtime/certify.py)."""
 
-    __slots__ = ("label", "plan", "sources", "width", "pred", "reads", "record", "blob", "candidates", "valid")
+    __slots__ = ("label", "plan", "sources", "width", "pred", "cells", "reads", "record", "blob", "candidates",
+                 "valid")
 
     def __init__(self, plans: _ClausePlans) -> None:
         clause = plans.clause
@@ -106,7 +109,11 @@ class _LastRun:
         self.sources = plans.full.source_keys
         self.width = plans.full._width  # of its env (fixed for the plan's life)
         self.pred = clause.name
-        self.reads = reads_of(clause.percepts, clause.relations)
+        # a certified column (runtime/certify.py) is read as its cells: the clause is rerun when a
+        # value crosses one of the points its tests compare with, not whenever it moves
+        self.cells = certified(clause)
+        self.reads = frozenset(key + (CELL,) if key in self.cells else key
+                               for key in reads_of(clause.percepts, clause.relations))
         self.record: tuple = _NONE  # (arguments, degrees)
         self.blob: bytes | None = None
         self.candidates = 0
@@ -184,17 +191,25 @@ class Inference:
             self._component_preds.append(tuple(names))
         columns: dict[str, set[str]] = {}
         raw: dict[str, set[str]] = {}
+        points: dict[tuple, set] = {}  # a certified column -> the points of every clause certified on it
         for fulls in self._fulls:
             for last in fulls:
+                for key, where in last.cells.items():
+                    points.setdefault(key, set()).update(where)
                 for key in last.reads:
                     if key[0] != 1:
                         columns.setdefault(key[0], set())
                         if key[1] != NAME:
-                            (raw if len(key) == 3 else columns).setdefault(key[0], set()).add(key[1])
+                            (raw if len(key) == 3 and key[2] == "raw" else columns).setdefault(key[0], set()).add(key[1])
         self._columns = PerceptColumns(columns, raw)
+        # (column key, type, attr, sorted points, cell key) of each certified column
+        self._cell_columns = [(key, key[0], key[1], tuple(sorted(points[key])), key + (CELL,)) for key in sorted(points)]
+        self._cells: dict[tuple, list] = {}  # a certified column's key -> its cells last cycle
         # The percept keys ``dirty`` reports on (relations, ``(1, pred)``, are all reported): the
-        # columns of clauses that may be reused (runtime/skills.py reuses skill matches by them).
-        self.watched = frozenset(key for fulls in self._fulls for last in fulls for key in last.reads if key[0] != 1)
+        # columns of clauses that may be reused (runtime/skills.py reuses skill matches by them),
+        # and their cells for the certified ones.
+        self.watched = frozenset(k for fulls in self._fulls for last in fulls for key in last.reads if key[0] != 1
+                                 for k in ((key, key[:2]) if len(key) == 3 and key[2] == CELL else (key,)))
         self._component_reads = [frozenset().union(*(memo.reads for memo in fulls)) if not recursive else None
                                  for (recursive, _plans), fulls in zip(self.components, self._fulls)]
         self._steps = [_Component(recursive, plans, fulls, preds, reads)
@@ -339,6 +354,8 @@ class Inference:
         readers = self._readers
         if reuse:
             dirty = self._columns.changed(index)
+            if self._cell_columns:
+                self._cells_changed(dirty, by_type)
             touched = set(self._touched_by(dirty))
         else:
             dirty, touched = set(), None
@@ -434,6 +451,17 @@ class Inference:
         self._finished = True
         return relations
 
+    def _cells_changed(self, dirty: set, by_type: dict) -> None:
+        """Add to ``dirty`` the cell key of each certified column whose cells are not last cycle's
+        (a column that did not change keeps its cells)."""
+        last = self._cells
+        for key, type_, attr, points, cell in self._cell_columns:
+            if key in dirty:
+                now = cells(by_type.get(type_, ()), attr, points)
+                if now != last.get(key):
+                    last[key] = now
+                    dirty.add(cell)
+
     def _touched_by(self, keys: set) -> frozenset:
         """The components and memos that read one of ``keys`` (a cycle's changed percept columns:
         the same few sets recur from one cycle to the next, so each is worked out once)."""
@@ -454,6 +482,7 @@ class Inference:
         their memos. Reuse would then add back beliefs that no longer hold. So the next run
         compares with nothing and every clause runs, as on a first cycle."""
         self._columns.forget()
+        self._cells = {}
         self._previous = {}
         for component in self._steps:
             component.valid = False
