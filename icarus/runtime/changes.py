@@ -18,6 +18,7 @@ of those changed, running it again would derive exactly what it derived last cyc
 from __future__ import annotations
 
 import marshal
+from math import copysign
 from itertools import repeat
 from operator import attrgetter, itemgetter
 
@@ -46,7 +47,7 @@ class PerceptColumns:
         self._tables = [(type_, raw, attrs, [(type_, a, "raw") if raw else (type_, a) for a in attrs],
                          itemgetter(*attrs) if attrs else None)
                         for raw, table in ((False, self.columns), (True, self.raw)) for type_, attrs in table.items()]
-        self._last: dict[tuple, tuple] = {}
+        self._last: dict[tuple, tuple] = {}  # (type, raw?) -> last cycle's (_ONE, name, row) or (_COLUMNS, names, blobs)
 
     def forget(self) -> None:
         """Compare the next cycle with nothing, as the first one: every column counts as changed."""
@@ -57,8 +58,11 @@ class PerceptColumns:
 
         Each column (a type's names, or one attribute's values in the percepts' order) is
         compared as ``marshal`` writes it (type and every bit of a float, so ``1`` is not ``1.0``
-        nor ``0.0`` ``-0.0``) with last cycle's writing of it. When a type's names changed, every
-        clause that reads the type reads its names, so all its columns count as changed."""
+        nor ``0.0`` ``-0.0``) with last cycle's writing of it. A type of one percept (canonical
+        values) has its values compared one by one instead, by :func:`_same`, the same test
+        without writing anything (the very same object, mostly: observe gives one string
+        object for one environment string). When a type's names changed, every clause that
+        reads the type reads its names, so all its columns count as changed."""
         out: set[tuple] = set()
         last = self._last
         now: dict[tuple, tuple] = {}
@@ -66,6 +70,27 @@ class PerceptColumns:
         dumps = marshal.dumps
         for type_, raw, attrs, keys, get in self._tables:
             percepts = by_type.get(type_, ())
+            if len(percepts) == 1 and not raw and get is not None:
+                # One percept (the agent itself, mostly): its values one by one, no columns to write
+                p = percepts[0]
+                values = p.attrs
+                try:
+                    row = get(values)
+                except KeyError:  # an attribute missing: a value of its own
+                    row = tuple([values.get(a, ...) for a in attrs])
+                else:
+                    if len(attrs) == 1:
+                        row = (row,)
+                now[(type_, raw)] = _ONE, p.name, row
+                old = last.get((type_, raw))
+                if old is None or old[0] is not _ONE or (p.name is not old[1] and not _same(p.name, old[1])):
+                    out.add((type_, NAME))
+                    out.update(keys)
+                else:
+                    for key, value, was in zip(keys, row, old[2]):
+                        if value is not was and not _same(value, was):
+                            out.add(key)
+                continue
             try:
                 names = dumps(list(map(_NAME, percepts)), 2)
                 if get is None:
@@ -81,19 +106,30 @@ class PerceptColumns:
                     blobs = [dumps(rows, 2)] if len(attrs) == 1 else list(map(dumps, zip(*rows), _TWOS))
             except ValueError:  # a raw value marshal cannot write (an environment's own number type)
                 names = blobs = None
-            now[(type_, raw)] = names, blobs
+            now[(type_, raw)] = _COLUMNS, names, blobs
             old = last.get((type_, raw))
-            if old is None or names is None or names != old[0]:
+            if old is None or names is None or old[0] is not _COLUMNS or names != old[1]:
                 if not raw:
                     out.add((type_, NAME))
                 out.update(keys)
-            elif blobs != old[1]:
-                for key, blob, was in zip(keys, blobs, old[1]):
+            elif blobs != old[2]:
+                for key, blob, was in zip(keys, blobs, old[2]):
                     if blob != was:
                         out.add(key)
         self._last = now
         return out
 
+
+def _same(value, was) -> bool:
+    """Whether two canonical values (exact ``str``, ``int``, ``float`` or None) are the same value
+    as marshal tells them apart: equal, of one type, and a zero float of the same sign (``==``
+    alone takes ``1`` for ``1.0`` and ``0.0`` for ``-0.0``; equal floats that are not zero have
+    the same bits)."""
+    return value == was and type(value) is type(was) and \
+        (type(value) is not float or value != 0 or copysign(1.0, value) == copysign(1.0, was))
+
+
+_ONE, _COLUMNS = "one percept", "columns"  # how a type's entry of last cycle is written
 
 _ATTRS = attrgetter("attrs")
 _RAW = attrgetter("raw")

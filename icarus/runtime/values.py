@@ -77,6 +77,19 @@ _PLAIN_NAMES: set[str] = set()  # attribute names already seen to be lower-case 
 
 _SIMPLE = frozenset((str, int, float, bool, type(None)))  # values canonical() accepts without a second look
 
+# An environment string -> its lower-case form, the same object every cycle (so a column of
+# strings that did not change holds the very strings it held: runtime/changes.py tells that by
+# identity). Emptied when full: the strings seen since are kept.
+_LOWERED: dict[str, str] = {}
+
+
+def _lower(text: str) -> str:
+    """``text.lower()``, remembered in ``_LOWERED``."""
+    if len(_LOWERED) >= 8192:
+        _LOWERED.clear()
+    low = _LOWERED[text] = text.lower()
+    return low
+
 
 def observe(percepts, wanted: frozenset | None = None, deferred: list | None = None) -> list[Observed]:
     """Canonicalise an environment's percepts (tuples or :class:`Percept`) in the order given.
@@ -119,6 +132,7 @@ def _canonicalised(percepts, wanted, deferred, later: list) -> list[Observed]:
     append = out.append
     new = object.__new__
     types: dict = {}  # a type as given -> (lower-case, wanted?), worked out once a call
+    lower_of = _LOWERED
     for i, p in enumerate(percepts):
         try:  # (type, name, attrs), mostly a tuple
             type_, name, attrs = p
@@ -153,16 +167,28 @@ def _canonicalised(percepts, wanted, deferred, later: list) -> list[Observed]:
                 raw = {str(k).lower(): v for k, v in attrs.items()}
         values = dict(raw)  # numbers and None stay as they are; the rest is canonicalised below
         for k, v in raw.items():
+            if type(v) is float or v is None:  # (the most common values first)
+                continue
             kind = type(v)
-            if kind is not float and kind is not int and v is not None:
+            if kind is not int:
                 if kind is str:
-                    values[k] = v.lower()
+                    try:
+                        values[k] = lower_of[v]
+                    except KeyError:
+                        values[k] = _lower(v)
                 elif kind is bool:
                     values[k] = T if v else None
                 else:
                     values[k] = canonical(v)
         o = new(Observed)  # as Observed(...) makes it, without the call of __init__
-        o.type, o.name, o.attrs, o.raw, o.order = known[0], name.lower() if type(name) is str else canonical(name), values, raw, i
+        if type(name) is str:
+            try:
+                name = lower_of[name]
+            except KeyError:
+                name = _lower(name)
+        else:
+            name = canonical(name)
+        o.type, o.name, o.attrs, o.raw, o.order = known[0], name, values, raw, i
         append(o)
     return out
 

@@ -67,6 +67,35 @@ def test_percept_columns_of_several_percepts_name_the_column_that_changed():
     assert columns.changed(cycle(-0.0, 2.0)) == {("car", "y")}
     assert columns.changed(cycle(-0.0, 2.0)) == set()
 
+
+def test_a_type_of_one_percept_compares_its_values_as_exactly():
+    """A type with one percept has its values compared one by one (no columns written): the same
+    keys as columns would give. Equal strings that are different objects ("Red" and "RED" both
+    give "red") are the same; 1 and 1.0, 0.0 and -0.0, a name 1 and 1.0, a new NaN are not; going
+    from one percept to two and back names the type's names and all its columns. Keys by hand."""
+    columns = PerceptColumns({"self": {"c", "v"}}, {})
+    me = lambda *values, name="me": [("self", name, dict(zip("cv", values)))]  # noqa: E731
+    cycle = lambda percepts: PerceptIndex(observe(percepts))  # noqa: E731
+    everything = {("self", NAME), ("self", "c"), ("self", "v")}
+    nan = float("nan")
+    assert columns.changed(cycle(me("Red", 1))) == everything
+    assert columns.changed(cycle(me("RED", 1))) == set()
+    assert columns.changed(cycle(me("red", 1.0))) == {("self", "v")}
+    assert columns.changed(cycle(me("red", 0.0))) == {("self", "v")}
+    assert columns.changed(cycle(me("red", -0.0))) == {("self", "v")}
+    assert columns.changed(cycle(me("blue", -0.0))) == {("self", "c")}
+    assert columns.changed(cycle(me("blue", nan))) == {("self", "v")}
+    assert columns.changed(cycle(me("blue", nan))) == set()  # the very same NaN
+    assert columns.changed(cycle(me("blue", float("nan")))) == {("self", "v")}  # another: counted changed
+    assert columns.changed(cycle(me("blue"))) == {("self", "v")}  # missing: a value of its own
+    assert columns.changed(cycle(me("blue"))) == set()
+    assert columns.changed(cycle(me("blue", name=1))) == everything
+    assert columns.changed(cycle(me("blue", name=1.0))) == everything
+    assert columns.changed(cycle(me("blue", 2, name=1.0) + me("blue", 2, name=2))) == everything
+    assert columns.changed(cycle(me("blue", 2, name=1.0) + me("blue", 2, name=2))) == set()
+    assert columns.changed(cycle(me("blue", 2, name=1.0))) == everything
+    assert columns.changed(cycle(me("blue", 2, name=1.0))) == set()
+
 PROGRAM = """
 (create-concepts
   ((value ?x ?v) :percepts ((obj ?x v ?v)))
