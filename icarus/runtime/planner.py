@@ -275,40 +275,46 @@ def sources(body: Body, delta_at: int | None = None) -> list[tuple[str, Any]]:
 
 class Shape:
     """What planning a body asks again and again, worked out once per plan: its generators in
-    canonical order and what each binds, its tests (by printed form and by cost), those that can
-    give keys, its negations, the filters the cost model counts, and the size-independent part of
-    every cost-model step weighed so far (:meth:`step`), so that :func:`choose_order` and
-    :func:`order_ops` of one body, for every size class it meets, share them."""
+    canonical order and what each binds, its tests by cost, those that can give keys, its
+    negations and, for a body of several generators (:meth:`weighing`), its tests by printed form,
+    the filters the cost model counts and the size-independent part of every cost-model step
+    weighed so far (:meth:`step`), so that :func:`choose_order` and :func:`order_ops` of one body,
+    for every size class it meets, share them."""
 
-    __slots__ = ("body", "inputs", "delta_at", "shared", "gens", "gvars", "bindable", "by_text", "key_tests",
-                 "filters", "inputs_set", "start_rows", "negations", "by_cost", "key_ids", "_relevant", "_estimates",
-                 "_steps")
+    __slots__ = ("body", "inputs", "delta_at", "shared", "gens", "gvars", "bindable", "negations", "by_cost",
+                 "key_ids", "key_tests", "filters", "inputs_set", "start_rows", "_relevant", "_estimates", "_steps")
 
     def __init__(self, body: Body, inputs: tuple[str, ...], delta_at: int | None = None,
                  shared: list[Call] = (), gens: list[tuple[str, Any]] | None = None) -> None:
         self.body, self.inputs, self.delta_at, self.shared = body, tuple(inputs), delta_at, shared
         self.gens = gens = _generators(body, delta_at) if gens is None else gens  # gens: :func:`sources`
         self.gvars = gvars = [_gen_vars(k, g) for k, g in gens]
-        self.bindable = bindable = frozenset(inputs).union(*gvars)
-        self.by_text = tests = sorted(body.tests, key=str)
-        pivot = body.pivot
-        # Only crisp equality tests give keys (:func:`_equality_key`): lookup_keys is given those
-        # alone, in the order it would have met them among all the tests.
-        keyable = [t for t in tests if _is_equality(t) and not _is_graded(t, pivot)]
-        self.key_tests = keyable
-        self.key_ids = frozenset(map(id, keyable))
-        # lookup_keys reads of ``bound`` only the generator's own variables and the key tests'
-        key_names = frozenset().union(*map(_names, keyable))
-        self._relevant = [g | key_names for g in gvars]
-        self._estimates: dict[tuple, tuple[int, int]] = {}
-        self.negations = negations = sorted((r for r in body.relations if isinstance(r, Negation)), key=str)
-        filters = [frozenset(_names(t)) for t in tests]
-        filters += [frozenset(_term_vars(r.literal.args)) for r in body.relations if isinstance(r, Negation)]
-        self.filters = [f & bindable for f in filters]
-        self.inputs_set = frozenset(inputs)
-        self.start_rows = FILTER_SELECTIVITY ** sum(1 for f in self.filters if f <= self.inputs_set)
+        self.bindable = frozenset(inputs).union(*gvars)
+        self.negations = sorted((r for r in body.relations if isinstance(r, Negation)), key=str)
         computed = frozenset(str(e) for e in shared)
         self.by_cost = sorted(body.tests, key=lambda t: (_size(t, computed), str(t)))  # cheapest first
+        # Only crisp equality tests give keys (:func:`_equality_key`): lookup_keys is given those
+        # alone, in the order it would have met them among all the tests.
+        pivot = body.pivot
+        self.key_ids = frozenset(id(t) for t in body.tests if _is_equality(t) and not _is_graded(t, pivot))
+        self.filters = None  # the cost model's part, made by weighing()
+
+    def weighing(self) -> None:
+        """Work out what :meth:`step` reads (once; a body of one generator never needs it)."""
+        if self.filters is not None:
+            return
+        tests = sorted(self.body.tests, key=str)
+        self.key_tests = keyable = [t for t in tests if id(t) in self.key_ids]
+        # lookup_keys reads of ``bound`` only the generator's own variables and the key tests'
+        key_names = frozenset().union(*map(_names, keyable))
+        self._relevant = [g | key_names for g in self.gvars]
+        filters = [frozenset(_names(t)) for t in tests]
+        filters += [frozenset(_term_vars(r.literal.args)) for r in self.body.relations if isinstance(r, Negation)]
+        bindable = self.bindable
+        self.filters = [f & bindable for f in filters]
+        self.inputs_set = frozenset(self.inputs)
+        self.start_rows = FILTER_SELECTIVITY ** sum(1 for f in self.filters if f <= self.inputs_set)
+        self._estimates: dict[tuple, tuple[int, int]] = {}
         self._steps: dict[tuple, tuple] = {}
 
     def step(self, i: int, bound: frozenset) -> tuple:
@@ -356,6 +362,7 @@ def choose_order(body: Body, inputs: tuple[str, ...], sizes: list[float], delta_
     n = len(gens)
     if n <= 1:
         return list(range(n))  # one generator (or none) has one order
+    shape.weighing()
     shape_step = shape.step
 
     def step(i: int, bound: frozenset, rows: float) -> tuple[float, float, frozenset]:
