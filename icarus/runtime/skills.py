@@ -257,16 +257,11 @@ class SkillRunner:
         if symbols and changes is not None and self.reuse and changes.dirty is not None:
             key = (index, entering, names, values)  # symbols: equal keys are equal values
             memo = self._memos.get(key)
-            # (as _LastMatch.holds, written out: the common case of a search node)
-            if memo is not None and meter.candidates + memo.candidates <= meter.next_check:  # no budget check inside
-                runs = changes.runs
-                ran = memo.run
-                if ran == runs or (ran == runs - 1 and memo.reads is not None and changes.reuse
-                                   and memo.reads.isdisjoint(changes.dirty)):
-                    meter.candidates += memo.candidates
-                    memo.run = runs
-                    return memo.found
-        plan = self._plans.get((index, entering, names)) or self._plan(index, entering, names)
+            if memo is not None and memo.holds(changes) and meter.candidates + memo.candidates <= meter.next_check:
+                meter.candidates += memo.candidates  # (no budget check falls inside)
+                memo.run = changes.runs
+                return memo.found
+        plan = self._plan(index, entering, names)
         before = meter.candidates
         solutions = self._solutions
         solutions.clear()
@@ -349,13 +344,10 @@ class SkillRunner:
             index, bindings, below = taken
             clause = skills[index]
             steps.append(PathStep(here, index, bindings))
-            if clause.primitive or clause.actions:  # (clause.is_primitive)
+            if clause.is_primitive:
                 if avoid is not None and avoid(clause, bindings, steps):
                     continue
-                actions = []
-                for action in clause.actions:
-                    actions.append(self._action(clause, action, bindings))
-                return Path(steps, actions)
+                return Path(steps, [self._action(clause, a, bindings) for a in clause.actions])
             subgoal = self.first_unsatisfied(clause, bindings, relations)
             if subgoal is None or subgoal in on_path:
                 continue  # nothing left to do here, or the goal is already on the path: not executable
