@@ -32,7 +32,7 @@ from bisect import bisect_left
 from ..lang.ir import Call, ConceptClause, Const, Negation, Var, expr_vars
 from .values import const_value
 
-CELL = "cell"  # the third element of a cell key: (type, attr, CELL) (see runtime/changes.py's keys)
+CELL = "cell"  # the third element of a cell key, (type, attr, CELL), beside runtime/changes.py's keys
 _ORDERINGS = ("<", "<=", ">", ">=")
 _NAN = object()  # the cell of NaN (it fails every comparison, as no other number does)
 

@@ -200,7 +200,7 @@ class Inference:
                     if key[0] != 1:
                         columns.setdefault(key[0], set())
                         if key[1] != NAME:
-                            (raw if len(key) == 3 and key[2] == "raw" else columns).setdefault(key[0], set()).add(key[1])
+                            (raw if key[2:] == ("raw",) else columns).setdefault(key[0], set()).add(key[1])
         self._columns = PerceptColumns(columns, raw)
         # (column key, type, attr, sorted points, cell key) of each certified column
         self._cell_columns = [(key, key[0], key[1], tuple(sorted(points[key])), key + (CELL,)) for key in sorted(points)]
@@ -208,8 +208,8 @@ class Inference:
         # The percept keys ``dirty`` reports on (relations, ``(1, pred)``, are all reported): the
         # columns of clauses that may be reused (runtime/skills.py reuses skill matches by them),
         # and their cells for the certified ones.
-        self.watched = frozenset(k for fulls in self._fulls for last in fulls for key in last.reads if key[0] != 1
-                                 for k in ((key, key[:2]) if len(key) == 3 and key[2] == CELL else (key,)))
+        percept_reads = [key for fulls in self._fulls for last in fulls for key in last.reads if key[0] != 1]
+        self.watched = frozenset(percept_reads).union(map(_column, percept_reads))
         self._component_reads = [frozenset().union(*(memo.reads for memo in fulls)) if not recursive else None
                                  for (recursive, _plans), fulls in zip(self.components, self._fulls)]
         self._steps = [_Component(recursive, plans, fulls, preds, reads)
@@ -535,6 +535,11 @@ class Inference:
                 relation.facts[args] = degree  # a second derivation in the same round
                 d.facts[args] = degree
         return delta
+
+
+def _column(key: tuple) -> tuple:
+    """The percept key of the column a read key is about: a cell key's ``(type, attr)``."""
+    return key[:2] if key[2:] == (CELL,) else key
 
 
 def _reclass(relation: Relation | None, key: tuple, classes: dict, changed: set) -> None:
