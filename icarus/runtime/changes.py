@@ -7,7 +7,9 @@ NAME)`` for the names of the percepts of a type in order (so also their number a
 value of its own), ``(type, attr, "raw")`` for the environment's own values (what a quoted string
 in a pattern is compared with). :func:`fingerprint` gives a clause's output (lists of values or
 of tuples of values) a form that is equal exactly when the values are: ``==`` alone would take
-``1`` for ``1.0`` and ``0.0`` for ``-0.0``, which print (and may compute) differently.
+``1`` for ``1.0`` and ``0.0`` for ``-0.0``, which print (and may compute) differently. A
+clause's output (``(arguments, degrees)``) that is :func:`plain` needs no fingerprint: ``==``
+with it tells another output apart exactly so (:func:`same_as_plain`).
 
 Why this is enough to reuse a clause's output (``Inference.run``): a clause's beliefs, their
 degrees and the order it derives them in depend only on the percepts of its patterns' types --
@@ -35,6 +37,35 @@ def fingerprint(values) -> bytes | None:
         return marshal.dumps(values, 2)
     except ValueError:
         return None
+
+
+def plain(record: tuple) -> bool:
+    """Whether a clause's output ``record`` (a list of argument tuples, a list of degrees) is
+    told apart from another by ``==`` exactly as :func:`fingerprint` would tell them apart (see
+    :func:`same_as_plain`): its arguments hold only strings and None, its degrees only floats
+    other than zero and NaN. Arguments are canonical values (exact ``str``, ``int``, ``float``,
+    None): one equals a string only if it is that string, None only if it is None; an exact float
+    equal to a float other than zero and NaN has its very bits."""
+    args, degrees = record
+    for values in args:
+        for v in values:
+            if type(v) is not str and v is not None:
+                return False
+    for d in degrees:
+        if type(d) is not float or d == 0 or d != d:
+            return False
+    return True
+
+
+def same_as_plain(record: tuple, last: tuple) -> bool:
+    """Whether a clause's output ``record`` is exactly ``last``, a :func:`plain` output, as their
+    fingerprints would tell: equal, and its degrees floats (``1`` equals ``1.0``)."""
+    if record != last:
+        return False
+    for d in record[1]:
+        if type(d) is not float:
+            return False
+    return True
 
 
 class PerceptColumns:

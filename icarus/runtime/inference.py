@@ -21,7 +21,7 @@ from ..lang.deps import strata
 from ..lang.ir import ConceptClause, Const, Literal, Negation, Program, Var
 from .budget import Budgets, Meter
 from .certify import CELL, cells, certified
-from .changes import PerceptColumns, fingerprint
+from .changes import PerceptColumns, fingerprint, plain, same_as_plain
 from .codegen import ConceptTail
 from .degrees import COMBINERS
 from .errors import RuntimeProblem, location
@@ -32,8 +32,7 @@ from .store import NAME, PerceptIndex, Relation
 from .values import const_value, sort_key
 
 MAX_ROUNDS = 100_000  # a safety net for fixpoints; real programs stop long before
-_NOTHING = fingerprint(([], []))  # what a clause that derives nothing derives (most runs, in the city)
-_NONE = ((), ())  # its record
+_NONE = ((), ())  # the record of a clause that derives nothing (most runs, in the city)
 _CLASSES = [size_class(n) for n in range(4096)]  # the size class of a number of percepts, looked up
 
 
@@ -95,12 +94,13 @@ class _LastRun:
     """A clause of a non-recursive component as ``Inference.run`` visits it, and what it read and
     derived when it last ran: its full plan, the plan's sources (``Plan.source_keys``) and the
     meter's label; the keys of :mod:`icarus.runtime.changes` it reads, the arguments and degrees
-    it derived in order (and their :func:`~icarus.runtime.changes.fingerprint`), and the join
-    candidates it counted. Its certified columns (``cells``: ``{(type, attr): points}``) it reads
-    as their cells, ``(type, attr, CELL)`` (runtime/certify.py)."""
+    it derived in order (``record``: ``_NONE`` for none; whether it is ``plain``, else its
+    :func:`~icarus.runtime.changes.fingerprint`), and the join candidates it counted. Its
+    certified columns (``cells``: ``{(type, attr): points}``) it reads as their cells, ``(type,
+    attr, CELL)`` (runtime/certify.py)."""
 
-    __slots__ = ("label", "plan", "sources", "width", "pred", "cells", "reads", "record", "blob", "candidates",
-                 "valid")
+    __slots__ = ("label", "plan", "sources", "width", "pred", "cells", "reads", "record", "plain", "blob",
+                 "candidates", "valid")
 
     def __init__(self, plans: _ClausePlans) -> None:
         clause = plans.clause
@@ -115,9 +115,28 @@ class _LastRun:
         self.reads = frozenset(key + (CELL,) if key in self.cells else key
                                for key in reads_of(clause.percepts, clause.relations))
         self.record: tuple = _NONE  # (arguments, degrees)
-        self.blob: bytes | None = None
+        self.plain = True  # whether == tells the record apart exactly (runtime/changes.py)
+        self.blob: bytes | None = None  # else its fingerprint
         self.candidates = 0
         self.valid = False
+
+    def keep(self, record: tuple) -> bool:
+        """Keep ``record``, what the clause derived in this run; True when that is not exactly
+        what it derived when it last ran (as fingerprints tell values apart), or the memo was not
+        valid. (``Inference.run`` calls it only when the record is not the last one itself.)"""
+        last, self.record = self.record, record
+        blob = None
+        if self.plain:
+            if self.valid and same_as_plain(record, last):
+                return False
+        else:
+            blob = fingerprint(record)
+            if self.valid and blob is not None and blob == self.blob:
+                return False
+        self.valid = True
+        self.plain = plain(record)
+        self.blob = None if self.plain else blob if blob is not None else fingerprint(record)
+        return True
 
 
 class _Component:
@@ -411,24 +430,19 @@ class Inference:
                     plan.prepare()
                     entry = plan.entry
                 if entry is _nothing:  # a source is empty: it derives nothing
-                    if not memo.valid or memo.blob != _NOTHING:
-                        derived = True
-                    memo.record = _NONE
-                    memo.blob = _NOTHING
+                    record = _NONE
                     memo.candidates = 0
                 else:
                     meter.candidates = candidates
                     self._record = record = ([], [])
                     entry([UNBOUND] * memo.width)
-                    blob = fingerprint(record) if record[0] else _NOTHING
-                    if blob is None or not memo.valid or blob != memo.blob:
-                        derived = True
-                    memo.record = record
-                    memo.blob = blob
+                    if not record[0]:
+                        record = _NONE
                     memo.candidates = count = meter.candidates - candidates
                     total += count
                     candidates, next_check = meter.candidates, meter.next_check
-                memo.valid = True
+                if (record is not memo.record or not memo.valid) and memo.keep(record):
+                    derived = True
             self._record = None
             component.candidates = total
             component.valid = True

@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 import icarus
-from icarus.runtime.changes import PerceptColumns, fingerprint
+from icarus.runtime.changes import PerceptColumns, fingerprint, plain, same_as_plain
 from icarus.runtime.store import NAME, PerceptIndex
 from icarus.runtime.goals import Nominator
 from icarus.runtime.inference import Inference, beliefs_of
@@ -37,6 +37,28 @@ def test_fingerprints_tell_apart_what_equality_conflates():
     assert same_values(([("a", "b")], [0.5]), ([("a", "b")], [0.5]))
     assert not same_values(([("a", "b")], [0.5]), ([("a", "b")], [0.25]))
     assert fingerprint([object()]) is None  # not writable: counts as changed
+
+
+def test_plain_outputs_are_told_apart_by_equality_exactly_as_by_fingerprints():
+    """A clause's output (argument tuples, degrees) of strings and None with degrees that are
+    floats other than zero and NaN is plain; == with it decides sameness, provided the other's
+    degrees are floats. Checked against the fingerprints on pairs written out by hand."""
+    nan = float("nan")
+    assert plain(([("a", "b"), ("c", None)], [1.0, 0.5])) and plain(((), ())) and plain(([()], [1.0]))
+    assert not plain(([("a", 1)], [1.0])) and not plain(([("a", 1.5)], [1.0])) and not plain(([(True,)], [1.0]))
+    assert not plain(([("a",)], [0.0])) and not plain(([("a",)], [-0.0])) and not plain(([("a",)], [nan]))
+    assert not plain(([("a",)], [1]))  # an int degree: 1 == 1.0
+    last = ([("a", "b"), ("c", None)], [1.0, 0.5])
+    others = [([("a", "b"), ("c", None)], [1.0, 0.5]),  # the same values, other objects
+              ([("a", "b"), ("c", None)], [1, 0.5]),  # an int degree equal to 1.0
+              ([("a", "b"), ("c", None)], [True, 0.5]),
+              ([("c", None), ("a", "b")], [0.5, 1.0]),  # another order
+              ([("a", "b")], [1.0]), ([("a", "b"), ("c", "d")], [1.0, 0.5]),
+              ([("a", "b"), ("c", None)], [1.0, 0.25]), ((), ())]
+    expected = [True, False, False, False, False, False, False, False]
+    assert [same_as_plain(o, last) for o in others] == expected
+    assert [fingerprint(o) == fingerprint(last) for o in others] == expected
+    assert same_as_plain(((), ()), ((), ())) and not same_as_plain(([("a",)], [1.0]), ((), ()))
 
 
 def test_percept_columns_name_exactly_the_columns_that_changed():
