@@ -15,7 +15,8 @@ search is iterative (no Python recursion); a path deeper than ``max_depth`` leve
 ``:max-path-depth``, default :data:`~icarus.lang.ir.MAX_PATH_DEPTH`) is a :class:`RuntimeProblem`
 at the clause where it went too deep, naming the goal. A clause none of whose inputs changed
 since it was last matched under the same bindings gives the same solutions without running
-(see :class:`SkillRunner`).
+(see :class:`SkillRunner`); one whose only changed inputs are values it carries into its solution
+(:func:`carried`) gives that solution with the new values.
 """
 
 from __future__ import annotations
@@ -24,13 +25,14 @@ from dataclasses import dataclass, field
 from operator import itemgetter
 from typing import Any
 
-from ..lang.ir import Condition, Const, Literal, Negation, Program, SkillClause, Var, condition_vars, expr_vars, pattern_vars
+from ..lang.ir import Call, Condition, Const, Literal, Negation, Program, SkillClause, Var, condition_vars, expr_vars, pattern_vars
 from .errors import RuntimeProblem, clause_lines, location
 from .functions import UNBOUND, EvalFailure, compile_expr
 from .goals import is_satisfied, is_var
 from .inference import reads_of
 from . import codegen
 from .plan import Body, Context, compile_plan
+from .store import NAME
 
 # A skill clause's plan matches a handful of bindings and emits each through a Python call (the
 # generated function saves 1-2 us a run against ~0.4 ms to generate it): its builds run their
@@ -87,6 +89,45 @@ def _shape_of(bindings: dict[str, Any]) -> tuple[tuple, tuple, bool]:
     return names, values, _SYMBOLS.issuperset(map(type, values))
 
 
+def _is_nonnull_test(test, name: str) -> bool:
+    """Whether ``test`` is ``(not (null ?name))``."""
+    return isinstance(test, Call) and test.fn == "not" and len(test.args) == 1 and isinstance(test.args[0], Call) \
+        and test.args[0].fn == "null" and len(test.args[0].args) == 1 and isinstance(test.args[0].args[0], Var) \
+        and test.args[0].args[0].name == name
+
+
+def carried(clause: SkillClause) -> dict[tuple, tuple]:
+    """``{(type, attr): (type, name, variable, nonnull)}`` of the clause's *carried* columns: an
+    attribute bound to a variable by the clause's one pattern of its type, the variable in no
+    other place that decides whether or how the clause matches (the head, a pattern, a start or
+    required condition) and in no test but ``(not (null ?v))`` (``nonnull``) -- only in what the
+    solutions carry on (actions, subgoals, effects, subskills). ``name`` is the pattern's name
+    term (a variable or None). Why a match whose other inputs did not change needs no run when only
+    carried columns moved: see :meth:`SkillRunner._carried_over`."""
+    types = [p.type for p in clause.percepts]
+    deciding: dict[str, int] = {}  # variable -> occurrences in the head, patterns, start and required
+    for cond in (clause.head, *clause.start, *clause.requires):
+        for v in condition_vars(cond):
+            deciding[v.name] = deciding.get(v.name, 0) + 1
+    for pattern in clause.percepts:
+        for v in pattern_vars(pattern):
+            deciding[v.name] = deciding.get(v.name, 0) + 1
+    out = {}
+    for pattern in clause.percepts:
+        if types.count(pattern.type) != 1 or not (pattern.name is None or isinstance(pattern.name, Var)):
+            continue
+        for attr, value in pattern.attrs:
+            if not isinstance(value, Var) or deciding.get(value.name) != 1:
+                continue
+            tests = [t for t in clause.tests if any(v.name == value.name for v in expr_vars(t))]
+            if all(_is_nonnull_test(t, value.name) for t in tests):
+                out[(pattern.type, attr)] = (pattern.type, pattern.name, value.name, bool(tests))
+    return out
+
+
+_MISSING = object()
+
+
 class _LastMatch:
     """A clause's solutions under one set of input bindings, the join candidates counting them
     took, the inference run (``Inference.runs``) they were last known to hold in, and the keys
@@ -116,7 +157,8 @@ class SkillRunner:
     the last or this inference run give the solutions it gave then, without running, when none
     of what it reads changed since: the percept columns of its patterns and the relations of its
     conditions (runtime/changes.py), counting the join candidates it counted then, as an
-    unchanged concept clause does (``reuse = False`` runs every match)."""
+    unchanged concept clause does, or with the values of its carried columns read afresh when
+    only those changed (:meth:`_carried_over`; ``reuse = False`` runs every match)."""
 
     reuse = True  # give again the solutions of a clause whose inputs did not change (False: run every match)
 
@@ -138,13 +180,14 @@ class SkillRunner:
         self._solutions: list = []
         self._actions: dict[tuple, list] = {}  # compiled action arguments by (id(action), bound names in order)
         self._shapes: dict[tuple, list] = {}  # the same by (arguments' shapes, names they read): shared
-        self._kept_names: dict[int, tuple] = {}  # id(clause) -> (clause, names a kept path holds on to, sorted)
+        self._kept_names: dict[int, list] = {}  # id(clause) -> [clause, names a kept path holds on to (sorted), last shape]
         self._heads: dict[tuple, tuple] = {}  # (id(clause), goal) -> (clause, head bindings or None)
         self._goal_heads: dict[tuple, tuple] = {}  # goal -> (_version, the clauses it unifies with: _heads_for)
         self._version = 0  # moved by every add and drop (by_head changes)
         self._head_names: dict[int, list] = {}  # clause index -> its head's variable names
         self._described: dict[tuple, tuple] = {}  # (clause, head symbols) per step -> (heads, clauses, lines)
-        self._subgoals: dict[int, tuple] = {}  # id(clause) -> (clause, its subgoals as templates)
+        self._subgoals: dict[int, list] = {}  # id(clause) -> [clause, its subgoals as templates, ...]: _subgoal_templates
+        self._carried: dict[int, dict] = {}  # clause index -> its carried columns (:func:`carried`)
 
     # ---------------------------------------------------------------- skill memory
 
@@ -257,10 +300,12 @@ class SkillRunner:
         if symbols and changes is not None and self.reuse and changes.dirty is not None:
             key = (index, entering, names, values)  # symbols: equal keys are equal values
             memo = self._memos.get(key)
-            if memo is not None and memo.holds(changes) and meter.candidates + memo.candidates <= meter.next_check:
-                meter.candidates += memo.candidates  # (no budget check falls inside)
-                memo.run = changes.runs
-                return memo.found
+            if memo is not None and meter.candidates + memo.candidates <= meter.next_check:
+                found = memo.found if memo.holds(changes) else self._carried_over(index, memo, names, changes)
+                if found is not None:
+                    meter.candidates += memo.candidates  # (no budget check falls inside)
+                    memo.found, memo.run = found, changes.runs
+                    return found
         plan = self._plan(index, entering, names)
         before = meter.candidates
         solutions = self._solutions
@@ -276,6 +321,52 @@ class SkillRunner:
                 memo = self._memos[key] = _LastMatch(found, 0, 0, self._reads_of(index, entering, changes))
             memo.found, memo.candidates, memo.run = found, meter.candidates - before, changes.runs
         return found
+
+    def _carried_over(self, index: int, memo: _LastMatch, names: tuple, changes) -> list | None:
+        """The one solution ``memo`` held last cycle with the values of the clause's carried
+        columns (:func:`carried`) read afresh, when those are all that changed of what it reads;
+        None when the clause must run.
+
+        Why that is the run's answer: the names of each type it reads (so the percepts' number
+        and order) and every other column and relation it reads are last cycle's, so each lookup
+        and each test but a carried variable's ``(not (null ...))`` has its outcome of last cycle,
+        and counts the same join candidates; a carried variable decides nothing else, so the one
+        solution is again the only one, bound as before but for the carried variables, whose
+        values are those of the one percept of their pattern's type and name (the solution's).
+        A missing attribute, a nil where ``(not (null ...))`` is asked, a carried variable given as
+        an input, or a name with no or several percepts are left to a run."""
+        if len(memo.found) != 1 or memo.reads is None or memo.run != changes.runs - 1 or not changes.reuse:
+            return None
+        columns = self._carried.get(index)
+        if columns is None:
+            columns = self._carried[index] = carried(self.program.skills[index])
+        if not columns:
+            return None
+        old = memo.found[0]
+        new = None
+        percepts = self.ctx.percepts
+        for key in memo.reads.intersection(changes.dirty):
+            column = columns.get(key)
+            if column is None:
+                return None
+            type_, name, var, nonnull = column
+            if var in names:
+                return None
+            if name is None:
+                rows = percepts.by_type.get(type_, ())
+            elif name.name in old:
+                rows = percepts.lookup(type_, (NAME,), old[name.name])
+            else:
+                return None
+            if len(rows) != 1:
+                return None
+            value = rows[0].attrs.get(key[1], _MISSING)
+            if value is _MISSING or (nonnull and value is None):
+                return None
+            if new is None:
+                new = dict(old)
+            new[var] = value
+        return None if new is None else [new]
 
     def _reads_of(self, index: int, entering: bool, changes) -> frozenset | None:
         """What clause ``index`` reads (``entering``: its start conditions too), as the keys of
@@ -348,7 +439,7 @@ class SkillRunner:
                 if avoid is not None and avoid(clause, bindings, steps):
                     continue
                 return Path(steps, [self._action(clause, a, bindings) for a in clause.actions])
-            subgoal = self.first_unsatisfied(clause, bindings, relations)
+            subgoal = self._subgoal(clause, bindings, relations)
             if subgoal is None or subgoal in on_path:
                 continue  # nothing left to do here, or the goal is already on the path: not executable
             if len(frames) >= self.max_depth:
@@ -362,9 +453,27 @@ class SkillRunner:
             on_path.add(subgoal)
         return None
 
-    def first_unsatisfied(self, clause: SkillClause, bindings: dict[str, Any], relations) -> tuple | None:
-        """The first of ``clause``'s subgoals, instantiated by ``bindings``, that does not hold now
-        (``(negated, literal)``; unbound variables stay their names), or None when all hold."""
+    def _subgoal(self, clause: SkillClause, bindings: dict[str, Any], relations) -> tuple | None:
+        """:meth:`first_unsatisfied` in the path search: the subgoal found last time, without
+        testing, for the same bindings (the very dict: a reused match gives the one it gave
+        before, and no one changes a solution) found in this or the last inference run, with
+        none of the subgoals' relations changed since (``relations`` are the run's)."""
+        known = self._subgoal_templates(clause)
+        last = known[3]
+        changes = self.changes
+        if last is not None and last[0] is bindings and changes is not None and self.reuse and changes.dirty is not None:
+            runs = changes.runs
+            if last[1] == runs or (last[1] == runs - 1 and changes.reuse and known[2].isdisjoint(changes.dirty)):
+                last[1] = runs
+                return last[2]
+        subgoal = self.first_unsatisfied(clause, bindings, relations)
+        if changes is not None:
+            known[3] = [bindings, changes.runs, subgoal]
+        return subgoal
+
+    def _subgoal_templates(self, clause: SkillClause) -> list:
+        """``[clause, its subgoals as templates, the keys of their relations, the last input and
+        answer of _subgoal]``, worked out once per clause."""
         known = self._subgoals.get(id(clause))
         if known is None or known[0] is not clause:
             templates = []
@@ -372,8 +481,14 @@ class SkillRunner:
                 literal = _lit(sub)
                 templates.append((isinstance(sub, Negation), literal.pred,
                                   [(True, t.name) if isinstance(t, Var) else (False, const_value(t)) for t in literal.args]))
-            known = self._subgoals[id(clause)] = (clause, templates)  # the clause keeps its id unique
-        for negated, pred, terms in known[1]:
+            reads = frozenset((1, pred) for _, pred, _ in templates)
+            known = self._subgoals[id(clause)] = [clause, templates, reads, None]  # the clause keeps its id unique
+        return known
+
+    def first_unsatisfied(self, clause: SkillClause, bindings: dict[str, Any], relations) -> tuple | None:
+        """The first of ``clause``'s subgoals, instantiated by ``bindings``, that does not hold now
+        (``(negated, literal)``; unbound variables stay their names), or None when all hold."""
+        for negated, pred, terms in self._subgoal_templates(clause)[1]:
             args = tuple([bindings.get(x, x) if var else x for var, x in terms])
             if not is_satisfied(relations, pred, args, negated):
                 return (negated, (pred, *args))
@@ -424,14 +539,17 @@ class SkillRunner:
             names |= {p.name.name for p in clause.percepts if isinstance(p.name, Var)}
             for cond in clause.start:
                 names |= {v.name for v in condition_vars(cond)}
-            known = self._kept_names[id(clause)] = (clause, tuple(sorted(names)))  # the clause keeps its id unique
+            known = self._kept_names[id(clause)] = [clause, tuple(sorted(names)), None]  # the clause keeps its id unique
+        elif known[2] is not None and known[2][0] is bindings:  # the same dict as last time (solutions never change)
+            return known[2]
         names = known[1]
         try:
             values = tuple([bindings[n] for n in names])
         except KeyError:  # (a head variable the goal left unbound and the clause does not bind)
             names = tuple([n for n in names if n in bindings])
             values = tuple([bindings[n] for n in names])
-        return bindings, names, values, _SYMBOLS.issuperset(map(type, values))
+        shape = known[2] = (bindings, names, values, _SYMBOLS.issuperset(map(type, values)))
+        return shape
 
     def _action(self, clause: SkillClause, action, bindings: dict[str, Any]) -> tuple[str, tuple]:
         key = (id(action), tuple(bindings))  # the names bound (a solution's, in its plan's order)

@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 
 import icarus
+from icarus.lang.ir import Var
 from icarus.runtime.changes import PerceptColumns, fingerprint, plain, same_as_plain
 from icarus.runtime.store import NAME, PerceptIndex
 from icarus.runtime.goals import Nominator
@@ -319,6 +320,103 @@ def test_a_reused_skill_match_sees_every_change_of_what_it_reads():
         agent.step()
     assert [repr(a) for a in env.done] == ["(1,)", "(1,)", "(1.0,)", "('red', 0)", "('red', 0.0)", "('green', 0.0)",
                                            "('green', -0.0)"]
+
+
+def test_carried_columns_are_the_attributes_only_a_clauses_solutions_carry_on():
+    """By hand, clause by clause: ?v (actions only) and ?a (tested only by (not (null ...)), and in
+    a subgoal) are carried; ?f (compared with a number), ?w (in a required condition), ?l (the
+    head), ?x (twice in one pattern) and the lane lines' ?a (two patterns of one type) are not."""
+    from icarus.runtime.skills import carried
+
+    program = icarus.loads("""
+    (create-concepts ((near ?c ?w) :percepts ((car ?c w ?w))) ((ok ?s) :percepts ((self ?s)))
+                     ((go ?s) :percepts ((self ?s done t))) ((turn ?l) :percepts ((lane-line ?l))))
+    (create-skills
+      ((go ?s) :percepts ((self ?s speed ?v angle ?a) (car ?c forward ?f w ?w))
+       :requires ((near ?c ?w)) :tests ((not (null ?a)) (> ?f 2)) :subgoals ((ok ?a)))
+      ((go ?s) :percepts ((self ?s speed ?v)) :actions ((*gas ?v))))
+    (create-skills
+      ((turn ?l) :percepts ((lane-line ?l lateral ?a) (lane-line ?m lateral ?b) (self ?s speed ?x heading ?x))
+       :actions ((*steer ?a ?b ?x))))
+    (create-goals ((go me) :nominate nil :priority 1))""")
+    assert carried(program.skills[0]) == {("self", "speed"): ("self", Var("?s"), "?v", False),
+                                          ("self", "angle"): ("self", Var("?s"), "?a", True)}
+    assert carried(program.skills[1]) == {("self", "speed"): ("self", Var("?s"), "?v", False)}
+    assert carried(program.skills[2]) == {}
+
+
+_GAUGE = """
+(create-concepts ((seen ?d) :percepts ((dial ?d v ?v))) ((shown ?d) :percepts ((dial ?d v ?v)) :tests ((< ?v -100))))
+(create-skills
+  ((shown ?d) :percepts ((dial ?d v ?v)) :tests ((not (null ?v))) :actions ((*show ?v)))
+  ((shown ?d) :percepts ((dial ?d v ?v)) :tests ((null ?v)) :actions ((*show 0))))
+(create-goals ((shown d) :nominate nil :priority 1))
+"""
+
+
+@pytest.mark.parametrize("reuse", [True, False])
+def test_a_kept_match_whose_carried_values_moved_gives_them_afresh(reuse):
+    """The first clause's ?v is carried (its actions read it; its one test is (not (null ?v))):
+    while only the dial's value moves, its match gives its one solution with the new value and
+    does not run. By hand, cycle by cycle (the value shown, then whether the first clause's plan
+    runs): 1 (first match: runs), 2 and 2.0 (carried over), nil (its test: runs, fails; the second
+    clause shows 0), 3 (the kept second clause runs and fails; the first had no solution: runs),
+    4 (carried over), 5 beside a second dial d of nil (two percepts named d: runs), 6 (the same:
+    runs), 7 alone again (runs). Without reuse every match runs; the values shown are the same."""
+    dials = [[1], [2], [2.0], [None], [3], [4], [5, None], [6, None], [7]]
+    env = ScriptedEnv(lambda cycle: [("dial", "d", {"v": v}) for v in dials[cycle]], {"*show": "display"})
+    agent = icarus.Agent(icarus.loads(_GAUGE), env)
+    agent.skills.reuse = reuse
+    runs = []
+    plan_of = agent.skills._plan
+
+    def counted(index, *args):
+        plan = plan_of(index, *args)
+        if index == 0 and not getattr(plan, "counted", False):
+            plan.run = lambda *a, run=plan.run: runs.append(agent.cycle) or run(*a)
+            plan.counted = True
+        return plan
+    agent.skills._plan = counted
+    shown = [repr(agent.step().actions[0]["args"]) for _ in dials]
+    assert shown == ["[1]", "[2]", "[2.0]", "[0]", "[3]", "[4]", "[5]", "[6]", "[7]"]
+    assert sorted(set(runs)) == ([1, 4, 5, 7, 8, 9] if reuse else list(range(1, 10)))
+
+
+_STEPS = """
+(create-concepts
+  ((lit ?l) :percepts ((lamp ?l on ?on)) :tests ((> ?on 0)))
+  ((warm ?r) :percepts ((room ?r heat ?h)) :tests ((> ?h 20)))
+  ((cosy ?r) :percepts ((room ?r heat ?h)) :tests ((< ?h -100))))
+(create-skills
+  ((cosy ?r) :percepts ((room ?r) (lamp ?l)) :subgoals ((lit ?l) (warm ?r)))
+  ((lit ?l) :percepts ((lamp ?l)) :actions ((*switch ?l)))
+  ((warm ?r) :percepts ((room ?r heat ?h)) :actions ((*heat ?h))))
+(create-goals ((cosy den) :nominate nil :priority 1))
+"""
+
+
+def test_a_kept_step_whose_match_was_reused_gives_its_subgoal_again_until_a_subgoal_relation_changes():
+    """The top clause reads only the room's and the lamp's names: kept, its match under its object
+    bindings (?r and ?l) is reused, the same solution each cycle, and its first unsatisfied
+    subgoal is looked for again only when (lit ?l) or (warm ?r) changed. By hand, per cycle (lamp,
+    heat -> actions; looked for?): 0, 10 -> switch (yes: first); 0, 11 -> switch (yes: the kept
+    match is a match of its own, under ?l too, so a new solution); 0, 12 -> switch (no); 1, 13 ->
+    heat 13 (yes: (lit l1)); 1, 14 and 1, 15 -> heat (no); 1, 30 -> no path (yes: (warm den); all
+    subgoals hold, so the search starts again from the top, whose match under the goal's ?r last
+    ran in cycle 1: a new solution, looked for again); 0, 30 -> switch (yes: the record's path,
+    matched as kept in cycle 7: that solution, last looked for under the other)."""
+    lamps, heats = [0, 0, 0, 1, 1, 1, 1, 0], [10, 11, 12, 13, 14, 15, 30, 30]
+    env = ScriptedEnv(lambda cycle: [("room", "den", {"heat": heats[cycle]}), ("lamp", "l1", {"on": lamps[cycle]})],
+                      {"*switch": "hand", "*heat": "stove"})
+    agent = icarus.Agent(icarus.loads(_STEPS), env)
+    looked = []
+    first = agent.skills.first_unsatisfied
+    agent.skills.first_unsatisfied = lambda clause, *a: (looked.append(agent.cycle) if clause is top else None) \
+        or first(clause, *a)
+    top = agent.program.skills[0]
+    done = [[(a["action"], *a["args"]) for a in agent.step().actions] for _ in lamps]
+    assert done == [[("*switch", "l1")]] * 3 + [[("*heat", 13)], [("*heat", 14)], [("*heat", 15)], [], [("*switch", "l1")]]
+    assert looked == [1, 2, 4, 7, 7, 8]
 
 
 def test_a_run_that_raised_part_way_leaves_nothing_stale_for_the_next():
