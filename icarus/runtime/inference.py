@@ -20,7 +20,7 @@ from typing import NamedTuple
 from ..lang.deps import strata
 from ..lang.ir import ConceptClause, Const, Literal, Negation, Program, Var
 from .budget import Budgets, Meter
-from .certify import CELL, cells, certified
+from .certify import CELL, Column, cell_key, cells, certified
 from .changes import PerceptColumns, fingerprint, plain, same_as_plain
 from .codegen import ConceptTail
 from .degrees import COMBINERS
@@ -96,13 +96,13 @@ class _LastRun:
     meter's label; the keys of :mod:`icarus.runtime.changes` it reads, the arguments and degrees
     it derived in order (``record``: ``_NONE`` for none; whether it is ``plain``, else its
     :func:`~icarus.runtime.changes.fingerprint`), and the join candidates it counted. Its
-    certified columns (``cells``: ``{(type, attr): points}``) it reads as their cells, ``(type,
-    attr, CELL)`` (runtime/certify.py)."""
+    certified columns (``cells``: ``{(type, attr): Cuts}``) it reads as their cells
+    (:func:`~icarus.runtime.certify.cell_key`)."""
 
     __slots__ = ("label", "plan", "sources", "width", "pred", "cells", "reads", "record", "plain", "blob",
                  "candidates", "valid")
 
-    def __init__(self, plans: _ClausePlans) -> None:
+    def __init__(self, plans: _ClausePlans, tolerance: float) -> None:
         clause = plans.clause
         self.label = plans.label
         self.plan = plans.full
@@ -111,8 +111,8 @@ class _LastRun:
         self.pred = clause.name
         # a certified column (runtime/certify.py) is read as its cells: the clause is rerun when a
         # value crosses one of the points its tests compare with, not whenever it moves
-        self.cells = certified(clause)
-        self.reads = frozenset(key + (CELL,) if key in self.cells else key
+        self.cells = certified(clause, tolerance)
+        self.reads = frozenset(cell_key(key, self.cells[key]) if key in self.cells else key
                                for key in reads_of(clause.percepts, clause.relations))
         self.record: tuple = _NONE  # (arguments, degrees)
         self.plain = True  # whether == tells the record apart exactly (runtime/changes.py)
@@ -206,24 +206,31 @@ class Inference:
                     plans[-1].label = (clause.head, location(program.path, clause.head.span))
                     self._by_clause[id(clause)] = plans[-1]
             self.components.append((recursive, plans))
-            self._fulls.append([] if recursive else [_LastRun(p) for p in plans])
+            self._fulls.append([] if recursive else [_LastRun(p, self.tolerance) for p in plans])
             self._component_preds.append(tuple(names))
         columns: dict[str, set[str]] = {}
         raw: dict[str, set[str]] = {}
-        points: dict[tuple, set] = {}  # a certified column -> the points of every clause certified on it
+        cuts: dict[tuple, list] = {}  # a cell key -> the cuts of every clause that reads it
         for fulls in self._fulls:
             for last in fulls:
                 for key, where in last.cells.items():
-                    points.setdefault(key, set()).update(where)
+                    cuts.setdefault(cell_key(key, where), []).append(where)
                 for key in last.reads:
                     if key[0] != 1:
                         columns.setdefault(key[0], set())
                         if key[1] != NAME:
                             (raw if key[2:] == ("raw",) else columns).setdefault(key[0], set()).add(key[1])
         self._columns = PerceptColumns(columns, raw)
-        # (column key, type, attr, sorted points, cell key) of each certified column
-        self._cell_columns = [(key, key[0], key[1], tuple(sorted(points[key])), key + (CELL,)) for key in sorted(points)]
-        self._cells: dict[tuple, list] = {}  # a certified column's key -> its cells last cycle
+        # (the columns its cells follow, type, attr, Column, cell key, the memos that read it) of
+        # each certified column: it follows its own column and those its same-row points read
+        self._cell_columns = []
+        for cell in sorted(cuts, key=repr):
+            column = Column(cuts[cell])
+            follows = frozenset([cell[:2], *((cell[0], attr) for attr in column.attrs)])
+            memos = frozenset(last for fulls in self._fulls for last in fulls if cell in last.reads)
+            self._cell_columns.append((follows, cell[0], cell[1], column, cell, memos))
+        self._cells: dict[tuple, list] = {}  # a certified column's cell key -> its cells last cycle
+        self._idle_cells: set[tuple] = set()  # cell keys whose readers all ran anyway the last time
         # The percept keys ``dirty`` reports on (relations, ``(1, pred)``, are all reported): the
         # columns of clauses that may be reused (runtime/skills.py reuses skill matches by them),
         # and their cells for the certified ones.
@@ -251,8 +258,9 @@ class Inference:
         self._last_label = self._steps[-1].plans[-1].label if self._steps else None
         self._previous: dict[str, Relation] = {}  # last cycle's relations (reused whole when unchanged)
         # After a run: the keys of what is not exactly last cycle's (percept columns, (1, pred) for
-        # relations: every relation not in it holds last cycle's beliefs, degrees and order); None
-        # before the first run and while a run is under way (so also after one that raised).
+        # relations: every relation not in it holds last cycle's beliefs, degrees and order; and
+        # the cell keys whose cells changed, of those some clause that did not run anyway reads);
+        # None before the first run and while a run is under way (so also after one that raised).
         self.dirty: set | None = None
         self._finished = True  # the last run returned (False while one runs, and after one raised)
         self.runs = 0  # calls of run(), those that raised too: ``dirty`` compares run ``runs`` with the one before
@@ -366,16 +374,16 @@ class Inference:
         meter.relations = relations
         # A clause none of whose inputs changed since last cycle derives what it derived then
         # (runtime/changes.py): that is added again instead of running it. ``dirty`` holds the
-        # percept columns and the relations ((1, pred)) that are not exactly last cycle's;
-        # ``touched`` the components and memos that read one of them (``_readers``, kept as keys
-        # join ``dirty``: a component only reads relations of components before it).
+        # percept columns, their cells and the relations ((1, pred)) that are not exactly last
+        # cycle's; ``touched`` the components and memos that read one of them (``_readers``, kept
+        # as keys join ``dirty``: a component only reads relations of components before it).
         reuse = self.reuse
         readers = self._readers
         if reuse:
             dirty = self._columns.changed(index)
-            if self._cell_columns:
-                self._cells_changed(dirty, by_type)
             touched = set(self._touched_by(dirty))
+            if self._cell_columns:
+                self._cells_changed(dirty, by_type, touched)
         else:
             dirty, touched = set(), None
         previous = self._previous
@@ -465,16 +473,28 @@ class Inference:
         self._finished = True
         return relations
 
-    def _cells_changed(self, dirty: set, by_type: dict) -> None:
+    def _cells_changed(self, dirty: set, by_type: dict, touched: set) -> None:
         """Add to ``dirty`` the cell key of each certified column whose cells are not last cycle's
-        (a column that did not change keeps its cells)."""
-        last = self._cells
-        for key, type_, attr, points, cell in self._cell_columns:
-            if key in dirty:
-                now = cells(by_type.get(type_, ()), attr, points)
-                if now != last.get(key):
-                    last[key] = now
+        (a column keeps its cells while it and the columns its same-row points read did not
+        change), and its readers to ``touched``. The cells of a column whose every reader runs
+        anyway (``touched`` by a changed column), now and the last time it changed, are not worked
+        out: they count as changed when next asked for (a reader that ran anyway needs none)."""
+        last, idle = self._cells, self._idle_cells
+        readers = self._readers
+        for follows, type_, attr, column, cell, memos in self._cell_columns:
+            if not follows.isdisjoint(dirty):
+                if touched.issuperset(memos):
+                    if cell in idle:
+                        last.pop(cell, None)
+                        continue
+                    idle.add(cell)
+                else:
+                    idle.discard(cell)
+                now = cells(by_type.get(type_, ()), attr, column)
+                if now != last.get(cell):
+                    last[cell] = now
                     dirty.add(cell)
+                    touched.update(readers[cell])
 
     def _touched_by(self, keys: set) -> frozenset:
         """The components and memos that read one of ``keys`` (a cycle's changed percept columns:
@@ -497,6 +517,7 @@ class Inference:
         compares with nothing and every clause runs, as on a first cycle."""
         self._columns.forget()
         self._cells = {}
+        self._idle_cells = set()
         self._previous = {}
         for component in self._steps:
             component.valid = False
@@ -553,7 +574,7 @@ class Inference:
 
 def _column(key: tuple) -> tuple:
     """The percept key of the column a read key is about: a cell key's ``(type, attr)``."""
-    return key[:2] if key[2:] == (CELL,) else key
+    return key[:2] if key[2:3] == (CELL,) else key
 
 
 def _reclass(relation: Relation | None, key: tuple, classes: dict, changed: set) -> None:
