@@ -22,7 +22,7 @@ from __future__ import annotations
 import marshal
 from math import copysign
 from itertools import repeat
-from operator import attrgetter, itemgetter
+from operator import attrgetter, is_, itemgetter
 
 from .store import NAME
 
@@ -78,7 +78,7 @@ class PerceptColumns:
         self._tables = [(type_, raw, attrs, [(type_, a, "raw") if raw else (type_, a) for a in attrs],
                          itemgetter(*attrs) if attrs else None)
                         for raw, table in ((False, self.columns), (True, self.raw)) for type_, attrs in table.items()]
-        self._last: dict[tuple, tuple] = {}  # (type, raw?) -> last cycle's (_ONE, name, row) or (_COLUMNS, names, blobs)
+        self._last: dict[tuple, tuple] = {}  # (type, raw?) -> last cycle's (_ONE, name, row) or (_COLUMNS, names, columns)
 
     def forget(self) -> None:
         """Compare the next cycle with nothing, as the first one: every column counts as changed."""
@@ -88,21 +88,23 @@ class PerceptColumns:
         """The keys (see the module docstring) whose column is not exactly last cycle's.
 
         Each column (a type's names, or one attribute's values in the percepts' order) is
-        compared as ``marshal`` writes it (type and every bit of a float, so ``1`` is not ``1.0``
-        nor ``0.0`` ``-0.0``) with last cycle's writing of it. A type of one percept (canonical
-        values) has its values compared one by one instead, by :func:`_same`, the same test
-        without writing anything (the very same object, mostly: observe gives one string
-        object for one environment string). When a type's names changed, every clause that
-        reads the type reads its names, so all its columns count as changed."""
+        compared with last cycle's exactly as ``marshal`` tells values apart (type and every bit
+        of a float, so ``1`` is not ``1.0`` nor ``0.0`` ``-0.0``). A column of canonical values
+        is kept as a tuple: one that is not ``==`` to last cycle's changed (a NaN not the very
+        same object counts as changed too), one that is has its values compared by
+        :func:`_exact` (the very same objects, mostly: observe gives one string object for one
+        environment string; else as marshal writes them). A column of the environment's raw
+        values is compared as marshal writes it. A type of one percept (canonical values) has
+        its values compared one by one, by :func:`_same`. When a type's names changed, every
+        clause that reads the type reads its names, so all its columns count as changed."""
         out: set[tuple] = set()
         last = self._last
         now: dict[tuple, tuple] = {}
         by_type = index.by_type
-        dumps = marshal.dumps
         for type_, raw, attrs, keys, get in self._tables:
             percepts = by_type.get(type_, ())
             if len(percepts) == 1 and not raw and get is not None:
-                # One percept (the agent itself, mostly): its values one by one, no columns to write
+                # One percept (the agent itself, mostly): its values one by one, no columns to make
                 p = percepts[0]
                 values = p.attrs
                 try:
@@ -119,36 +121,48 @@ class PerceptColumns:
                     out.update(keys)
                 else:
                     for key, value, was in zip(keys, row, old[2]):
-                        if value is not was and not _same(value, was):
+                        if value is not was and (value != was or not _same(value, was)):
                             out.add(key)
                 continue
-            try:
-                names = dumps(list(map(_NAME, percepts)), 2)
-                if get is None:
-                    blobs = []
-                else:
-                    try:
-                        rows = list(map(get, map(_RAW if raw else _ATTRS, percepts)))
-                    except KeyError:  # an attribute missing from some percept: a value of its own
-                        rows = [tuple([d.get(a, ...) for a in attrs]) for d in map(_RAW if raw else _ATTRS, percepts)]
-                        if len(attrs) == 1:
-                            rows = [row[0] for row in rows]
-                    # no percepts: no columns, and the names tell whether there were some last cycle
-                    blobs = [dumps(rows, 2)] if len(attrs) == 1 else list(map(dumps, zip(*rows), _TWOS))
-            except ValueError:  # a raw value marshal cannot write (an environment's own number type)
-                names = blobs = None
-            now[(type_, raw)] = _COLUMNS, names, blobs
+            names = tuple(map(_NAME, percepts))
+            columns = [] if get is None else _columns(percepts, get, attrs, raw)
+            if raw:
+                try:
+                    columns = list(map(marshal.dumps, columns, _TWOS))
+                except ValueError:  # a raw value marshal cannot write (an environment's own number type)
+                    columns = None
+            now[(type_, raw)] = _COLUMNS, names, columns
             old = last.get((type_, raw))
-            if old is None or names is None or old[0] is not _COLUMNS or names != old[1]:
+            if old is None or old[0] is not _COLUMNS or columns is None or old[2] is None or \
+                    names != old[1] or not _exact(names, old[1]):
                 if not raw:
                     out.add((type_, NAME))
                 out.update(keys)
-            elif blobs != old[2]:
-                for key, blob, was in zip(keys, blobs, old[2]):
-                    if blob != was:
+            else:  # (no percepts: no columns, and the names tell whether there were some last cycle)
+                for key, column, was in zip(keys, columns, old[2]):
+                    if column != was or not raw and not _exact(column, was):
                         out.add(key)
         self._last = now
         return out
+
+
+def _columns(percepts: list, get, attrs: list, raw: bool) -> list[tuple]:
+    """The columns of ``attrs`` (their ``get``) over ``percepts`` in order, as tuples of their
+    canonical values (``raw``: the environment's own); a missing attribute is ``...``."""
+    source = _RAW if raw else _ATTRS
+    try:
+        rows = list(map(get, map(source, percepts)))
+    except KeyError:  # an attribute missing from some percept: a value of its own
+        rows = [tuple([d.get(a, ...) for a in attrs]) for d in map(source, percepts)]
+        if len(attrs) == 1:
+            rows = [row[0] for row in rows]
+    return [tuple(rows)] if len(attrs) == 1 else list(zip(*rows))
+
+
+def _exact(column: tuple, was: tuple) -> bool:
+    """Whether two ``==`` columns of canonical values are the same values as marshal tells them
+    apart: the very same objects, or the same writing."""
+    return all(map(is_, column, was)) or marshal.dumps(column, 2) == marshal.dumps(was, 2)
 
 
 def _same(value, was) -> bool:
@@ -160,7 +174,7 @@ def _same(value, was) -> bool:
         (type(value) is not float or value != 0 or copysign(1.0, value) == copysign(1.0, was))
 
 
-_ONE, _COLUMNS = "one percept", "columns"  # how a type's entry of last cycle is written
+_ONE, _COLUMNS = "one percept", "columns"  # how a type's entry of last cycle is kept
 
 _ATTRS = attrgetter("attrs")
 _RAW = attrgetter("raw")
