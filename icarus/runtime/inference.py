@@ -142,11 +142,11 @@ class _LastRun:
 class _Component:
     """One component of the strata as ``Inference.run`` visits it: its clauses' plans and, for a
     non-recursive one, their memos (``fulls``, :class:`_LastRun`), the keys its clauses read, whether every memo is
-    valid and the join candidates they count together (so that reusing its relation whole asks
-    nothing of the memos)."""
+    valid, the join candidates they count together and the relation they derived (None: none),
+    so that reusing its relation whole asks nothing of the memos."""
 
     __slots__ = ("recursive", "plans", "fulls", "preds", "keys", "pred", "key", "reads", "label", "valid",
-                 "candidates", "readers")
+                 "candidates", "relation", "readers")
 
     def __init__(self, recursive: bool, plans: list, fulls: list, preds: tuple, reads: frozenset | None) -> None:
         self.recursive = recursive
@@ -160,6 +160,7 @@ class _Component:
         self.label = fulls[-1].label if fulls else None  # its last clause's (the meter's label after it)
         self.valid = False  # every memo valid (none of its runs raised since it last ran whole)
         self.candidates = 0
+        self.relation: Relation | None = None
         self.readers: tuple = ()  # the components and memos that read its relation (Inference._readers)
 
 
@@ -256,7 +257,6 @@ class Inference:
         self._touched: dict[frozenset, frozenset] = {}  # changed percept columns -> _touched_by them
         # the label of the last clause, which the meter holds after the last component (reused or run)
         self._last_label = self._steps[-1].plans[-1].label if self._steps else None
-        self._previous: dict[str, Relation] = {}  # last cycle's relations (reused whole when unchanged)
         # After a run: the keys of what is not exactly last cycle's (percept columns, (1, pred) for
         # relations: every relation not in it holds last cycle's beliefs, degrees and order; and
         # the cell keys whose cells changed, of those some clause that did not run anyway reads);
@@ -386,7 +386,6 @@ class Inference:
                 self._cells_changed(dirty, by_type, touched)
         else:
             dirty, touched = set(), None
-        previous = self._previous
         # The meter's count is kept in a local between runs (plans add to ``meter.candidates``,
         # and ``meter.check`` moves ``next_check``, only while one runs); its label is set before
         # each run and, for the final check, to the last clause's (what a reused one would set).
@@ -409,7 +408,7 @@ class Inference:
                     candidates + component.candidates <= next_check:
                 # every clause unchanged: last cycle's relation itself (or none), in its class
                 candidates += component.candidates
-                relation = previous.get(component.pred)
+                relation = component.relation
                 if relation is not None:
                     relations[component.pred] = relation
                 continue
@@ -454,18 +453,20 @@ class Inference:
             self._record = None
             component.candidates = total
             component.valid = True
+            component.relation = relation = relations.get(component.pred)
             if derived:  # (else its relation is last cycle's again, so in its class)
                 key = component.key
                 if key not in dirty:
                     dirty.add(key)
                     if reuse:
                         touched.update(component.readers)
-                _reclass(relations.get(component.pred), key, classes, changed)
+                _reclass(relation, key, classes, changed)
         meter.candidates = candidates
         if self._last_label is not None:
             meter.label = self._last_label
         self._type_classes, self._relation_classes, self._type_shape = seen, classes, shape
-        self._previous = relations if reuse else {}
+        if not reuse:  # (its columns were not compared: the next run, reusing or not, runs every clause)
+            self._forget()
         ctx.settled = (settled or 0) + 1
         ctx.moved = None if everything else frozenset(changed)
         self.dirty = dirty
@@ -511,14 +512,14 @@ class Inference:
 
     def _forget(self) -> None:
         """After a run that raised or was interrupted part-way: the percept columns were compared
-        with (and replaced by) that run's, but its relations were never kept, so last cycle's
-        (``_previous``) are older than what the columns now say; and the clauses it ran changed
-        their memos. Reuse would then add back beliefs that no longer hold. So the next run
-        compares with nothing and every clause runs, as on a first cycle."""
+        with (and replaced by) that run's, but not every component's relation was kept, so some
+        (``_Component.relation``) are older than what the columns now say; and the clauses it ran
+        changed their memos. Reuse would then add back beliefs that no longer hold. So the next
+        run compares with nothing and every clause runs, as on a first cycle. (After a run that
+        did not reuse, too: it compared no columns.)"""
         self._columns.forget()
         self._cells = {}
         self._idle_cells = set()
-        self._previous = {}
         for component in self._steps:
             component.valid = False
             for memo in component.fulls:
