@@ -81,7 +81,8 @@ def test_percept_columns_name_exactly_the_columns_that_changed():
 
 def test_percept_columns_of_several_percepts_name_the_column_that_changed():
     """Two cars (a column of two values each); one percept's value changes in type only, then in
-    sign only: just that column is named. Keys by hand."""
+    sign only: just that column is named; a new NaN counts as changed, the same one not; names
+    1 and 1.0 differ. Keys by hand."""
     columns = PerceptColumns({"car": {"x", "y"}}, {})
     cycle = lambda ya, yb: PerceptIndex(observe([("car", "a", {"x": 1, "y": ya}), ("car", "b", {"x": 2, "y": yb})]))  # noqa: E731
     assert columns.changed(cycle(0.0, 2)) == {("car", NAME), ("car", "x"), ("car", "y")}
@@ -89,6 +90,15 @@ def test_percept_columns_of_several_percepts_name_the_column_that_changed():
     assert columns.changed(cycle(0.0, 2.0)) == {("car", "y")}
     assert columns.changed(cycle(-0.0, 2.0)) == {("car", "y")}
     assert columns.changed(cycle(-0.0, 2.0)) == set()
+    nan = float("nan")
+    assert columns.changed(cycle(nan, 2.0)) == {("car", "y")}
+    assert columns.changed(cycle(nan, 2.0)) == set()  # the very same NaN
+    assert columns.changed(cycle(float("nan"), 2.0)) == {("car", "y")}  # another: counted changed
+    named = lambda a, b: PerceptIndex(observe([("car", a, {"x": 1, "y": 0.5}), ("car", b, {"x": 2, "y": 0.5})]))  # noqa: E731
+    everything = {("car", NAME), ("car", "x"), ("car", "y")}
+    assert columns.changed(named(1, "b")) == everything
+    assert columns.changed(named(1, "b")) == set()
+    assert columns.changed(named(1.0, "b")) == everything  # names equal but of another type
 
 
 def test_a_type_of_one_percept_compares_its_values_as_exactly():
