@@ -161,6 +161,15 @@ class _Collected:
                     tuple(self.dynamic[k] for k in sorted(self.dynamic)))
 
 
+def not_null_of(test) -> str | None:
+    """The variable ``?v`` of a test ``(not (null ?v))``, else None (runtime/skills.py asks too)."""
+    if isinstance(test, Call) and test.fn == "not" and len(test.args) == 1:
+        inner = test.args[0]
+        if isinstance(inner, Call) and inner.fn == "null" and len(inner.args) == 1 and isinstance(inner.args[0], Var):
+            return inner.args[0].name
+    return None
+
+
 def _subject(arg, name: str) -> bool | None:
     """True for ``(abs ?name)``, False for ``?name``, None otherwise."""
     if isinstance(arg, Var):
@@ -182,8 +191,7 @@ def _points(test, name: str, mentioned: list, row: dict, cuts: _Collected) -> bo
     is not a test a certified variable may have."""
     if not isinstance(test, Call):
         return False
-    if test.fn == "not" and len(test.args) == 1 and isinstance(test.args[0], Call) and test.args[0].fn == "null" \
-            and len(test.args[0].args) == 1 and isinstance(test.args[0].args[0], Var):
+    if not_null_of(test) is not None:
         return mentioned == [name]  # the same for every number: no point
     if test.fn not in _ORDERINGS or len(test.args) < 2 or mentioned.count(name) != 1:
         return False
@@ -336,4 +344,4 @@ def _sides(x, attrs: dict, column: Column) -> list:
     return sides
 
 
-__all__ = ["CELL", "Column", "Cuts", "cell_key", "cells", "certified"]
+__all__ = ["CELL", "Column", "Cuts", "cell_key", "cells", "certified", "not_null_of"]

@@ -222,14 +222,13 @@ class Inference:
                         if key[1] != NAME:
                             (raw if key[2:] == ("raw",) else columns).setdefault(key[0], set()).add(key[1])
         self._columns = PerceptColumns(columns, raw)
-        # (the columns its cells follow, type, attr, Column, cell key, the memos that read it) of
-        # each certified column: it follows its own column and those its same-row points read
+        # (the columns its cells follow, type, attr, Column, cell key) of each certified column:
+        # it follows its own column and those its same-row points read
         self._cell_columns = []
         for cell in sorted(cuts, key=repr):
             column = Column(cuts[cell])
             follows = frozenset([cell[:2], *((cell[0], attr) for attr in column.attrs)])
-            memos = frozenset(last for fulls in self._fulls for last in fulls if cell in last.reads)
-            self._cell_columns.append((follows, cell[0], cell[1], column, cell, memos))
+            self._cell_columns.append((follows, cell[0], cell[1], column, cell))
         self._cells: dict[tuple, list] = {}  # a certified column's cell key -> its cells last cycle
         self._idle_cells: set[tuple] = set()  # cell keys whose readers all ran anyway the last time
         # The percept keys ``dirty`` reports on (relations, ``(1, pred)``, are all reported): the
@@ -482,9 +481,9 @@ class Inference:
         out: they count as changed when next asked for (a reader that ran anyway needs none)."""
         last, idle = self._cells, self._idle_cells
         readers = self._readers
-        for follows, type_, attr, column, cell, memos in self._cell_columns:
+        for follows, type_, attr, column, cell in self._cell_columns:
             if not follows.isdisjoint(dirty):
-                if touched.issuperset(memos):
+                if touched.issuperset(readers[cell]):  # (a touched memo's component is touched too)
                     if cell in idle:
                         last.pop(cell, None)
                         continue

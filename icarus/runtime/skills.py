@@ -25,10 +25,11 @@ from dataclasses import dataclass, field
 from operator import itemgetter
 from typing import Any
 
-from ..lang.ir import Call, Condition, Const, Literal, Negation, Program, SkillClause, Var, condition_vars, expr_vars, pattern_vars
+from ..lang.ir import Condition, Const, Literal, Negation, Program, SkillClause, Var, condition_vars, expr_vars, pattern_vars
 from .errors import RuntimeProblem, clause_lines, location
 from .functions import UNBOUND, EvalFailure, compile_expr
 from .goals import is_satisfied, is_var
+from .certify import not_null_of
 from .inference import reads_of
 from . import codegen
 from .plan import Body, Context, compile_plan
@@ -89,13 +90,6 @@ def _shape_of(bindings: dict[str, Any]) -> tuple[tuple, tuple, bool]:
     return names, values, _SYMBOLS.issuperset(map(type, values))
 
 
-def _is_nonnull_test(test, name: str) -> bool:
-    """Whether ``test`` is ``(not (null ?name))``."""
-    return isinstance(test, Call) and test.fn == "not" and len(test.args) == 1 and isinstance(test.args[0], Call) \
-        and test.args[0].fn == "null" and len(test.args[0].args) == 1 and isinstance(test.args[0].args[0], Var) \
-        and test.args[0].args[0].name == name
-
-
 def carried(clause: SkillClause) -> dict[tuple, tuple]:
     """``{(type, attr): (type, name, variable, nonnull)}`` of the clause's *carried* columns: an
     attribute bound to a variable by the clause's one pattern of its type, the variable in no
@@ -120,7 +114,7 @@ def carried(clause: SkillClause) -> dict[tuple, tuple]:
             if not isinstance(value, Var) or deciding.get(value.name) != 1:
                 continue
             tests = [t for t in clause.tests if any(v.name == value.name for v in expr_vars(t))]
-            if all(_is_nonnull_test(t, value.name) for t in tests):
+            if all(not_null_of(t) == value.name for t in tests):
                 out[(pattern.type, attr)] = (pattern.type, pattern.name, value.name, bool(tests))
     return out
 
