@@ -29,7 +29,11 @@ short-circuits its arguments), so a test fails exactly when one of its nodes fai
 on a non-number where a number is needed, an unbound variable, a failed shared subexpression, or
 an arithmetic error. The generated test first checks the leaves (numbers where numbers are
 needed; not unbound, not failed elsewhere), then evaluates the same Python operations the
-closures apply, in the same order, inside ``try`` (arithmetic and domain errors fail the test);
+closures apply, in the same order, inside ``try`` (arithmetic, domain and type errors fail the
+test). A leaf is not checked where Python raises ``TypeError`` on anything but a number in its
+place (``(< ?d 4)``, ``(- ?a ?b)``, ``(abs ?x)``: see ``Expression._consume``), so the raise fails
+the test as the check would; it is checked where Python would compute something (two symbols
+compare and add, ``2`` times a string repeats it, ``=`` compares anything);
 the one difference, degrees to radians and back as a product with the constant CPython's
 ``math.radians`` and ``math.degrees`` multiply by, gives the same float bit for bit.
 """
@@ -59,7 +63,7 @@ _GLOBALS: dict[str, Any] = {
     # radToDeg): the product is the same float, bit for bit, without a call
     "_D2R": math.pi / 180.0, "_R2D": 180.0 / math.pi,
     "_NUMS": (float, int),  # floats first: most numbers a world reports are floats
-    "_FAILS": (ArithmeticError, ValueError, EvalFailure), "_KeyError": KeyError,
+    "_FAILS": (ArithmeticError, ValueError, TypeError, EvalFailure), "_KeyError": KeyError,
     "_EvalFailure": EvalFailure, "_UNBOUND": UNBOUND, "_FAILED": FAILED, "_T": T,
 }
 
@@ -157,99 +161,201 @@ def _compact(lines: list[tuple[int, str]]) -> list[str]:
 class Expression:
     """Inline Python for one test or shared subexpression, or None where the closure is taken.
 
-    ``numbers`` are the locals that must hold numbers, ``present`` those that must not be unbound
-    (``_UNBOUND``) or failed (``_FAILED``), checked before the expression runs."""
+    A leaf that must hold a number fails the expression when it does not. Where Python itself
+    raises on a non-number (``TypeError``, failing the test as the guard would), no check is
+    written: see :meth:`_consume`. ``numbers`` are the locals that must be checked before the
+    expression runs; ``groups`` sets of locals of which one must be (a number there makes Python
+    raise on the others); ``present`` the locals that must not be unbound (``_UNBOUND``) or
+    failed (``_FAILED``); ``checked`` every local in a place that needs a number (numbers, all of
+    them, once the expression has run without failing)."""
 
     def __init__(self, src: Source, slots: dict[str, int], cache: dict[str, int], exclude: str | None = None) -> None:
         self.src, self.slots, self.cache, self.exclude = src, slots, cache, exclude
         self.numbers: dict[str, None] = {}
+        self.groups: list[tuple[str, ...]] = []
+        self.checked: dict[str, None] = {}
         self.present: dict[str, str] = {}
 
     def guard(self, known: set[str] = frozenset()) -> str | None:
-        """A condition true when some leaf would make the expression fail (None: none can);
-        ``known`` are locals an earlier test has already found to be numbers."""
-        parts = [f"_type({n}) not in _NUMS" for n in self.numbers if n not in known]
-        parts += [f"{n} is {what}" for n, what in self.present.items() if n not in self.numbers]
+        """A condition true when some leaf would make the expression fail where Python would not
+        raise (None: none can); ``known`` are locals an earlier test has already found to be numbers."""
+        need = [n for n in self.numbers if n not in known]
+        have = set(need) | set(known)
+        open_groups = [g for g in self.groups if have.isdisjoint(g)]
+        while open_groups:  # one check covers every group it is in: take the local in most of them
+            counts: dict[str, int] = {}
+            for g in open_groups:
+                for n in g:
+                    counts[n] = counts.get(n, 0) + 1
+            pick = max(counts, key=counts.__getitem__)
+            need.append(pick)
+            have.add(pick)
+            open_groups = [g for g in open_groups if pick not in g]
+        parts = [f"_type({n}) not in _NUMS" for n in need]
+        parts += [f"{n} is {what}" for n, what in self.present.items() if n not in have]
         return " or ".join(parts) or None
 
-    def _leaf(self, e, numeric: bool, depth: int) -> str | None:
+    def _leaf(self, e, numeric: bool, depth: int) -> tuple | None:
+        """``(code, kind)`` of a leaf (kind ``"leaf"`` for a local, ``"int"``/``"float"`` for a
+        numeric constant, ``"value"`` for another constant), ``("", None)`` for a call, or None."""
         if depth > MAX_DEPTH:
             return None
         if isinstance(e, Call) and self.cache:
             key = str(e)
             if key != self.exclude and key in self.cache:
                 name = f"v{self.cache[key]}"
-                if numeric:
-                    self.numbers[name] = None
-                else:
+                if not numeric:
                     self.present[name] = "_FAILED"
-                return name
+                return name, "leaf"
         if isinstance(e, Var):
             slot = self.slots.get(e.name)
             if slot is None:
                 return None
             name = f"v{slot}"
-            if numeric:
-                self.numbers[name] = None
-            else:
+            if not numeric:
                 self.present.setdefault(name, "_UNBOUND")
-            return name
+            return name, "leaf"
         if isinstance(e, Const):
             value = const_value(e)
-            if numeric and type(value) not in (int, float):
+            kind = "int" if type(value) is int else "float" if type(value) is float else "value"
+            if numeric and kind == "value":
                 return None
-            return self.src.const(value)
-        return ""  # a call: not a leaf
+            return self.src.const(value), kind
+        return "", None  # a call: not a leaf
 
     def value(self, e, numeric: bool, depth: int = 0) -> str | None:
-        """Python for the value of ``e`` (a number, ``_T``, None or a symbol), or None."""
+        """Python for the value of ``e`` (a number, ``_T``, None or a symbol), or None. A local
+        that stands alone where a number is needed is checked (nothing around it raises)."""
+        got = self._operand(e, numeric, depth)
+        if got is None:
+            return None
+        code, kind = got
+        if numeric and kind == "leaf":
+            self._check(code)
+        return code
+
+    def _check(self, name: str) -> None:
+        self.numbers[name] = None
+        self.checked[name] = None
+
+    def _consume(self, operands: list[tuple], fn: str, nested: bool = False) -> list[str]:
+        """The code of each operand of ``fn`` (each ``(code, kind)``, a number needed), with the
+        checks its leaves need. Python raises ``TypeError`` on a non-number (a symbol, nil, an
+        unbound or failed local) as an operand of ``-``, ``/``, the one-argument functions,
+        ``atan`` and a sum that starts from 0; a comparison, a sum of two or ``min``/``max``
+        raise on it when another operand is a number (strings compare and add to each other); a
+        product when another operand is a float (``2 * "ab"`` is ``"abab"``); ``=``, ``/=``,
+        ``mod`` never (a leaf there is checked). In a chain of comparisons inside something else
+        (``nested``) only the first pair is sure to be compared: the leaves after it are checked."""
+        codes = [code for code, _ in operands]
+        leaves = [(k, code) for k, (code, kind) in enumerate(operands) if kind == "leaf"]
+        for _, name in leaves:
+            self.checked[name] = None
+        if fn in _RAISING:
+            return codes
+        if fn in _PAIRED:
+            if fn in _COMPARE and len(operands) > 2:
+                pairs = [(k, k + 1) for k in range(1 if nested else len(operands) - 1)]
+                if nested:
+                    for k, name in leaves:
+                        if k >= 2:
+                            self._check(name)
+            else:
+                pairs = [(0, k) for k in range(1, len(operands))] if len(operands) > 1 else []
+                if len(operands) > 2:  # min/max, a sum written as a fold: any number among them
+                    if any(kind != "leaf" for _, kind in operands):
+                        return codes
+                    self.groups.append(tuple(name for _, name in leaves))
+                    return codes
+            if not pairs:
+                for _, name in leaves:
+                    self._check(name)
+                return codes
+            for a, b in pairs:
+                if operands[a][1] == "leaf" and operands[b][1] == "leaf":
+                    self.groups.append((operands[a][0], operands[b][0]))
+            return codes
+        if fn == "*" and any(kind == "float" for _, kind in operands):
+            return codes
+        for _, name in leaves:  # =, /=, mod, a product of no float: each leaf checked
+            self._check(name)
+        return codes
+
+    def _operands(self, args, depth: int) -> list[tuple] | None:
+        out = []
+        for a in args:
+            got = self._operand(a, True, depth + 1)
+            if got is None:
+                return None
+            out.append(got)
+        return out
+
+    def _operand(self, e, numeric: bool, depth: int) -> tuple | None:
+        """``(code, kind)`` of ``e``: kind ``"leaf"`` (a local, not checked yet: its consumer
+        decides), ``"int"``/``"float"`` (a constant), ``"number"``/``"float"`` (a call whose value
+        is a number once it did not raise), ``"value"`` (another value); or None."""
         leaf = self._leaf(e, numeric, depth)
-        if leaf != "":
+        if leaf is None:
+            return None
+        if leaf[1] is not None:
             return leaf
         fn, args = e.fn, e.args
         n = len(args)
         if numeric and fn not in _ARITH and fn not in _UNARY and fn not in ("min", "max", "atan"):
             return None  # a truth value where a number is needed: always fails, as the closure says
         if fn in _ARITH:
-            if n == 2 or (fn == "-" and n == 1):
-                parts = [self.value(a, True, depth + 1) for a in args]
-                if None in parts:
-                    return None
-                return f"(-{parts[0]})" if n == 1 else f"({parts[0]} {_ARITH[fn]} {parts[1]})"
-            if fn == "mod" or n == 0:
+            if not (n == 2 or (fn == "-" and n == 1)) and (fn == "mod" or n == 0):
                 return None
-            parts = [self.value(a, True, depth + 1) for a in args]
-            if None in parts:
+            ops = self._operands(args, depth)
+            if ops is None:
                 return None
+            kind = "float" if fn == "/" else "number"
+            if n == 1 and fn == "-":
+                return f"(-{self._consume(ops, '-')[0]})", kind
+            if n == 2:
+                parts = self._consume(ops, fn)
+                return f"({parts[0]} {_ARITH[fn]} {parts[1]})", kind
             # the library's own folds (functions.IMPLEMENTATIONS), written out: a sum starts
             # from 0 and a product from 1 as sum() and _product do, n-ary minus subtracts the sum
             # of the rest, division folds from the left (1 / x for one argument)
             if fn == "+":
-                return "(0 + " + " + ".join(parts) + ")"
+                return "(0 + " + " + ".join(self._consume(ops, "0+")) + ")", kind
             if fn == "*":
-                return "(1 * " + " * ".join(parts) + ")"
+                return "(1 * " + " * ".join(self._consume(ops, "*")) + ")", kind
             if fn == "-":
-                return f"({parts[0]} - (0 + " + " + ".join(parts[1:]) + "))"
-            return f"(1 / {parts[0]})" if n == 1 else "(" + " / ".join(parts) + ")"
+                parts = self._consume(ops, "-")
+                return f"({parts[0]} - (0 + " + " + ".join(parts[1:]) + "))", kind
+            parts = self._consume(ops, "/")
+            return (f"(1 / {parts[0]})" if n == 1 else "(" + " / ".join(parts) + ")"), kind
         if fn in _UNARY:
             if n != 1:
                 return None
-            inner = self.value(args[0], True, depth + 1)
-            return None if inner is None else _UNARY[fn].format(inner)
+            ops = self._operands(args, depth)
+            if ops is None:
+                return None
+            return _UNARY[fn].format(self._consume(ops, fn)[0]), "float" if fn in _FLOATING else "number"
         if fn in ("min", "max"):
             if n == 0:
                 return None
-            parts = [self.value(a, True, depth + 1) for a in args]
-            if None in parts:
+            ops = self._operands(args, depth)
+            if ops is None:
                 return None
-            return parts[0] if n == 1 else f"_{fn}({', '.join(parts)})"
+            if n == 1:  # the argument itself, a number: nothing raises on a leaf here
+                code, kind = ops[0]
+                if kind == "leaf":
+                    self._check(code)
+                return code, "number" if kind == "leaf" else kind
+            return f"_{fn}({', '.join(self._consume(ops, fn))})", "number"
         if fn == "atan":
-            parts = [self.value(a, True, depth + 1) for a in args]
-            if None in parts or n not in (1, 2):
+            if n not in (1, 2):
                 return None
-            return f"(_atan({parts[0]}) * _R2D)" if n == 1 else f"(_atan2({parts[0]}, {parts[1]}) * _R2D)"
+            ops = self._operands(args, depth)
+            if ops is None:
+                return None
+            parts = self._consume(ops, "atan")
+            return (f"(_atan({parts[0]}) * _R2D)" if n == 1 else f"(_atan2({parts[0]}, {parts[1]}) * _R2D)"), "float"
         cond = self.boolean(e, depth, nested=True)
-        return None if cond is None else f"(_T if {cond} else None)"
+        return None if cond is None else (f"(_T if {cond} else None)", "value")
 
     def boolean(self, e, depth: int = 0, nested: bool = False) -> str | None:
         """A Python condition true when ``e``'s value is not nil (a test passes), or None.
@@ -265,16 +371,20 @@ class Expression:
         fn, args = e.fn, e.args
         n = len(args)
         if fn in _COMPARE and n >= 2:
-            parts = [self.value(a, True, depth + 1) for a in args]
-            if None in parts:
+            ops = self._operands(args, depth)
+            if ops is None:
                 return None
+            parts = self._consume(ops, fn, nested)
             if nested and n > 2:
                 row = self.src.local()
                 parts = [f"({row} := ({', '.join(parts)}))[0]"] + [f"{row}[{k}]" for k in range(1, n)]
             return "(" + f" {_COMPARE[fn]} ".join(parts) + ")"
         if fn == "/=" and n == 2:
-            parts = [self.value(a, True, depth + 1) for a in args]
-            return None if None in parts else f"({parts[0]} != {parts[1]})"
+            ops = self._operands(args, depth)
+            if ops is None:
+                return None
+            parts = self._consume(ops, fn)
+            return f"({parts[0]} != {parts[1]})"
         if fn in ("equal", "eq", "neq") and n == 2:
             if not all(isinstance(a, (Var, Const)) for a in args):
                 return None
@@ -295,6 +405,14 @@ class Expression:
             inner = self.value(e, True, depth)
             return None if inner is None else f"({inner} is not None)"
         return None
+
+
+# How Python treats a non-number operand (see Expression._consume): these raise on it always ...
+_RAISING = frozenset(["-", "/", "0+", "atan", *(f for f in ("abs", "sin", "cos", "tan", "sqrt", "floor", "round",
+                                                             "1+", "1-"))])
+# ... these when another operand is a number (two strings compare, add, and are each other's min)
+_PAIRED = frozenset(["<", "<=", ">", ">=", "+", "min", "max"])
+_FLOATING = frozenset(["sin", "cos", "tan", "sqrt"])  # one-argument functions whose value is a float
 
 
 def generate_values(exprs, slots: dict[str, int]):
@@ -613,7 +731,7 @@ def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool
                 src.line(depth + 1, f"c{i} = {inline[1]}")
                 src.line(depth, "except _FAILS:")
                 src.line(depth + 1, fail())
-                numeric.update(expr.numbers)
+                numeric.update(expr.checked)
                 src.line(depth, f"d{i} = {src.const(curve)}({src.const(sides[0])}, x{i}, c{i}, "
                                 f"{src.const(plan.body.tolerance)})")
             src.line(depth, f"{src.const(plan.axes)}[{axis_of[i]}] = d{i}")
@@ -648,7 +766,7 @@ def generate_entry(plan, ops, parts, bound_before, axis_of, *, source_only: bool
                 src.line(depth + 1, fail())
             else:
                 guard = expr.guard(numeric)  # first: a leaf that would fail fails the test before it is computed
-                numeric.update(expr.numbers)  # deeper steps run only where these are numbers
+                numeric.update(expr.checked)  # deeper steps run only where these are numbers
                 if not tests_open:
                     src.line(depth, "try:")
                     tests_open = True

@@ -380,6 +380,46 @@ def test_a_chained_comparison_inside_an_expression_still_fails_on_its_last_argum
     assert fast([2]) == (None,) == (compile_expr(expr, {"?a": 0})([2]),)  # 1 < 0: nil
 
 
+def test_a_check_is_left_out_only_where_python_raises_on_a_non_number():
+    """A leaf that needs a number is checked only where Python would not raise on a symbol or nil
+    in its place: two strings compare (``"red" < "t"``), add and are each other's max; an integer
+    times a string repeats it; ``=`` and ``/=`` compare anything. Each clause below passes in
+    Python for some pair of symbols without its checks; by hand, ICARUS fails every one of them
+    for a symbol or nil (so only the all-number percept p3 gives beliefs), and the generated code
+    agrees with the closures. Where Python raises (a comparison with a number, ``-``, ``abs``, a
+    product with a float), no check is written at all."""
+    tests = {
+        "lt": "(< ?a ?b)", "not-lt": "(not (< ?a ?b))", "sum": "(not (null (+ ?a ?b)))",
+        "max": "(not (null (max ?a ?b)))", "twice": "(not (null (* 2 ?a)))", "eq": "(not (= ?a ?b))",
+        "ne": "(/= ?a ?b)", "chain": "(not (< ?c ?a ?b))", "min3": "(not (null (min ?a ?b ?c)))",
+        "late": "(or (< 1 0 ?a) (> 1 0))",
+    }
+    program = icarus.loads("(create-concepts " + "".join(
+        f"(({name} ?x) :percepts ((p ?x a ?a b ?b c ?c)) :tests ({t}))" for name, t in tests.items()) + ")")
+    percepts = [("p", "p1", {"a": "red", "b": "t", "c": "ab"}), ("p", "p2", {"a": "ab", "b": None, "c": "t"}),
+                ("p", "p3", {"a": 1, "b": 5.0, "c": 0}), ("p", "p4", {"a": None, "b": None, "c": None})]
+    generated, closures = run_both(program, percepts)
+    assert generated == closures
+    # by hand, p3 (a=1, b=5.0, c=0): 1 < 5.0, so not-lt is false, and so is chain (0 < 1 < 5.0);
+    # the rest are true (1 /= 5.0, min 0 is not nil, 1 > 0 in late)
+    assert sorted(lit for lit, _ in generated) == sorted(
+        (name, "p3") for name in ("lt", "sum", "max", "twice", "eq", "ne", "min3", "late"))
+
+    checks = {}
+    for name, test in tests.items():
+        one = icarus.loads(f"(create-concepts ((k ?x) :percepts ((p ?x a ?a b ?b c ?c)) :tests ({test})))")
+        [source] = sources_of(one, percepts[2:3])
+        checks[name] = source.count("not in _NUMS")
+    assert checks == {"lt": 1, "not-lt": 1, "sum": 1, "max": 1, "twice": 1, "eq": 2, "ne": 2, "chain": 2,
+                      "min3": 1, "late": 1}
+    raising = icarus.loads("(create-concepts ((k ?x) :percepts ((p ?x a ?a b ?b c ?c))"
+                           " :tests ((< (abs (- ?a ?b)) 2) (> (* 0.5 ?c) ?a) (< 40 (abs ?c) 140))))")
+    [source] = sources_of(raising, percepts[2:3])
+    assert "_NUMS" not in source
+    generated, closures = run_both(raising, percepts + [("p", "p5", {"a": 1, "b": 2, "c": 90.0})])
+    assert generated == closures == [(("k", "p5"), 1.0)]  # |1 - 2| < 2, 45 > 1, 40 < 90 < 140
+
+
 def test_a_one_statement_block_is_written_on_its_header_line():
     # by hand: the `if` and `except` blocks hold one simple statement each, the `for` block two
     lines = [(2, "for v1 in c0:"), (3, "if v1 is None:"), (4, "continue"), (3, "try:"), (4, "v2 = a0[K1]"),
