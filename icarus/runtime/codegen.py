@@ -244,7 +244,8 @@ class Expression:
         unbound or failed local) as an operand of ``-``, ``/``, the one-argument functions,
         ``atan`` and a sum that starts from 0; a comparison, a sum of two or ``min``/``max``
         raise on it when another operand is a number (strings compare and add to each other); a
-        product when another operand is a float (``2 * "ab"`` is ``"abab"``); ``=``, ``/=``,
+        product when another operand is a float (``2 * "ab"`` is ``"abab"``) or when it is a leaf
+        times itself (``"ab" * "ab"`` raises); ``=``, ``/=``,
         ``mod`` never (a leaf there is checked). In a chain of comparisons inside something else
         (``nested``) only the first pair is sure to be compared: the leaves after it are checked."""
         codes = [code for code, _ in operands]
@@ -275,8 +276,9 @@ class Expression:
                 if operands[a][1] == "leaf" and operands[b][1] == "leaf":
                     self.groups.append((operands[a][0], operands[b][0]))
             return codes
-        if fn == "*" and any(kind == "float" for _, kind in operands):
-            return codes
+        if fn == "*" and (any(kind == "float" for _, kind in operands) or
+                          (len(operands) > 1 and len(leaves) == len(operands) and len(set(codes)) == 1)):
+            return codes  # (a square: a string times itself raises)
         for _, name in leaves:  # =, /=, mod, a product of no float: each leaf checked
             self._check(name)
         return codes

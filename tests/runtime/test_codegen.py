@@ -113,7 +113,7 @@ def test_hostile_symbols_and_strings_never_reach_the_generated_source():
 
 FUNCTIONS = ["+", "-", "*", "/", "abs", "min", "max", "sqrt", "1+", "1-", "mod", "floor", "round", "sin", "cos",
              "tan", "atan", "=", "/=", "<", "<=", ">", ">=", "equal", "eq", "neq", "null", "not", "and", "or"]
-VALUES = [0, 1, -1, 2.5, -0.0, 0.0, 3, 1e308, 10 ** 400, None, "red", "t", float("nan"), float("inf"), -7, 0.1]
+VALUES = [0, 1, -1, 2.5, -0.0, 0.0, 3, 1e308, 10 ** 400, None, "red", "t", float("nan"), float("inf"), -7, 0.1, 2, "ab"]
 
 
 def random_expr(rng: random.Random, depth: int) -> str:
@@ -127,7 +127,7 @@ def random_expr(rng: random.Random, depth: int) -> str:
     return "(" + " ".join([fn] + [random_expr(rng, depth - 1) for _ in range(n)]) + ")"
 
 
-@pytest.mark.parametrize("seed", range(6))
+@pytest.mark.parametrize("seed", range(24))
 def test_generated_tests_agree_with_the_closures_on_random_expressions(seed):
     rng = random.Random(seed)
     clauses = []
@@ -154,7 +154,7 @@ def test_generated_tests_agree_with_the_closures_on_random_expressions(seed):
     assert generated == closures
 
 
-@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("seed", range(24))
 def test_a_run_of_tests_sharing_one_try_agrees_with_the_closures(seed):
     """Three random tests a clause, some failing by an error (division by zero, a symbol where a
     number is needed, math domain errors): the tests written into one ``try`` fail a binding
@@ -179,7 +179,7 @@ def test_a_run_of_tests_sharing_one_try_agrees_with_the_closures(seed):
     assert generated == closures
 
 
-@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("seed", range(24))
 def test_generated_graded_tests_agree_with_the_closures(seed):
     """Graded comparisons (pivot ?a) of random expressions: the same beliefs and degrees."""
     rng = random.Random(100 + seed)
@@ -278,7 +278,7 @@ def test_a_plans_warmup_multiplies_the_runs_before_its_function_is_generated():
     assert beliefs == [1] * 6
 
 
-@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("seed", range(24))
 def test_generated_values_agree_with_the_closures(seed):
     """codegen.generate_values (skill action arguments) against compile_expr on random
     expressions and values: the same value (type and every bit: repr) or, where the closure fails,
@@ -392,18 +392,23 @@ def test_a_check_is_left_out_only_where_python_raises_on_a_non_number():
         "lt": "(< ?a ?b)", "not-lt": "(not (< ?a ?b))", "sum": "(not (null (+ ?a ?b)))",
         "max": "(not (null (max ?a ?b)))", "twice": "(not (null (* 2 ?a)))", "eq": "(not (= ?a ?b))",
         "ne": "(/= ?a ?b)", "chain": "(not (< ?c ?a ?b))", "min3": "(not (null (min ?a ?b ?c)))",
-        "late": "(or (< 1 0 ?a) (> 1 0))",
+        "late": "(or (< 1 0 ?a) (> 1 0))", "product": "(not (null (* ?a ?b)))",
+        "one": "(not (null (* ?a)))",
     }
     program = icarus.loads("(create-concepts " + "".join(
         f"(({name} ?x) :percepts ((p ?x a ?a b ?b c ?c)) :tests ({t}))" for name, t in tests.items()) + ")")
     percepts = [("p", "p1", {"a": "red", "b": "t", "c": "ab"}), ("p", "p2", {"a": "ab", "b": None, "c": "t"}),
-                ("p", "p3", {"a": 1, "b": 5.0, "c": 0}), ("p", "p4", {"a": None, "b": None, "c": None})]
+                ("p", "p3", {"a": 1, "b": 5.0, "c": 0}), ("p", "p4", {"a": None, "b": None, "c": None}),
+                ("p", "p5", {"a": 2, "b": "ab", "c": "t"})]
     generated, closures = run_both(program, percepts)
     assert generated == closures
     # by hand, p3 (a=1, b=5.0, c=0): 1 < 5.0, so not-lt is false, and so is chain (0 < 1 < 5.0);
-    # the rest are true (1 /= 5.0, min 0 is not nil, 1 > 0 in late)
+    # the rest are true (1 /= 5.0, min 0 is not nil, 1 > 0 in late). p5 (a=2, b=ab, c=t): only
+    # the three that read no symbol hold (2 * 2 = 4 in twice; 1 < 0 < 2 is false, 1 > 0 in late;
+    # the product of 2 alone in one)
     assert sorted(lit for lit, _ in generated) == sorted(
-        (name, "p3") for name in ("lt", "sum", "max", "twice", "eq", "ne", "min3", "late"))
+        [(name, "p3") for name in ("lt", "sum", "max", "twice", "eq", "ne", "min3", "late", "product", "one")]
+        + [("twice", "p5"), ("late", "p5"), ("one", "p5")])
 
     checks = {}
     for name, test in tests.items():
@@ -411,13 +416,14 @@ def test_a_check_is_left_out_only_where_python_raises_on_a_non_number():
         [source] = sources_of(one, percepts[2:3])
         checks[name] = source.count("not in _NUMS")
     assert checks == {"lt": 1, "not-lt": 1, "sum": 1, "max": 1, "twice": 1, "eq": 2, "ne": 2, "chain": 2,
-                      "min3": 1, "late": 1}
+                      "min3": 1, "late": 1, "product": 2, "one": 1}
     raising = icarus.loads("(create-concepts ((k ?x) :percepts ((p ?x a ?a b ?b c ?c))"
-                           " :tests ((< (abs (- ?a ?b)) 2) (> (* 0.5 ?c) ?a) (< 40 (abs ?c) 140))))")
+                           " :tests ((< (abs (- ?a ?b)) 2) (> (* 0.5 ?c) ?a) (< 40 (abs ?c) 140)"
+                           " (< (+ (* ?a ?a) (* ?b ?b)) 9))))")
     [source] = sources_of(raising, percepts[2:3])
     assert "_NUMS" not in source
-    generated, closures = run_both(raising, percepts + [("p", "p5", {"a": 1, "b": 2, "c": 90.0})])
-    assert generated == closures == [(("k", "p5"), 1.0)]  # |1 - 2| < 2, 45 > 1, 40 < 90 < 140
+    generated, closures = run_both(raising, percepts + [("p", "p6", {"a": 1, "b": 2, "c": 90.0})])
+    assert generated == closures == [(("k", "p6"), 1.0)]  # |1 - 2| < 2, 45 > 1, 40 < 90 < 140, 1 + 4 < 9
 
 
 def test_a_one_statement_block_is_written_on_its_header_line():
