@@ -255,26 +255,17 @@ class Expression:
         if fn in _RAISING:
             return codes
         if fn in _PAIRED:
-            if fn in _COMPARE and len(operands) > 2:
-                pairs = [(k, k + 1) for k in range(1 if nested else len(operands) - 1)]
-                if nested:
-                    for k, name in leaves:
-                        if k >= 2:
-                            self._check(name)
-            else:
-                pairs = [(0, k) for k in range(1, len(operands))] if len(operands) > 1 else []
-                if len(operands) > 2:  # min/max, a sum written as a fold: any number among them
-                    if any(kind != "leaf" for _, kind in operands):
-                        return codes
-                    self.groups.append(tuple(name for _, name in leaves))
-                    return codes
-            if not pairs:
-                for _, name in leaves:
-                    self._check(name)
+            if fn not in _COMPARE and len(operands) > 2:  # min/max of several: one number among them
+                if len(leaves) == len(operands):
+                    self.groups.append(tuple(codes))
                 return codes
-            for a, b in pairs:
-                if operands[a][1] == "leaf" and operands[b][1] == "leaf":
-                    self.groups.append((operands[a][0], operands[b][0]))
+            last = 1 if nested else len(operands) - 1  # the pairs (k, k + 1) sure to be compared
+            for k in range(last):
+                if operands[k][1] == "leaf" and operands[k + 1][1] == "leaf":
+                    self.groups.append((codes[k], codes[k + 1]))
+            for k, name in leaves:
+                if k > last:
+                    self._check(name)
             return codes
         if fn == "*" and (any(kind == "float" for _, kind in operands) or
                           (len(operands) > 1 and len(leaves) == len(operands) and len(set(codes)) == 1)):
@@ -306,7 +297,7 @@ class Expression:
         if numeric and fn not in _ARITH and fn not in _UNARY and fn not in ("min", "max", "atan"):
             return None  # a truth value where a number is needed: always fails, as the closure says
         if fn in _ARITH:
-            if not (n == 2 or (fn == "-" and n == 1)) and (fn == "mod" or n == 0):
+            if n == 0 or (fn == "mod" and n != 2):
                 return None
             ops = self._operands(args, depth)
             if ops is None:
@@ -410,8 +401,7 @@ class Expression:
 
 
 # How Python treats a non-number operand (see Expression._consume): these raise on it always ...
-_RAISING = frozenset(["-", "/", "0+", "atan", *(f for f in ("abs", "sin", "cos", "tan", "sqrt", "floor", "round",
-                                                             "1+", "1-"))])
+_RAISING = frozenset(["-", "/", "0+", "atan", "abs", "sin", "cos", "tan", "sqrt", "floor", "round", "1+", "1-"])
 # ... these when another operand is a number (two strings compare, add, and are each other's min)
 _PAIRED = frozenset(["<", "<=", ">", ">=", "+", "min", "max"])
 _FLOATING = frozenset(["sin", "cos", "tan", "sqrt"])  # one-argument functions whose value is a float
