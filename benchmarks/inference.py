@@ -20,6 +20,9 @@ Run: ``python benchmarks/inference.py`` (``--quick`` for fewer repetitions; ``pi
    (an older checkout's own ``Drive`` may count some of those as the agent's). It comes from runs
    without the split's timing wrappers (their clock reads would count as the agent's), the split
    from a second run of each checkout with them. ``--agent-only`` prints only that.
+   ``--same-program`` runs the baseline's engine (its ``icarus/``) on this checkout's
+   ``programs/`` and ``sim/`` instead (copied together into a temporary folder), so that both
+   agents drive the same drive and only the engines differ.
 
 Times are CPU time of the process (``time.process_time``), so that other work on a shared
 machine does not count; CLIPS runs in the same process.
@@ -352,6 +355,24 @@ SPLIT = ("observe", "inference", "goals", "skill search", "the rest")
 AGENT_WINDOWS = (400, 1000, 3000)
 
 
+class BenchmarkError(Exception):
+    """A baseline that cannot be run as asked; main() prints it and exits (no traceback)."""
+
+
+def same_program_root(baseline: Path, here: Path, into: Path) -> Path:
+    """A checkout in ``into`` made of ``baseline``'s engine (``icarus/``) and ``here``'s
+    ``programs/`` and ``sim/`` (copies, without byte-code caches): the baseline's agent on this
+    checkout's drive. Raises BenchmarkError when a folder is missing."""
+    import shutil
+    parts = (("icarus", baseline), ("programs", here), ("sim", here))
+    for name, root in parts:
+        if not (root / name).is_dir():
+            raise BenchmarkError(f"{root} has no {name}/ folder: --baseline must be a checkout of icarus")
+    for name, root in parts:
+        shutil.copytree(root / name, into / name, ignore=shutil.ignore_patterns("__pycache__"))
+    return into
+
+
 def agent_us(root: Path, cycles: int) -> list[float]:
     """[agent, simulator, then the agent's split (SPLIT)] CPU microseconds per cycle of driving.icr
     in the default city, run by the icarus and sim found in ``root`` (another checkout too), as
@@ -362,9 +383,12 @@ def agent_us(root: Path, cycles: int) -> list[float]:
     import subprocess
 
     def run(mode: str) -> list[float]:
-        out = subprocess.run([sys.executable, "-c", AGENT_SCRIPT, str(root), str(cycles), mode],
-                             capture_output=True, text=True, check=True).stdout.split()
-        return [float(x) for x in out]
+        done = subprocess.run([sys.executable, "-c", AGENT_SCRIPT, str(root), str(cycles), mode],
+                              capture_output=True, text=True)
+        if done.returncode != 0:
+            last = (done.stderr.strip().splitlines() or ["(no message)"])[-1]
+            raise BenchmarkError(f"the driving agent of {root} did not run: {last}")
+        return [float(x) for x in done.stdout.split()]
     plain, split = run("plain"), run("split")
     parts = split[2:-1]
     return [plain[0], plain[1], *parts, plain[0] - sum(parts)]
@@ -395,13 +419,35 @@ def main() -> None:
                              "is timed alternately with this one")
     parser.add_argument("--agent-only", action="store_true",
                         help="only the driving agent's own time (against --baseline), at 400, 1000 and 3000 cycles")
+    parser.add_argument("--same-program", action="store_true",
+                        help="run --baseline's engine on this checkout's programs/ and sim/ (the same drive)")
     parser.add_argument("--rounds", type=int, metavar="N", help="alternating rounds of the agent's time (default 5)")
     args = parser.parse_args()
+    if args.same_program and args.baseline is None:
+        parser.error("--same-program needs --baseline CHECKOUT")
+    if args.rounds is not None and args.rounds < 1:
+        parser.error("--rounds must be at least 1")
     here = Path(__file__).resolve().parents[1]
+    try:
+        if args.baseline is not None and not (args.baseline / "icarus").is_dir():
+            raise BenchmarkError(f"{args.baseline} has no icarus/ folder: --baseline must be a checkout of icarus")
+        if args.same_program:
+            import tempfile
+            with tempfile.TemporaryDirectory(prefix="icarus-same-program-") as tmp:
+                root = same_program_root(args.baseline.resolve(), here, Path(tmp))
+                run_benchmarks(args, here, root, f"{args.baseline.name}'s engine, this program")
+        else:
+            run_benchmarks(args, here, args.baseline, str(args.baseline) if args.baseline else None)
+    except BenchmarkError as error:
+        sys.exit(f"benchmarks/inference.py: error: {error}")
+
+
+def run_benchmarks(args, here: Path, baseline: Path | None, baseline_name: str | None) -> None:
+    """Everything main() was asked for, against ``baseline`` (printed as ``baseline_name``)."""
     rounds = args.rounds or (3 if args.quick else 5)
     if args.agent_only:
         for cycles in ((100,) if args.quick else AGENT_WINDOWS):
-            agent_table(here, args.baseline, cycles, rounds)
+            agent_table(here, baseline, cycles, rounds, baseline_name)
         return
     runs = 5 if args.quick else 21
     rows = []
@@ -457,10 +503,10 @@ def main() -> None:
     for name, us in phases.items():
         print(f"| {name:<12} | {us:8.1f} |")
     for cycles in ((100,) if args.quick else AGENT_WINDOWS):
-        agent_table(here, args.baseline, cycles, rounds)
+        agent_table(here, baseline, cycles, rounds, baseline_name)
 
 
-def agent_table(here: Path, baseline: Path | None, cycles: int, rounds: int) -> None:
+def agent_table(here: Path, baseline: Path | None, cycles: int, rounds: int, baseline_name: str | None = None) -> None:
     """The agent's own time per cycle in the default city, this checkout and ``baseline`` run
     alternately (``rounds`` each, medians), with the split and, per round, the ratio."""
     ours, theirs = [], []
@@ -473,7 +519,7 @@ def agent_table(here: Path, baseline: Path | None, cycles: int, rounds: int) -> 
           f"alternating runs; the simulator's time beside it; load average {load:.1f} after them)\n")
     print("| checkout                       | agent us | sim us |")
     print("|--------------------------------|----------|--------|")
-    rows = [("this one", ours)] + ([(str(baseline), theirs)] if baseline else [])
+    rows = [("this one", ours)] + ([(baseline_name or str(baseline), theirs)] if baseline else [])
     for name, values in rows:
         print(f"| {name[-30:]:<30} | {statistics.median(v[0] for v in values):8.0f} "
               f"| {statistics.median(v[1] for v in values):6.0f} |")
