@@ -359,6 +359,12 @@ class BenchmarkError(Exception):
     """A baseline that cannot be run as asked; main() prints it and exits (no traceback)."""
 
 
+def need_folder(root: Path, name: str) -> None:
+    """Raise BenchmarkError unless ``root`` has the folder ``name`` a checkout of icarus has."""
+    if not (root / name).is_dir():
+        raise BenchmarkError(f"{root} has no {name}/ folder: --baseline must be a checkout of icarus")
+
+
 def same_program_root(baseline: Path, here: Path, into: Path) -> Path:
     """A checkout in ``into`` made of ``baseline``'s engine (``icarus/``) and ``here``'s
     ``programs/`` and ``sim/`` (copies, without byte-code caches): the baseline's agent on this
@@ -366,8 +372,7 @@ def same_program_root(baseline: Path, here: Path, into: Path) -> Path:
     import shutil
     parts = (("icarus", baseline), ("programs", here), ("sim", here))
     for name, root in parts:
-        if not (root / name).is_dir():
-            raise BenchmarkError(f"{root} has no {name}/ folder: --baseline must be a checkout of icarus")
+        need_folder(root, name)
     for name, root in parts:
         shutil.copytree(root / name, into / name, ignore=shutil.ignore_patterns("__pycache__"))
     return into
@@ -429,8 +434,8 @@ def main() -> None:
         parser.error("--rounds must be at least 1")
     here = Path(__file__).resolve().parents[1]
     try:
-        if args.baseline is not None and not (args.baseline / "icarus").is_dir():
-            raise BenchmarkError(f"{args.baseline} has no icarus/ folder: --baseline must be a checkout of icarus")
+        if args.baseline is not None:
+            need_folder(args.baseline, "icarus")
         if args.same_program:
             import tempfile
             with tempfile.TemporaryDirectory(prefix="icarus-same-program-") as tmp:
