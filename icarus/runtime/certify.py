@@ -69,7 +69,6 @@ _GRADED = ("<", "<=", ">", ">=", "=")
 _NAN = object()  # the cell of NaN (it fails every comparison, as no other number does)
 _RAMP = object()  # the tag of a value inside a ramp: its own cell
 _FAIL = object()  # the side of a same-row point that failed (or is not a number): the test fails
-_FAILS = (ArithmeticError, ValueError, EvalFailure)  # what a plan's test takes as failing
 _ROW_FUNCTIONS = frozenset({"+", "-", "*", "abs"})  # of a same-row point (cheap to work out for each row)
 
 
@@ -333,7 +332,7 @@ def _sides(x, attrs: dict, column: Column) -> list:
     for point, absolute in column.dynamic:
         try:
             e = point(env)
-        except _FAILS:
+        except EvalFailure:  # (compiled expressions raise nothing else: what a plan's test takes as failing)
             sides.append(_FAIL)
             continue
         if (type(e) is not float and type(e) is not int) or e != e:
