@@ -8,6 +8,7 @@ The public API (see docs/api.md)::
     program = icarus.loads(text, name="<string>")
     beliefs = icarus.infer(program, percepts)   # list of Belief(.literal, .degree)
     agent = icarus.Agent(program, environment)  # .step(), .run(), .beliefs, .goals, .query(), .explain()
+    with icarus.settled_heap():                 # around your own loop of agent.step(): the setup out of gc's passes
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from .lang import Diagnostic, Program, check_file, check_text
 from .lang.loader import CheckResult
 from .runtime.agent import Agent, infer
 from .runtime.errors import RuntimeProblem
+from .runtime.heap import settled_heap
 from .runtime.inference import Belief
 from .runtime.values import Percept
 
@@ -68,4 +70,4 @@ def loads(text: str, name: str = "<string>", environment=None) -> Program:
 
 
 __all__ = ["Agent", "Belief", "Diagnostic", "Percept", "Program", "ProgramError", "RuntimeProblem", "infer", "load",
-           "loads"]
+           "loads", "settled_heap"]

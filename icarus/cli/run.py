@@ -29,6 +29,7 @@ from pathlib import Path
 import click
 
 from . import cli
+from ..runtime.heap import settled_heap
 from ..runtime.trace import LineFile, TraceWriteError
 from .programs import load_or_exit, with_option
 from .style import color_option, colour_wanted, paint_account
@@ -151,7 +152,7 @@ def run(program: str, with_files: tuple[str, ...], scenario: str, world_spec: st
                           config=world.config, map=world.map_data())
         out.start(program, world, cycles)
         with _progress(cycles, enabled=quiet and not to_stdout and sys.stderr.isatty()) as bar, \
-                _Interrupts() as interrupts:
+                _Interrupts() as interrupts, settled_heap():
             for _ in range(cycles):
                 if interrupts.requested:
                     raise KeyboardInterrupt

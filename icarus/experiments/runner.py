@@ -71,6 +71,7 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
     import sim
 
     from .. import solving
+    from ..runtime.heap import settled_heap
 
     row: dict[str, Any] = {"index": spec.index, "program": spec.program, "scenario": spec.scenario}
     row.update(dict(spec.settings))
@@ -96,11 +97,12 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
         classic = spec.world or spec.env
         agent = _world_agent(spec, program, world) if classic else icarus.Agent(program, world)
         ran = 0
-        for _ in range(spec.cycles):
-            agent.step()
-            ran += 1
-            if classic and solving.finished(agent, world, program, True):
-                break
+        with settled_heap():
+            for _ in range(spec.cycles):
+                agent.step()
+                ran += 1
+                if classic and solving.finished(agent, world, program, True):
+                    break
         metrics = world.metrics()
         if classic:
             outcome = solving.result(agent, [], ran, world)

@@ -30,6 +30,7 @@ from ..lang.ir import Literal, Negation, Program, Var
 from .budget import Budgets, Meter
 from .errors import RuntimeProblem, location
 from .goals import Goal, GoalMemory, GoalRecord, Nominator
+from .heap import settled_heap
 from .inference import Belief, Inference, beliefs_of
 from .intentions import Intention, Operators
 from .plan import Body, compile_plan
@@ -260,12 +261,15 @@ class Agent:
         return [p.as_tuple() for p in self._observed]
 
     def run(self, max_cycles: int = 1000, until: Callable[["Agent"], bool] | None = None) -> list[CycleRecord]:
-        """Step until ``until(agent)`` is true (checked after each cycle) or ``max_cycles`` have run."""
+        """Step until ``until(agent)`` is true (checked after each cycle) or ``max_cycles`` have run, with
+        the objects that exist before the first step kept out of the garbage collector's passes
+        (:func:`icarus.runtime.heap.settled_heap`)."""
         records = []
-        for _ in range(max_cycles):
-            records.append(self.step())
-            if until is not None and until(self):
-                break
+        with settled_heap():
+            for _ in range(max_cycles):
+                records.append(self.step())
+                if until is not None and until(self):
+                    break
         return records
 
     def _solve(self, goals: list[Goal], impasse_keys: list[Goal], resources: dict, used: set, actions: list):
