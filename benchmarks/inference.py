@@ -343,8 +343,13 @@ if sys.argv[3] == "split":  # else no wrapper: the agent's time without this scr
     agent.memory.update = timed(spent, "goals", agent.memory.update)
     agent.skills.path_for = timed(spent, "skill search", agent.skills.path_for)
 cycles = int(sys.argv[2])
-for _ in range(cycles):
-    drive.cycle()
+try:  # each checkout runs its cycles the way its own `icarus run` does
+    from icarus import settled_heap  # the setup kept out of the collector's passes
+except ImportError:  # a checkout from before icarus.settled_heap
+    from contextlib import nullcontext as settled_heap
+with settled_heap():
+    for _ in range(cycles):
+        drive.cycle()
 split = [1e6 * v / cycles for v in spent.values()]
 agent_us = 1e6 * (outside["step"] - outside["world"]) / cycles
 print(agent_us, 1e6 * outside["world"] / cycles, *split, agent_us - sum(split))
@@ -408,8 +413,9 @@ def driving_phases(cycles: int) -> dict[str, float]:
     try:
         program = icarus.load(Path(__file__).resolve().parents[1] / "programs" / "driving.icr")
         drive = Drive(program, sim.load_scenario("default"))
-        for _ in range(cycles):
-            drive.cycle()
+        with icarus.settled_heap():  # as `icarus run` runs its cycles
+            for _ in range(cycles):
+                drive.cycle()
     finally:
         agent_module.perf_counter = time.perf_counter
     phases = dict(drive.agent.phase_seconds)
