@@ -20,6 +20,7 @@ from typing import Any, Callable
 from ..lang.loader import CheckResult
 from ..lang.render import render_text
 from ..lang.source import Source
+from ..runtime.heap import settled_heap
 from . import present
 
 COMMANDS = (":step", ":run", ":goals", ":beliefs", ":percepts", ":path", ":why", ":whynot",
@@ -229,20 +230,21 @@ class Session:
             return "error: no agent (the program has errors); fix the file and :reload"
         wanted = _literal_tokens(literal)
         self.stop_requested = False
-        for done in range(1, RUN_LIMIT + 1):
-            if self.stop_requested:
-                return f"stopped by Ctrl-C after {done - 1} cycles; now at cycle {self.cycle}"
-            self._one_cycle()
-            goals = [g.text for g in self.agent.goals if _tokens_match(wanted, _literal_tokens(g.text))]
-            if goals:
-                return (f"cycle {self.cycle} (after {done} cycle{'s' if done != 1 else ''}): the goal "
-                        f"{goals[0]} is nominated")
-            answers = list(self.agent.query(literal))
-            if answers:
-                return (f"cycle {self.cycle} (after {done} cycle{'s' if done != 1 else ''}): believed\n"
-                        + present.answers_text(literal, answers))
-            if _finished(self.agent):
-                return f"the world is finished at cycle {self.cycle}, and nothing matches {literal.strip()}"
+        with settled_heap():  # as `icarus run` runs its cycles
+            for done in range(1, RUN_LIMIT + 1):
+                if self.stop_requested:
+                    return f"stopped by Ctrl-C after {done - 1} cycles; now at cycle {self.cycle}"
+                self._one_cycle()
+                goals = [g.text for g in self.agent.goals if _tokens_match(wanted, _literal_tokens(g.text))]
+                if goals:
+                    return (f"cycle {self.cycle} (after {done} cycle{'s' if done != 1 else ''}): the goal "
+                            f"{goals[0]} is nominated")
+                answers = list(self.agent.query(literal))
+                if answers:
+                    return (f"cycle {self.cycle} (after {done} cycle{'s' if done != 1 else ''}): believed\n"
+                            + present.answers_text(literal, answers))
+                if _finished(self.agent):
+                    return f"the world is finished at cycle {self.cycle}, and nothing matches {literal.strip()}"
         return f"nothing matches {literal.strip()} after {RUN_LIMIT} cycles; now at cycle {self.cycle}"
 
     def _one_cycle(self) -> None:
@@ -273,22 +275,23 @@ class Session:
                 and not getattr(self.program, "goals", ()):
             return "the problem solver is done and the program has no goals; :step [n] runs cycles anyway"
         try:
-            while done < limit:
-                if self.stop_requested:
-                    raise KeyboardInterrupt
-                self._one_cycle()
-                done += 1
-                if self.tracing:
-                    lines.append(self._cycle_line())
-                if not already and _finished(self.agent):
-                    describe = getattr(getattr(self.agent, "environment", None), "describe", None)
-                    lines.append(f"the world is finished: {describe()} (:step once more to perceive it)" if callable(describe) else "the scenario has ended")
-                    break
-                if solving and not solver.active:   # as `icarus run`: every problem solved or given up, no goal
-                    outcomes = "; ".join(f"({' '.join(r.goals)}) {'solved' if r.solved else 'not solved: ' + r.reason}"
-                                         for r in solver.results)
-                    lines.append(f"the problem solver is done: {outcomes} (:stack shows the last step)")
-                    break
+            with settled_heap():  # as `icarus run` runs its cycles
+                while done < limit:
+                    if self.stop_requested:
+                        raise KeyboardInterrupt
+                    self._one_cycle()
+                    done += 1
+                    if self.tracing:
+                        lines.append(self._cycle_line())
+                    if not already and _finished(self.agent):
+                        describe = getattr(getattr(self.agent, "environment", None), "describe", None)
+                        lines.append(f"the world is finished: {describe()} (:step once more to perceive it)" if callable(describe) else "the scenario has ended")
+                        break
+                    if solving and not solver.active:   # as `icarus run`: every problem solved or given up, no goal
+                        outcomes = "; ".join(f"({' '.join(r.goals)}) {'solved' if r.solved else 'not solved: ' + r.reason}"
+                                             for r in solver.results)
+                        lines.append(f"the problem solver is done: {outcomes} (:stack shows the last step)")
+                        break
         except KeyboardInterrupt:
             lines.append(f"stopped by Ctrl-C after {done} cycle{'s' if done != 1 else ''}")
         if not self.tracing or not lines:

@@ -15,9 +15,9 @@ Why: loading a program leaves the collector's oldest generation due, so the firs
 paid a full collection over every object of the setup (about 46,000 for the driving agent and its
 city, 12 ms), and the pass's walk over the whole heap slowed the cycles after it. That was about a
 tenth of the agent's time over a 400-cycle drive; with the setup frozen, a 6,000-cycle drive of the
-default city makes no full collection at all. ``Agent.run``, ``icarus run`` and sweeps run their
-cycles in this scope; code that steps an agent itself can use it the same way, as
-``icarus.settled_heap``.
+default city makes no full collection at all. ``Agent.run``, ``icarus run``, sweeps and the REPL's
+``:step`` and ``:run`` run their cycles in this scope; code that steps an agent itself can use it
+the same way, as ``icarus.settled_heap``.
 """
 
 from __future__ import annotations

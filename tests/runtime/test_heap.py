@@ -115,7 +115,7 @@ def test_agent_run_runs_its_cycles_settled_and_gives_the_records_stepping_gives(
     assert [r.to_json() for r in ran] == [r.to_json() for r in stepped]
 
 
-def test_icarus_run_and_a_sweep_run_their_cycles_settled(monkeypatch, tmp_path):
+def test_icarus_run_a_sweep_and_the_repl_run_their_cycles_settled(monkeypatch, tmp_path):
     import icarus.runtime.agent as agent_module
     seen = []
     step = agent_module.Agent.step
@@ -133,3 +133,11 @@ def test_icarus_run_and_a_sweep_run_their_cycles_settled(monkeypatch, tmp_path):
     rows = sweep(Grid(DRIVING, "default", [], parse_seeds("0"), 2), tmp_path / "sweep", jobs=1).rows
     assert rows[0]["error"] is None
     assert seen == [True] * 2 and gc.get_freeze_count() == 0
+
+    from icarus.cli.repl import _factories
+    from icarus.inspect.session import Session
+    seen.clear()
+    session = Session(_factories(DRIVING, "default", 1))
+    assert "ran 2 cycles" in session.handle(":step 2")
+    assert "believed" in session.handle(":run until (line-on-left me ?line)")
+    assert seen == [True] * 3 and gc.get_freeze_count() == 0
