@@ -22,7 +22,11 @@ Run: ``python benchmarks/inference.py`` (``--quick`` for fewer repetitions; ``pi
    from a second run of each checkout with them. ``--agent-only`` prints only that.
    ``--same-program`` runs the baseline's engine (its ``icarus/``) on this checkout's
    ``programs/`` and ``sim/`` instead (copied together into a temporary folder), so that both
-   agents drive the same drive and only the engines differ.
+   agents drive the same drive and only the engines differ. The plan-code cache
+   (docs/cli.md) of those runs is a temporary folder of the benchmark's own, filled first by one
+   untimed run of each checkout, so that the timed runs read their compiled plans back as a
+   user's second run of a program does; ``--cold`` turns it off (every run compiles, as a first
+   run does; a checkout from before the cache always does).
 
 Times are CPU time of the process (``time.process_time``), so that other work on a shared
 machine does not count; CLIPS runs in the same process.
@@ -38,6 +42,7 @@ import random
 import statistics
 import sys
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
@@ -383,6 +388,47 @@ def same_program_root(baseline: Path, here: Path, into: Path) -> Path:
     return into
 
 
+def run_agent(root: Path, cycles: int, mode: str) -> list[float]:
+    """What AGENT_SCRIPT prints for ``root``'s agent driving ``cycles`` cycles (``mode`` "plain" or
+    "split"), in a process of its own; BenchmarkError with its last line of error when it fails."""
+    import subprocess
+    done = subprocess.run([sys.executable, "-c", AGENT_SCRIPT, str(root), str(cycles), mode],
+                          capture_output=True, text=True)
+    if done.returncode != 0:
+        last = (done.stderr.strip().splitlines() or ["(no message)"])[-1]
+        raise BenchmarkError(f"the driving agent of {root} did not run: {last}")
+    return [float(x) for x in done.stdout.split()]
+
+
+@contextmanager
+def plan_cache(cold: bool):
+    """The plan-code cache (icarus/runtime/codecache.py) of every run inside: off when ``cold``,
+    else a temporary folder of the benchmark's own (never the user's ~/.cache), removed after.
+    Yields how the tables should name it; the variable is as it was afterwards."""
+    import tempfile
+    before = os.environ.get("ICARUS_CACHE_DIR")
+    try:
+        if cold:
+            os.environ["ICARUS_CACHE_DIR"] = "off"
+            yield "off (--cold: every run compiles its plans, as a program's first run)"
+        else:
+            with tempfile.TemporaryDirectory(prefix="icarus-bench-plan-cache-") as folder:
+                os.environ["ICARUS_CACHE_DIR"] = folder
+                yield "warm (a folder of its own, filled by one untimed run of each checkout first)"
+    finally:
+        if before is None:
+            os.environ.pop("ICARUS_CACHE_DIR", None)
+        else:
+            os.environ["ICARUS_CACHE_DIR"] = before
+
+
+def warm_up(roots: list[Path], cycles: int) -> None:
+    """One untimed run of each checkout's agent, so that the plan-code cache holds what the timed
+    runs compile: the drive is the same every run, and every window is a prefix of the longest."""
+    for root in roots:
+        run_agent(root, cycles, "plain")
+
+
 def agent_us(root: Path, cycles: int) -> list[float]:
     """[agent, simulator, then the agent's split (SPLIT)] CPU microseconds per cycle of driving.icr
     in the default city, run by the icarus and sim found in ``root`` (another checkout too), as
@@ -390,16 +436,7 @@ def agent_us(root: Path, cycles: int) -> list[float]:
     AGENT_SCRIPT); the split times the same calls in either checkout.
     The agent's and the simulator's figures come from a run without the split's wrappers (their
     clock reads would count as the agent's time), the split from a second run with them."""
-    import subprocess
-
-    def run(mode: str) -> list[float]:
-        done = subprocess.run([sys.executable, "-c", AGENT_SCRIPT, str(root), str(cycles), mode],
-                              capture_output=True, text=True)
-        if done.returncode != 0:
-            last = (done.stderr.strip().splitlines() or ["(no message)"])[-1]
-            raise BenchmarkError(f"the driving agent of {root} did not run: {last}")
-        return [float(x) for x in done.stdout.split()]
-    plain, split = run("plain"), run("split")
+    plain, split = run_agent(root, cycles, "plain"), run_agent(root, cycles, "split")
     parts = split[2:-1]
     return [plain[0], plain[1], *parts, plain[0] - sum(parts)]
 
@@ -433,6 +470,8 @@ def main() -> None:
     parser.add_argument("--same-program", action="store_true",
                         help="run --baseline's engine on this checkout's programs/ and sim/ (the same drive)")
     parser.add_argument("--rounds", type=int, metavar="N", help="alternating rounds of the agent's time (default 5)")
+    parser.add_argument("--cold", action="store_true",
+                        help="the agent's runs without the plan-code cache (default: warmed by one untimed run)")
     args = parser.parse_args()
     if args.same_program and args.baseline is None:
         parser.error("--same-program needs --baseline CHECKOUT")
@@ -440,25 +479,32 @@ def main() -> None:
         parser.error("--rounds must be at least 1")
     here = Path(__file__).resolve().parents[1]
     try:
-        if args.baseline is not None:
-            need_folder(args.baseline, "icarus")
-        if args.same_program:
-            import tempfile
-            with tempfile.TemporaryDirectory(prefix="icarus-same-program-") as tmp:
-                root = same_program_root(args.baseline.resolve(), here, Path(tmp))
-                run_benchmarks(args, here, root, f"{args.baseline.name}'s engine, this program")
-        else:
-            run_benchmarks(args, here, args.baseline, str(args.baseline) if args.baseline else None)
+        with plan_cache(args.cold) as args.cache:
+            checked_runs(args, here)
     except BenchmarkError as error:
         sys.exit(f"benchmarks/inference.py: error: {error}")
+
+
+def checked_runs(args, here: Path) -> None:
+    """run_benchmarks against the baseline main() was given (its engine on this checkout's
+    programs with --same-program); raises BenchmarkError for a baseline that cannot run."""
+    if args.baseline is not None:
+        need_folder(args.baseline, "icarus")
+    if args.same_program:
+        import tempfile
+        with tempfile.TemporaryDirectory(prefix="icarus-same-program-") as tmp:
+            root = same_program_root(args.baseline.resolve(), here, Path(tmp))
+            run_benchmarks(args, here, root, f"{args.baseline.name}'s engine, this program")
+    else:
+        run_benchmarks(args, here, args.baseline, str(args.baseline) if args.baseline else None)
 
 
 def run_benchmarks(args, here: Path, baseline: Path | None, baseline_name: str | None) -> None:
     """Everything main() was asked for, against ``baseline`` (printed as ``baseline_name``)."""
     rounds = args.rounds or (3 if args.quick else 5)
+    windows = (100,) if args.quick else AGENT_WINDOWS
     if args.agent_only:
-        for cycles in ((100,) if args.quick else AGENT_WINDOWS):
-            agent_table(here, baseline, cycles, rounds, baseline_name)
+        agent_tables(args, here, baseline, windows, rounds, baseline_name)
         return
     runs = 5 if args.quick else 21
     rows = []
@@ -507,13 +553,29 @@ def run_benchmarks(args, here: Path, baseline: Path | None, baseline_name: str |
               f"| {worst / best:6.2f} |")
 
     cycles = 100 if args.quick else 400
+    ready_cache(args, here, baseline, windows)  # (the phases run in this process, with the same cache)
     phases = driving_phases(cycles)
     print(f"\ndriving agent (programs/driving.icr) in the default city, {cycles} cycles: CPU microseconds per cycle\n")
     print("| phase        | us/cycle |")
     print("|--------------|----------|")
     for name, us in phases.items():
         print(f"| {name:<12} | {us:8.1f} |")
-    for cycles in ((100,) if args.quick else AGENT_WINDOWS):
+    agent_tables(args, here, baseline, windows, rounds, baseline_name)
+
+
+def ready_cache(args, here: Path, baseline: Path | None, windows: tuple[int, ...]) -> None:
+    """Unless --cold, warm the plan-code cache for both checkouts, once a benchmark run."""
+    if not args.cold and not getattr(args, "warmed", False):
+        warm_up([here] + ([baseline] if baseline else []), max(windows))
+        args.warmed = True
+
+
+def agent_tables(args, here: Path, baseline: Path | None, windows: tuple[int, ...], rounds: int,
+                 baseline_name: str | None) -> None:
+    """agent_table for each window, the plan-code cache ready as main() was asked."""
+    ready_cache(args, here, baseline, windows)
+    print(f"\nthe plan-code cache of the agent's runs: {args.cache}")
+    for cycles in windows:
         agent_table(here, baseline, cycles, rounds, baseline_name)
 
 

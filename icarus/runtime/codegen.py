@@ -44,6 +44,7 @@ import math
 from typing import Any
 
 from ..lang.ir import Call, Const, Var
+from .codecache import code_for
 from .degrees import curve
 from .functions import FAILED, IMPLEMENTATIONS, UNBOUND, EvalFailure
 from .planner import _gen_vars, pivot_sides
@@ -125,13 +126,13 @@ class Source:
 
     def function(self):
         """The generated function, its values bound; code is compiled once per distinct text
-        (clauses of one shape share it)."""
+        (clauses of one shape share it), and kept between runs (:mod:`.codecache`)."""
         text = self.text()
         code = _COMPILED.get(text)
         if code is None:
             if len(_COMPILED) >= 4096:
                 _COMPILED.pop(next(iter(_COMPILED)))
-            code = _COMPILED[text] = compile(text, "<icarus plan>", "exec")
+            code = _COMPILED[text] = code_for(text)
         namespace: dict[str, Any] = {}
         exec(code, dict(_GLOBALS), namespace)  # noqa: S102 - the text is this module's own, see the docstring
         return namespace["_factory"](*self.values)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -13,7 +14,8 @@ REPO = Path(__file__).resolve().parents[2]
 
 def icarus(*args: str, cwd: Path, stdin: str | None = None) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "icarus", *args], cwd=cwd, input=stdin, capture_output=True,
-                          text=True, timeout=120, env={"NO_COLOR": "1", "PATH": "/usr/bin:/bin"})
+                          text=True, timeout=120,
+                          env={"NO_COLOR": "1", "PATH": "/usr/bin:/bin", "ICARUS_CACHE_DIR": os.environ["ICARUS_CACHE_DIR"]})
 
 
 def test_the_checkout_programs_are_the_shipped_ones() -> None:

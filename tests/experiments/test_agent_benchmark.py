@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import importlib.util
+import os
 import re
 import subprocess
 import sys
@@ -77,3 +78,19 @@ def test_same_program_against_this_checkout_runs_both_agents_on_one_drive():
     assert re.search(r"\| \S*'s engine, this program +\| +\d+ \| +\d+ \|", out)  # the baseline's row, named as what it is
     ratio = float(out.split("baseline agent time / this agent time: ")[1].split()[0])
     assert 0.3 < ratio < 3.0  # the same engine, program and city twice: alike up to the machine's noise
+
+
+def test_the_agents_runs_use_a_plan_cache_of_the_benchmarks_own_or_none(monkeypatch, tmp_path):
+    bench = _bench()
+    mine = str(tmp_path / "the-users-cache")
+    monkeypatch.setenv("ICARUS_CACHE_DIR", mine)
+    with bench.plan_cache(cold=False) as how:
+        folder = Path(os.environ["ICARUS_CACHE_DIR"])
+        assert "warm" in how and folder.is_dir() and str(folder) != mine
+        bench.warm_up([ROOT], 30)          # an untimed run fills it
+        assert list(folder.rglob("*.plan"))
+    assert not folder.exists() and os.environ["ICARUS_CACHE_DIR"] == mine
+    with bench.plan_cache(cold=True) as how:
+        assert "off" in how and os.environ["ICARUS_CACHE_DIR"] == "off"
+    assert os.environ["ICARUS_CACHE_DIR"] == mine
+    assert not (tmp_path / "the-users-cache").exists()
