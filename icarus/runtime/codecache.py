@@ -14,8 +14,8 @@ Safety (programs are data): an entry only ever holds what this process's own ``c
 text codegen wrote, and entries are read only from a folder that the user owns and that nobody
 else may write (checked on POSIX; the folder is made ``0700``). An entry carries the digest of its
 text and of its payload, and is used only when both match: a damaged or truncated entry, or one
-renamed to another text's name, is compiled afresh and written again (through a temporary file
-renamed over it). So parallel runs (sweeps) may share the folder: one that reads an entry another
+renamed to another text's name, or one written by a Python of another bytecode version, is
+compiled afresh and written again (through a temporary file renamed over it). So parallel runs (sweeps) may share the folder: one that reads an entry another
 is still writing compiles the text itself.
 
 Failure is quiet: a folder that cannot be made, read or written, or a full disk, only means
@@ -30,6 +30,7 @@ and about 95 by cycle 3000 (32 ms); read back, they cost about a tenth of that.
 from __future__ import annotations
 
 import hashlib
+import importlib.util
 import marshal
 import os
 import sys
@@ -38,7 +39,7 @@ import types
 from pathlib import Path
 
 FILENAME = "<icarus plan>"
-MAGIC = b"icarus-plan 1\n"
+MAGIC = b"icarus-plan 1 " + importlib.util.MAGIC_NUMBER + b"\n"  # the format, and the bytecode's version
 MAX_ENTRIES = 8192
 OFF = ("", "off", "0", "no", "false", "none")
 

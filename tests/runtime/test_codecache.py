@@ -61,7 +61,8 @@ def test_a_text_is_compiled_once_then_read_back_as_the_same_code(cache):
     assert cache == [TEXT, OTHER] and len(entries()) == 2
 
 
-@pytest.mark.parametrize("damage", ["truncated", "payload byte", "another text's entry", "empty", "not an entry"])
+@pytest.mark.parametrize("damage", ["truncated", "payload byte", "another text's entry", "empty", "not an entry",
+                                    "another bytecode version"])
 def test_a_damaged_entry_is_compiled_afresh_and_written_again(cache, damage):
     codecache.code_for(TEXT)
     codecache.code_for(OTHER)
@@ -69,7 +70,8 @@ def test_a_damaged_entry_is_compiled_afresh_and_written_again(cache, damage):
     data = mine.read_bytes()
     mine.write_bytes({"truncated": data[:-7], "payload byte": data[:-1] + bytes([data[-1] ^ 1]),
                       "another text's entry": theirs.read_bytes(), "empty": b"",
-                      "not an entry": b"import os\n" * 20}[damage])
+                      "not an entry": b"import os\n" * 20,
+                      "another bytecode version": b"icarus-plan 1 \x00\x00\r\n\n" + data[len(codecache.MAGIC):]}[damage])
     codecache.reset()
     assert run(codecache.code_for(TEXT)) == 16
     assert cache == [TEXT, OTHER, TEXT]    # compiled again
