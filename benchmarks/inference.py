@@ -503,6 +503,8 @@ def run_benchmarks(args, here: Path, baseline: Path | None, baseline_name: str |
     """Everything main() was asked for, against ``baseline`` (printed as ``baseline_name``)."""
     rounds = args.rounds or (3 if args.quick else 5)
     windows = (100,) if args.quick else AGENT_WINDOWS
+    if not args.cold:  # first, so that the driving phases (in this process) read the same cache
+        warm_up([here] + ([baseline] if baseline else []), max(windows))
     if args.agent_only:
         agent_tables(args, here, baseline, windows, rounds, baseline_name)
         return
@@ -553,7 +555,6 @@ def run_benchmarks(args, here: Path, baseline: Path | None, baseline_name: str |
               f"| {worst / best:6.2f} |")
 
     cycles = 100 if args.quick else 400
-    ready_cache(args, here, baseline, windows)  # (the phases run in this process, with the same cache)
     phases = driving_phases(cycles)
     print(f"\ndriving agent (programs/driving.icr) in the default city, {cycles} cycles: CPU microseconds per cycle\n")
     print("| phase        | us/cycle |")
@@ -563,17 +564,9 @@ def run_benchmarks(args, here: Path, baseline: Path | None, baseline_name: str |
     agent_tables(args, here, baseline, windows, rounds, baseline_name)
 
 
-def ready_cache(args, here: Path, baseline: Path | None, windows: tuple[int, ...]) -> None:
-    """Unless --cold, warm the plan-code cache for both checkouts, once a benchmark run."""
-    if not args.cold and not getattr(args, "warmed", False):
-        warm_up([here] + ([baseline] if baseline else []), max(windows))
-        args.warmed = True
-
-
 def agent_tables(args, here: Path, baseline: Path | None, windows: tuple[int, ...], rounds: int,
                  baseline_name: str | None) -> None:
-    """agent_table for each window, the plan-code cache ready as main() was asked."""
-    ready_cache(args, here, baseline, windows)
+    """agent_table for each window, saying how the plan-code cache was set up."""
     print(f"\nthe plan-code cache of the agent's runs: {args.cache}")
     for cycles in windows:
         agent_table(here, baseline, cycles, rounds, baseline_name)
