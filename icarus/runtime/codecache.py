@@ -13,10 +13,10 @@ level (``plans-cpython-311-o0``). It is looked up once a process.
 Safety (programs are data): an entry only ever holds what this process's own ``compile`` made of a
 text codegen wrote, and entries are read only from a folder that the user owns and that nobody
 else may write (checked on POSIX; the folder is made ``0700``). An entry carries the digest of its
-text and of its payload, and is used only when both match: a damaged or truncated entry, or one
+text and of its payload, and is used only when both match: a damaged or truncated entry, one
 renamed to another text's name, or one written by a Python of another bytecode version, is
-compiled afresh and written again (through a temporary file renamed over it). So parallel runs (sweeps) may share the folder: one that reads an entry another
-is still writing compiles the text itself.
+compiled afresh and written again. Every entry is written to a temporary file and renamed into
+place, so parallel runs (sweeps) may share the folder and never read half an entry.
 
 Failure is quiet: a folder that cannot be made, read or written, or a full disk, only means
 compiling as before; after a failed write the process stops trying. Size: at most
@@ -96,13 +96,12 @@ def code_for(text: str) -> types.CodeType:
     path = where / f"{digest.hex()}.plan"
     try:
         with open(path, "rb") as entry:
-            data = entry.read()
-    except OSError:
-        data = None
-    code = None if data is None else _decoded(data, digest)
+            code = _decoded(entry.read(), digest)
+    except OSError:  # no entry yet (or unreadable)
+        code = None
     if code is None:
         code = compile(text, FILENAME, "exec")
-        _store(where, path, digest, code, replace=data is not None)
+        _store(where, path, digest, code)
     return code
 
 
@@ -120,26 +119,17 @@ def _decoded(data: bytes, digest: bytes) -> types.CodeType | None:
     return code if isinstance(code, types.CodeType) else None
 
 
-def _store(where: Path, path: Path, digest: bytes, code: types.CodeType, replace: bool) -> None:
-    """Write the entry of ``code``: a new one straight into place (a reader that meets it half
-    written finds its digest wrong and compiles), a damaged one (``replace``) through a temporary
-    file renamed over it."""
+def _store(where: Path, path: Path, digest: bytes, code: types.CodeType) -> None:
+    """Write the entry of ``code`` through a temporary file renamed into place (over a damaged one),
+    so that no run ever reads half an entry."""
     global _where
     payload = marshal.dumps(code)
-    data = MAGIC + digest + hashlib.sha256(payload).digest() + payload
     try:
         _prune(where)
-        if not replace:
-            try:
-                with open(path, "xb") as out:
-                    out.write(data)
-            except FileExistsError:
-                pass  # another run wrote it meanwhile
-            return
         handle, temporary = tempfile.mkstemp(dir=where, prefix=".", suffix=".tmp")
         try:
             with os.fdopen(handle, "wb") as out:
-                out.write(data)
+                out.write(MAGIC + digest + hashlib.sha256(payload).digest() + payload)
             os.replace(temporary, path)
         except BaseException:
             try:
